@@ -1,0 +1,93 @@
+//! Forward kinematics: body poses in world and body twists.
+
+use crate::spatial::{Motion, Se3};
+use crate::{AxisKind, Body, Configuration, Data, Model};
+use nalgebra::{DVector, Matrix3};
+
+/// Pose of a body in its parent for joint angle `qi`: the URDF placement followed by a rotation
+/// of `qi` about the joint axis.
+///
+/// Most URDF axes are a coordinate axis; then the rotation only mixes two columns of the
+/// placement (12 flops instead of Rodrigues' formula and a 3x3 product).
+#[inline]
+pub fn joint_transform(body: &Body, qi: f64) -> Se3 {
+    let a = &body.placement.rotation;
+    let rotation = match body.axis_kind {
+        AxisKind::Coordinate { index, sign } => {
+            let (s, c) = (qi * sign).sin_cos();
+            // Rotation about e_k mixes the two other columns k1 = k+1, k2 = k+2 (cyclic).
+            let k1 = (index + 1) % 3;
+            let k2 = (index + 2) % 3;
+            let c1 = a.column(k1) * c + a.column(k2) * s;
+            let c2 = a.column(k2) * c - a.column(k1) * s;
+            let mut r = *a;
+            r.set_column(k1, &c1);
+            r.set_column(k2, &c2);
+            r
+        }
+        AxisKind::General => {
+            let (s, c) = qi.sin_cos();
+            let k = &body.axis;
+            let kx = crate::spatial::skew(k);
+            a * (Matrix3::identity() * c + kx * s + (k * k.transpose()) * (1.0 - c))
+        }
+    };
+    Se3::new(rotation, body.placement.translation)
+}
+
+/// Pose of the base frame (at the base centre of mass) in world.
+#[inline]
+pub fn base_pose(cfg: &Configuration) -> Se3 {
+    Se3::from_quaternion(&cfg.base_quat, cfg.base_pos)
+}
+
+/// Fills `data.li_m` (body in parent) and `data.o_m` (body in world), and `data.ee`.
+pub fn forward_kinematics(model: &Model, data: &mut Data, cfg: &Configuration) {
+    data.o_m[0] = base_pose(cfg);
+    data.li_m[0] = data.o_m[0];
+    for (i, body) in model.bodies.iter().enumerate().skip(1) {
+        let parent = body.parent.unwrap_or(0);
+        data.li_m[i] = joint_transform(body, cfg.q[i - 1]);
+        data.o_m[i] = data.o_m[parent] * data.li_m[i];
+    }
+    let frame = &model.frames[model.ee_frame];
+    data.ee = data.o_m[frame.body] * frame.placement;
+}
+
+/// Base twist in base coordinates from the world-frame generalized velocity. The base origin
+/// is its centre of mass, so the linear part is the same velocity, only rotated.
+#[inline]
+pub fn base_twist_body(cfg: &Configuration, nu: &DVector<f64>) -> Motion {
+    let r = cfg.base_quat.to_rotation_matrix();
+    let v = nu.fixed_rows::<3>(0).into_owned();
+    let w = nu.fixed_rows::<3>(3).into_owned();
+    Motion::new(
+        r.inverse_transform_vector(&w),
+        r.inverse_transform_vector(&v),
+    )
+}
+
+/// Fills `data.li_m` and the body twists `data.v` (body coordinates); `data.o_m` is not
+/// touched except for the base. Shared by RNEA, ABA and the energy functions.
+pub fn velocity_pass(model: &Model, data: &mut Data, cfg: &Configuration, nu: &DVector<f64>) {
+    data.o_m[0] = base_pose(cfg);
+    data.li_m[0] = data.o_m[0];
+    data.v[0] = base_twist_body(cfg, nu);
+    for (i, body) in model.bodies.iter().enumerate().skip(1) {
+        let parent = body.parent.unwrap_or(0);
+        let m = joint_transform(body, cfg.q[i - 1]);
+        data.li_m[i] = m;
+        let mut v = m.inv_act_motion(&data.v[parent]);
+        v.angular += body.axis * nu[5 + i];
+        data.v[i] = v;
+    }
+}
+
+/// Gravity in every body's coordinates (needs `data.li_m` and the base pose).
+pub fn gravity_pass(model: &Model, data: &mut Data) {
+    data.g[0] = data.o_m[0].rotation.tr_mul(&model.gravity);
+    for (i, body) in model.bodies.iter().enumerate().skip(1) {
+        let parent = body.parent.unwrap_or(0);
+        data.g[i] = data.li_m[i].rotation.tr_mul(&data.g[parent]);
+    }
+}

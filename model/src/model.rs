@@ -1,0 +1,107 @@
+use crate::spatial::{Inertia, Se3};
+use nalgebra::Vector3;
+
+/// One moving body of the tree: the floating base (index 0) or a link behind a revolute joint.
+///
+/// Links joined by fixed joints are merged into the moving body they hang from (their
+/// inertias summed), and remain reachable as [`Frame`]s.
+#[derive(Clone, Debug)]
+pub struct Body {
+    pub name: String,
+    /// Index of the parent body; `None` only for the floating base.
+    pub parent: Option<usize>,
+    /// Pose of this body's joint frame in the parent body frame at `q = 0` (URDF `<origin>`,
+    /// composed with any fixed joints in between).
+    pub placement: Se3,
+    /// Unit rotation axis in this body's frame (URDF `<axis>`); unused for the base.
+    pub axis: Vector3<f64>,
+    /// Whether `axis` is a coordinate axis (a fast path for the joint rotation).
+    pub axis_kind: AxisKind,
+    /// Spatial inertia in this body's frame.
+    pub inertia: Inertia,
+    /// Name of the URDF joint that moves this body (empty for the base).
+    pub joint_name: String,
+}
+
+/// A joint axis that is `sign * e_index` (the common URDF case), or any other unit vector.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AxisKind {
+    Coordinate { index: usize, sign: f64 },
+    General,
+}
+
+impl AxisKind {
+    pub fn of(axis: &Vector3<f64>) -> Self {
+        for index in 0..3 {
+            let others = (0..3).filter(|&j| j != index).all(|j| axis[j] == 0.0);
+            if others && axis[index].abs() == 1.0 {
+                return AxisKind::Coordinate {
+                    index,
+                    sign: axis[index],
+                };
+            }
+        }
+        AxisKind::General
+    }
+}
+
+/// A named frame (a URDF link) rigidly attached to a body.
+#[derive(Clone, Debug)]
+pub struct Frame {
+    pub name: String,
+    pub body: usize,
+    /// Pose of the frame in the body frame.
+    pub placement: Se3,
+}
+
+/// The robot: a floating base carrying a tree of revolute joints.
+///
+/// Joint `j` (0-based) moves body `j + 1`; bodies are stored parents first. Generalized
+/// vectors have `nv = 6 + nj` entries in the paper's order (see [`crate::conventions`]).
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub name: String,
+    pub bodies: Vec<Body>,
+    pub frames: Vec<Frame>,
+    /// Frame whose pose and velocity are the paper's `x_m`, `xdot_m` (eq. 2).
+    pub ee_frame: usize,
+    /// Gravitational acceleration in the world frame (m/s^2). Zero by default: orbit.
+    pub gravity: Vector3<f64>,
+    /// Joint position limits (rad) as read from the URDF, for users and checks; the dynamics
+    /// do not enforce them.
+    pub joint_limits: Vec<(f64, f64)>,
+}
+
+impl Model {
+    /// Number of revolute joints.
+    pub fn nj(&self) -> usize {
+        self.bodies.len() - 1
+    }
+
+    /// Number of velocity coordinates: 6 for the base plus one per joint.
+    pub fn nv(&self) -> usize {
+        6 + self.nj()
+    }
+
+    /// Index of a frame by URDF link name.
+    pub fn frame_id(&self, name: &str) -> Option<usize> {
+        self.frames.iter().position(|f| f.name == name)
+    }
+
+    /// Total mass (kg).
+    pub fn total_mass(&self) -> f64 {
+        self.bodies.iter().map(|b| b.inertia.mass).sum()
+    }
+
+    /// Whether body `ancestor` lies on the path from the base to body `body` (inclusive).
+    pub fn supports(&self, ancestor: usize, body: usize) -> bool {
+        let mut b = Some(body);
+        while let Some(i) = b {
+            if i == ancestor {
+                return true;
+            }
+            b = self.bodies[i].parent;
+        }
+        false
+    }
+}

@@ -1,0 +1,227 @@
+//! Bad robot descriptions are reported with the file and the element, never panicked on.
+
+use model::{Model, ModelError, ModelOptions};
+
+const LINK: &str = r#"<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>"#;
+
+fn load(body: &str) -> Result<Model, ModelError> {
+    Model::from_urdf_str(
+        &format!(r#"<robot name="r">{body}</robot>"#),
+        &ModelOptions::default(),
+    )
+}
+
+fn link(name: &str) -> String {
+    format!(r#"<link name="{name}">{LINK}</link>"#)
+}
+
+fn joint(name: &str, kind: &str, parent: &str, child: &str, axis: &str) -> String {
+    format!(
+        r#"<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/><axis xyz="{axis}"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#
+    )
+}
+
+fn message(r: Result<Model, ModelError>) -> String {
+    match r {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn a_valid_tree_loads() {
+    let m = load(&format!(
+        "{}{}{}{}{}",
+        link("base"),
+        link("a"),
+        link("b"),
+        joint("j1", "revolute", "base", "a", "0 0 1"),
+        joint("j2", "continuous", "a", "b", "0 2 0"),
+    ))
+    .expect("loads");
+    assert_eq!(m.nj(), 2);
+    assert!(
+        (m.bodies[2].axis.norm() - 1.0).abs() < 1e-15,
+        "axis normalized"
+    );
+    assert_eq!(m.joint_limits[1], (f64::NEG_INFINITY, f64::INFINITY));
+}
+
+#[test]
+fn a_world_link_with_a_floating_joint_is_accepted() {
+    let m = load(&format!(
+        r#"<link name="world"/>{}{}{}<joint name="float" type="floating"><parent link="world"/><child link="base"/></joint>"#,
+        link("base"),
+        link("a"),
+        joint("j1", "revolute", "base", "a", "1 0 0"),
+    ))
+    .expect("loads");
+    assert_eq!(m.bodies[0].name, "base");
+    assert_eq!(m.nj(), 1);
+}
+
+#[test]
+fn malformed_xml() {
+    let msg = message(load("<link name="));
+    assert!(
+        msg.contains("<string>") && msg.contains("cannot read URDF"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn missing_file_names_the_path() {
+    let msg = message(Model::from_urdf_file(
+        "/nonexistent/robot.urdf",
+        &ModelOptions::default(),
+    ));
+    assert!(msg.contains("/nonexistent/robot.urdf"), "{msg}");
+}
+
+#[test]
+fn unknown_link() {
+    let msg = message(load(&format!(
+        "{}{}",
+        link("base"),
+        joint("j", "revolute", "base", "ghost", "0 0 1")
+    )));
+    assert!(msg.contains("`j`") && msg.contains("`ghost`"), "{msg}");
+}
+
+#[test]
+fn two_roots() {
+    let msg = message(load(&format!("{}{}", link("base"), link("other"))));
+    assert!(
+        msg.contains("more than one root") && msg.contains("other"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn two_parents() {
+    let msg = message(load(&format!(
+        "{}{}{}{}{}",
+        link("base"),
+        link("a"),
+        link("b"),
+        joint("j1", "revolute", "base", "b", "0 0 1"),
+        joint("j2", "revolute", "a", "b", "0 0 1"),
+    )));
+    assert!(
+        msg.contains("`b`") && msg.contains("more than one joint"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn loop_without_root() {
+    let msg = message(load(&format!(
+        "{}{}{}{}",
+        link("a"),
+        link("b"),
+        joint("j1", "revolute", "a", "b", "0 0 1"),
+        joint("j2", "revolute", "b", "a", "0 0 1"),
+    )));
+    assert!(msg.contains("no root"), "{msg}");
+}
+
+#[test]
+fn prismatic_joint_is_unsupported() {
+    let msg = message(load(&format!(
+        "{}{}{}",
+        link("base"),
+        link("a"),
+        joint("slide", "prismatic", "base", "a", "0 0 1")
+    )));
+    assert!(
+        msg.contains("`slide`") && msg.contains("prismatic"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn zero_axis() {
+    let msg = message(load(&format!(
+        "{}{}{}",
+        link("base"),
+        link("a"),
+        joint("j", "revolute", "base", "a", "0 0 0")
+    )));
+    assert!(msg.contains("`j`") && msg.contains("axis"), "{msg}");
+}
+
+#[test]
+fn negative_mass() {
+    let msg = message(load(
+        r#"<link name="base"><inertial><mass value="-2"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>"#,
+    ));
+    assert!(msg.contains("`base`") && msg.contains("mass"), "{msg}");
+}
+
+#[test]
+fn indefinite_inertia() {
+    let msg = message(load(
+        r#"<link name="base"><inertial><mass value="2"/><inertia ixx="1" ixy="5" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>"#,
+    ));
+    assert!(
+        msg.contains("`base`") && msg.contains("positive semi-definite"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn massless_base() {
+    let msg = message(load(&format!(
+        r#"<link name="base"/>{}{}"#,
+        link("a"),
+        joint("j", "revolute", "base", "a", "0 0 1")
+    )));
+    assert!(
+        msg.contains("`base`") && msg.contains("positive mass"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn unknown_and_ambiguous_end_effector() {
+    let text = format!(
+        r#"<robot name="r">{}{}{}{}{}</robot>"#,
+        link("base"),
+        link("a"),
+        link("b"),
+        joint("j1", "revolute", "base", "a", "0 0 1"),
+        joint("j2", "revolute", "base", "b", "0 0 1"),
+    );
+    let msg = message(Model::from_urdf_str(&text, &ModelOptions::default()));
+    assert!(
+        msg.contains("several leaf links") && msg.contains('a') && msg.contains('b'),
+        "{msg}"
+    );
+    let opts = ModelOptions {
+        ee_link: Some("tool".into()),
+        ..Default::default()
+    };
+    let msg = message(Model::from_urdf_str(&text, &opts));
+    assert!(msg.contains("`tool`"), "{msg}");
+    let opts = ModelOptions {
+        ee_link: Some("b".into()),
+        ..Default::default()
+    };
+    assert!(Model::from_urdf_str(&text, &opts).is_ok());
+}
+
+#[test]
+fn fixed_links_merge_and_move_the_base_frame_to_the_centre_of_mass() {
+    // A 1 kg base with a 1 kg block fixed 1 m along x: the base frame moves to x = 0.5.
+    let m = load(&format!(
+        r#"{}{}<joint name="f" type="fixed"><parent link="base"/><child link="block"/><origin xyz="1 0 0"/></joint>"#,
+        link("base"),
+        link("block"),
+    ))
+    .expect("loads");
+    assert_eq!(m.nj(), 0);
+    assert!((m.bodies[0].inertia.mass - 2.0).abs() < 1e-15);
+    assert!(m.bodies[0].inertia.h.norm() < 1e-15);
+    let block = &m.frames[m.frame_id("block").expect("frame")];
+    assert!((block.placement.translation.x - 0.5).abs() < 1e-15);
+}

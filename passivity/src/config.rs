@@ -1,0 +1,148 @@
+//! Scenario-file configuration of the PO/PC pair.
+
+use crate::error::{PassivityError, require_cap, require_non_negative_finite, require_positive};
+use crate::passivity_controller::Deficit;
+use crate::passivity_observer::EnergySampling;
+use crate::pc_application::PcApplication;
+use serde::{Deserialize, Serialize};
+
+/// Configuration of [`crate::PortPassivity`]. Every field has a default (shown), so a
+/// scenario may give only what it changes. Dof order `[x, y, z, rx, ry, rz]` (world axes).
+///
+/// ```toml
+/// enabled = true            # false: observer only (paper Fig. 7), f_pc = 0
+/// e0 = [0, 0, 0, 0, 0, 0]   # E(0) per dof, J (see spring_energy_per_dof)
+/// deficit = "paper"         # or "threshold"
+/// v_min_linear = 1e-3       # m/s, PC dead zone on translation dofs
+/// v_min_angular = 1e-3      # rad/s, PC dead zone on rotation dofs
+/// f_max_linear = inf        # N, PC force cap per translation dof (inf = none)
+/// f_max_angular = inf       # N m, PC torque cap per rotation dof
+/// application = "slow_rate" # or "fast_rate", eq. (22)
+/// sampling = "paper"        # or "interval": observer correlation (EnergySampling)
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PassivityConfig {
+    /// PC on. When off the observer still runs; `f_pc`, `β` are zero.
+    pub enabled: bool,
+    /// Initial energy storage `E(0)` per dof (J), ≥ 0: the PC acts when `E_obs < −E0`
+    /// (eq. 20). Per dof because the base spring's initial charge differs per axis.
+    pub e0: [f64; 6],
+    /// What deficit the PC dissipates (eq. 20 as printed, or Hannaford-Ryu threshold).
+    pub deficit: Deficit,
+    /// Dead zone on translation speed (m/s), > 0: below it the PC waits, deficit carried over.
+    /// Default 1e-3: with `T_m` = 1 ms a deficit of 1 mJ then needs at most 1 kN.
+    pub v_min_linear: f64,
+    /// Dead zone on rotation speed (rad/s), > 0. Default 1e-3.
+    pub v_min_angular: f64,
+    /// Cap on each translation PC force (N), ≥ 0, `inf` = no cap. Default `inf`.
+    pub f_max_linear: f64,
+    /// Cap on each rotation PC torque (N m), ≥ 0, `inf` = no cap. Default `inf`.
+    pub f_max_angular: f64,
+    /// How the caller applies `F_pc` (eq. 22). Default `slow_rate` (as printed).
+    pub application: PcApplication,
+    /// Observer correlation. Default `paper` (eq. 19).
+    pub sampling: EnergySampling,
+}
+
+impl Default for PassivityConfig {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            e0: [0.0; 6],
+            deficit: Deficit::Paper,
+            v_min_linear: 1e-3,
+            v_min_angular: 1e-3,
+            f_max_linear: f64::INFINITY,
+            f_max_angular: f64::INFINITY,
+            application: PcApplication::SlowRate,
+            sampling: EnergySampling::Paper,
+        }
+    }
+}
+
+impl PassivityConfig {
+    /// Checks all fields; the error names the first bad one (e.g. `e0[4]`, `v_min_angular`).
+    pub fn validate(&self) -> Result<(), PassivityError> {
+        for (i, &e) in self.e0.iter().enumerate() {
+            require_non_negative_finite(&format!("e0[{i}]"), e)?;
+        }
+        require_positive("v_min_linear", self.v_min_linear)?;
+        require_positive("v_min_angular", self.v_min_angular)?;
+        require_cap("f_max_linear", self.f_max_linear)?;
+        require_cap("f_max_angular", self.f_max_angular)
+    }
+
+    /// Dead zone of dof `i` (0-2 linear, 3-5 angular).
+    pub fn v_min(&self, dof: usize) -> f64 {
+        if dof < 3 {
+            self.v_min_linear
+        } else {
+            self.v_min_angular
+        }
+    }
+
+    /// Force cap of dof `i` (0-2 linear, 3-5 angular).
+    pub fn f_max(&self, dof: usize) -> f64 {
+        if dof < 3 {
+            self.f_max_linear
+        } else {
+            self.f_max_angular
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde::de::IntoDeserializer;
+    use serde::de::value::{Error as DeError, MapDeserializer, StrDeserializer};
+    use std::collections::BTreeMap;
+
+    #[test]
+    fn defaults_validate() {
+        let c = PassivityConfig::default();
+        c.validate().unwrap();
+        assert!(c.enabled && c.deficit == Deficit::Paper);
+        assert_eq!(c.application, PcApplication::SlowRate);
+        assert_eq!(c.sampling, EnergySampling::Paper);
+        assert_eq!((c.v_min(2), c.f_max(5)), (1e-3, f64::INFINITY));
+    }
+
+    #[test]
+    fn validation_names_field() {
+        let bad = |c: PassivityConfig| c.validate().unwrap_err().to_string();
+        let d = PassivityConfig::default();
+        let e0 = [0.0, 0.0, 0.0, 0.0, -1.0, 0.0];
+        assert!(bad(PassivityConfig { e0, ..d }).contains("e0[4]"));
+        let e0 = [f64::INFINITY, 0.0, 0.0, 0.0, 0.0, 0.0];
+        assert!(bad(PassivityConfig { e0, ..d }).contains("e0[0]"));
+        let v_min_angular = 0.0;
+        assert!(bad(PassivityConfig { v_min_angular, ..d }).contains("v_min_angular"));
+        for f_max_linear in [-1.0, f64::NAN] {
+            assert!(bad(PassivityConfig { f_max_linear, ..d }).contains("f_max_linear"));
+        }
+    }
+
+    #[test]
+    fn partial_map_uses_defaults_and_unknown_field_is_rejected() {
+        let mut m: BTreeMap<&str, f64> = BTreeMap::new();
+        m.insert("v_min_linear", 0.01);
+        let d: MapDeserializer<'_, _, DeError> = m.clone().into_deserializer();
+        let c = PassivityConfig::deserialize(d).unwrap();
+        assert_eq!(c.v_min_linear, 0.01);
+        assert_eq!(c.v_min_angular, 1e-3);
+        m.insert("v_min", 0.01);
+        let d: MapDeserializer<'_, _, DeError> = m.into_deserializer();
+        assert!(PassivityConfig::deserialize(d).is_err());
+        let d: StrDeserializer<'_, DeError> = "threshold".into_deserializer();
+        assert_eq!(Deficit::deserialize(d).unwrap(), Deficit::Threshold);
+        let d: StrDeserializer<'_, DeError> = "paper".into_deserializer();
+        assert_eq!(Deficit::deserialize(d).unwrap(), Deficit::Paper);
+        let d: StrDeserializer<'_, DeError> = "interval".into_deserializer();
+        assert_eq!(
+            EnergySampling::deserialize(d).unwrap(),
+            EnergySampling::Interval
+        );
+    }
+}

@@ -1,0 +1,275 @@
+//! Passivity observer (PO), eq. (19), for one degree of freedom of the port `(F_b, ẋ_b)`.
+
+use crate::error::{PassivityError, require_positive};
+use serde::{Deserialize, Serialize};
+
+/// Which samples the observer correlates (both count absorbed energy positive).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EnergySampling {
+    /// `"paper"`, eq. (19): `−F_b(k) ẋ(k) T_m − F_pc,applied(k−1) ẋ(k−1) T_m`. A damper
+    /// `F_b = −d ẋ` on the port never decreases `E_obs`. It misses the work a held force does
+    /// through the velocity change it causes within the sample (≈ `½ F² T_m² / m` per sample,
+    /// always an unseen injection), which matters for light bodies and large forces.
+    #[default]
+    Paper,
+    /// `"interval"`: work of the forces held over the previous sample, with the velocity at its
+    /// end: `−(F_b(k−1) + F_pc,applied(k−1)) ẋ(k) T_m`. Exact for a plant integrated with
+    /// semi-implicit Euler at `T_m`, and it sees a sampled damper inject energy when the
+    /// velocity reverses within a sample (real discrete-time activity).
+    Interval,
+}
+
+/// Energy observed at one dof of the base-controller port, run every `T_m`.
+///
+/// SIGN: energy ABSORBED by the controller side of the port counts positive. `F_b` is the
+/// wrench the base controller applies TO the base, so `F_b ẋ_b` is power the controller
+/// delivers; the paper's eq. (19) as printed adds `+F_b ẋ_b T` (which would make a pure
+/// damper look active), i.e. it reads `F_b` as the force the base exerts on the controller.
+/// Here, equivalently:
+///
+/// `E_obs(k) = E_obs(k−1) − F_b(k) ẋ_b(k) T_m − F_pc,applied(k−1) ẋ_b(k−1) T_m`
+/// ([`EnergySampling::Paper`]; see [`EnergySampling::Interval`] for the alternative)
+///
+/// The last term is the energy the PC absorbed during the previous sample; with a PC force
+/// `−β ẋ` applied at the fast rate it equals `+β(k−1) ẋ_b(k−1)² T_m` as in eq. (19). The
+/// caller passes the PC force that actually reached the actuators (possibly held, capped or
+/// zero), so un-dissipated deficit stays visible and is carried over. A pure damper
+/// (`F_b = −d ẋ`) never decreases `E_obs`; the port is passive while `E_obs ≥ −E(0)`
+/// (eq. 17). `E_obs` starts at 0 and `ẋ_b(−1) = F_b(−1) = 0`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PassivityObserver {
+    t_m: f64,
+    sampling: EnergySampling,
+    energy: f64,
+    pc_energy: f64,
+    v_prev: f64,
+    f_prev: f64,
+}
+
+impl PassivityObserver {
+    /// `t_m` = fast sample period (s), positive and finite (error field `t_m`).
+    pub fn new(t_m: f64, sampling: EnergySampling) -> Result<Self, PassivityError> {
+        require_positive("t_m", t_m)?;
+        Ok(Self {
+            t_m,
+            sampling,
+            energy: 0.0,
+            pc_energy: 0.0,
+            v_prev: 0.0,
+            f_prev: 0.0,
+        })
+    }
+
+    /// One sample of eq. (19); returns the new `E_obs` in J (N m · rad = J for rotation dofs).
+    ///
+    /// `f` = controller force/torque on the base (this dof, without PC), `v` = base velocity
+    /// (this dof), `f_pc_applied_prev` = PC force applied during the previous sample. A
+    /// non-finite input or an overflowing energy returns an error (dof reported as 0) and
+    /// leaves the state unchanged.
+    pub fn update(
+        &mut self,
+        f: f64,
+        v: f64,
+        f_pc_applied_prev: f64,
+    ) -> Result<f64, PassivityError> {
+        for (input, value) in [
+            ("f_b", f),
+            ("xdot_b", v),
+            ("f_pc_applied_prev", f_pc_applied_prev),
+        ] {
+            if !value.is_finite() {
+                return Err(PassivityError::NonFiniteInput {
+                    input,
+                    dof: 0,
+                    value,
+                });
+            }
+        }
+        let (port, pc) = match self.sampling {
+            EnergySampling::Paper => (
+                -f * v * self.t_m,
+                -f_pc_applied_prev * self.v_prev * self.t_m,
+            ),
+            EnergySampling::Interval => (
+                -self.f_prev * v * self.t_m,
+                -f_pc_applied_prev * v * self.t_m,
+            ),
+        };
+        let energy = self.energy + port + pc;
+        let pc_energy = self.pc_energy + pc;
+        if !energy.is_finite() || !pc_energy.is_finite() {
+            return Err(PassivityError::EnergyOverflow {
+                dof: 0,
+                value: energy,
+            });
+        }
+        self.energy = energy;
+        self.pc_energy = pc_energy;
+        self.v_prev = v;
+        self.f_prev = f;
+        Ok(energy)
+    }
+
+    /// Current `E_obs`.
+    pub fn energy(&self) -> f64 {
+        self.energy
+    }
+
+    /// Cumulative energy absorbed by the PC (included in [`Self::energy`]).
+    pub fn pc_energy(&self) -> f64 {
+        self.pc_energy
+    }
+
+    /// Sample period `T_m`.
+    pub fn t_m(&self) -> f64 {
+        self.t_m
+    }
+
+    /// Which correlation is used.
+    pub fn sampling(&self) -> EnergySampling {
+        self.sampling
+    }
+
+    /// Back to `E_obs = 0`, `ẋ(−1) = F_b(−1) = 0`.
+    pub fn reset(&mut self) {
+        self.energy = 0.0;
+        self.pc_energy = 0.0;
+        self.v_prev = 0.0;
+        self.f_prev = 0.0;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// Deterministic velocity sequence with sign changes and exact zeros.
+    fn vel(k: usize) -> f64 {
+        if k % 17 == 0 {
+            0.0
+        } else {
+            (0.37 * k as f64).sin() * 2.0 + (0.05 * k as f64).cos() * 0.3
+        }
+    }
+
+    #[test]
+    fn hand_computed_sequence() {
+        // T = 0.5; (f, v, f_pc_prev) -> E
+        // k0: (2, 1, 9)   : 9 ignored since v(-1)=0   E = 0 - 2*1*0.5          = -1
+        // k1: (-1, 2, -1) : PC term +1*1*0.5 = 0.5    E = -1 + 1 + 0.5         = 0.5
+        // k2: (4, -1, 3)  : PC term -3*2*0.5 = -3     E = 0.5 + 2 - 3          = -0.5
+        let mut o = PassivityObserver::new(0.5, EnergySampling::Paper).unwrap();
+        assert_relative_eq!(o.update(2.0, 1.0, 9.0).unwrap(), -1.0);
+        assert_relative_eq!(o.update(-1.0, 2.0, -1.0).unwrap(), 0.5);
+        assert_relative_eq!(o.update(4.0, -1.0, 3.0).unwrap(), -0.5);
+        assert_relative_eq!(o.pc_energy(), -2.5);
+        o.reset();
+        assert_eq!(o.energy(), 0.0);
+    }
+
+    #[test]
+    fn interval_hand_computed_sequence() {
+        // T = 0.5; (f, v, f_pc_prev) -> E = E - (f_prev + f_pc_prev) * v * T
+        // k0: (2, 1, 9)   : f_prev = 0           E = 0 - (0 + 9)*1*0.5    = -4.5
+        // k1: (-1, 2, -1) : f_prev = 2           E = -4.5 - (2 - 1)*2*0.5 = -5.5
+        // k2: (4, -1, 3)  : f_prev = -1          E = -5.5 - (-1 + 3)*(-1)*0.5 = -4.5
+        let mut o = PassivityObserver::new(0.5, EnergySampling::Interval).unwrap();
+        assert_relative_eq!(o.update(2.0, 1.0, 9.0).unwrap(), -4.5);
+        assert_relative_eq!(o.update(-1.0, 2.0, -1.0).unwrap(), -5.5);
+        assert_relative_eq!(o.update(4.0, -1.0, 3.0).unwrap(), -4.5);
+        assert_relative_eq!(o.pc_energy(), -4.5 + 1.0 + 1.5);
+        // A damper evaluated on the sampled velocity looks active across a sign reversal.
+        let mut o = PassivityObserver::new(0.5, EnergySampling::Interval).unwrap();
+        o.update(-1.0, 1.0, 0.0).unwrap(); // F = -d v with d = 1
+        assert!(o.update(1.0, -1.0, 0.0).unwrap() < 0.0);
+    }
+
+    #[test]
+    fn damper_never_decreases_energy() {
+        let mut o = PassivityObserver::new(1e-3, EnergySampling::Paper).unwrap();
+        let d = 50.0;
+        let mut prev = 0.0;
+        let mut changed_sign = 0;
+        for k in 0..20_000 {
+            let v = vel(k);
+            if k > 0 && v * vel(k - 1) < 0.0 {
+                changed_sign += 1;
+            }
+            let e = o.update(-d * v, v, 0.0).unwrap();
+            assert!(e >= prev, "damper decreased E_obs at k={k}: {prev} -> {e}");
+            prev = e;
+        }
+        assert!(changed_sign > 100 && prev > 0.0);
+    }
+
+    #[test]
+    fn spring_is_bounded_and_oscillates() {
+        // x = A sin(ωt), v = Aω cos(ωt), F = -k x  ->  E_obs ≈ ½ k x² ∈ [0, ½ k A²].
+        let (k_s, a, w, t) = (100.0, 0.1, std::f64::consts::TAU, 1e-3);
+        let e_max = 0.5 * k_s * a * a;
+        let mut o = PassivityObserver::new(t, EnergySampling::Paper).unwrap();
+        let (mut lo, mut hi) = (f64::MAX, f64::MIN);
+        let mut crossings = 0;
+        let mut above = false;
+        for i in 0..10_000 {
+            let s = i as f64 * t;
+            let e = o
+                .update(-k_s * a * (w * s).sin(), a * w * (w * s).cos(), 0.0)
+                .unwrap();
+            lo = lo.min(e);
+            hi = hi.max(e);
+            if (e > 0.5 * e_max) != above {
+                above = !above;
+                crossings += 1;
+            }
+        }
+        assert!(
+            lo > -0.02 * e_max && hi < 1.02 * e_max && hi > 0.98 * e_max,
+            "{lo} {hi}"
+        );
+        assert!(
+            crossings >= 38,
+            "E_obs must go up and down twice per period: {crossings}"
+        );
+    }
+
+    #[test]
+    fn active_element_decreases_energy() {
+        let mut o = PassivityObserver::new(1e-3, EnergySampling::Paper).unwrap();
+        let mut prev = 0.0;
+        for k in 0..5_000 {
+            let v = vel(k);
+            let e = o.update(10.0 * v, v, 0.0).unwrap();
+            assert!(e <= prev);
+            if v != 0.0 {
+                assert!(e < prev);
+            }
+            prev = e;
+        }
+        assert!(prev < 0.0);
+    }
+
+    #[test]
+    fn non_finite_input_is_rejected_without_state_change() {
+        let mut o = PassivityObserver::new(1e-3, EnergySampling::Paper).unwrap();
+        o.update(1.0, -1.0, 0.0).unwrap();
+        let before = o;
+        assert!(matches!(
+            o.update(f64::NAN, 1.0, 0.0),
+            Err(PassivityError::NonFiniteInput { input: "f_b", .. })
+        ));
+        assert!(matches!(
+            o.update(1.0, f64::INFINITY, 0.0),
+            Err(PassivityError::NonFiniteInput {
+                input: "xdot_b",
+                ..
+            })
+        ));
+        assert!(o.update(f64::MAX, -f64::MAX, 0.0).is_err());
+        assert_eq!(o, before);
+        assert!(PassivityObserver::new(0.0, EnergySampling::Paper).is_err());
+        assert!(PassivityObserver::new(f64::NAN, EnergySampling::Interval).is_err());
+    }
+}

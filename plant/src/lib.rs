@@ -1,0 +1,13 @@
+//! The plant: the satellite and its arm integrated in time.
+//!
+//! [`PlantState`] holds configuration and generalized velocity in the conventions of
+//! [`model::conventions`]; [`Rk4`] advances it by one fixed step with the generalized force held
+//! constant over the step (the zero-order hold of every command the plant receives).
+
+mod dynamics_tool;
+mod rk4;
+mod state;
+
+pub use dynamics_tool::{DynamicsInput, parse_input, run_dynamics_tool};
+pub use rk4::Rk4;
+pub use state::PlantState;

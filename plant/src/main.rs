@@ -1,0 +1,61 @@
+//! The `plant` binary. `plant dynamics` evaluates the model on JSON lines from stdin.
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use model::{Model, ModelOptions};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(version, about = "The satellite + arm plant")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Read states as JSON lines on stdin, write accelerations, H, c, end-effector pose,
+    /// momentum and kinetic energy as JSON lines on stdout.
+    Dynamics {
+        /// URDF of the robot.
+        #[arg(long, default_value = "robots/satellite_lwr.urdf")]
+        model: PathBuf,
+        /// End-effector link (default: the only leaf link).
+        #[arg(long)]
+        ee_link: Option<String>,
+    },
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("plant: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<ExitCode> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Dynamics { model, ee_link } => {
+            let options = ModelOptions {
+                ee_link,
+                ..Default::default()
+            };
+            let model = Model::from_urdf_file(&model, &options)?;
+            let stdin = std::io::stdin().lock();
+            let stdout = std::io::stdout().lock();
+            let bad = plant::run_dynamics_tool(&model, stdin, stdout, std::io::stderr())
+                .context("reading stdin or writing stdout")?;
+            Ok(if bad == 0 {
+                ExitCode::SUCCESS
+            } else {
+                eprintln!("plant: {bad} bad line(s)");
+                ExitCode::FAILURE
+            })
+        }
+    }
+}

@@ -1,0 +1,65 @@
+//! `plant dynamics` as a user drives it: JSON lines in, JSON lines out, bad lines named.
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+fn run(input: &str) -> (i32, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_plant"))
+        .args(["dynamics", "--model"])
+        .arg(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/satellite_lwr.urdf"))
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn plant");
+    child
+        .stdin
+        .take()
+        .expect("stdin")
+        .write_all(input.as_bytes())
+        .expect("write");
+    let out = child.wait_with_output().expect("wait");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn good_lines_give_the_documented_fields() {
+    let (code, out, err) = run("{}\n{\"q\":[0,0.5,0,-1,0,0.5,0],\"tau\":[1,0,0,0,0,0,0]}\n");
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("json"))
+        .collect();
+    assert_eq!(lines.len(), 2);
+    let v = &lines[1];
+    assert_eq!(v["H"].as_array().expect("H").len(), 169);
+    assert_eq!(v["c"].as_array().expect("c").len(), 13);
+    assert_eq!(v["ddq"].as_array().expect("ddq").len(), 7);
+    for k in ["base_acc", "base_alpha", "ee_pos"] {
+        assert_eq!(v[k].as_array().expect(k).len(), 3, "{k}");
+    }
+    assert_eq!(v["ee_quat"].as_array().expect("q").len(), 4);
+    assert_eq!(v["momentum"].as_array().expect("m").len(), 6);
+    // At rest: no kinetic energy, no momentum; a joint torque pushes the base back.
+    assert_eq!(v["kinetic_energy"].as_f64(), Some(0.0));
+    assert_eq!(lines[0]["H"][0].as_f64(), Some(167.43));
+    assert!(v["ddq"][0].as_f64().expect("ddq0") > 0.0);
+}
+
+#[test]
+fn bad_lines_are_named_and_the_rest_still_runs() {
+    let (code, out, err) = run(
+        "{\"q\":[1,2]}\nnot json\n{}\n{\"base_quat\":[2,0,0,0]}\n{\"tau\":[1,0,0,0,0,0,1e999]}\n",
+    );
+    assert_ne!(code, 0);
+    assert_eq!(out.lines().count(), 1, "only the good line is answered");
+    assert!(out.contains("\"line\":3"));
+    assert!(err.contains("line 1: `q` has 2 entries"), "{err}");
+    assert!(err.contains("line 2:"), "{err}");
+    assert!(err.contains("line 4: `base_quat`"), "{err}");
+    assert!(err.contains("line 5:"), "{err}");
+}

@@ -1,0 +1,1 @@
+//! Integration tests live in `tests/tests/`; they spawn the real binaries.
