@@ -22,6 +22,7 @@
 mod test_util;
 
 mod arm_controller;
+mod arm_unit;
 mod cartesian_pd;
 mod error;
 mod gains;
@@ -30,6 +31,7 @@ mod pose_error;
 mod transpose_jacobian;
 
 pub use arm_controller::{ArmController, ArmInput, ArmOutput};
+pub use arm_unit::{ArmUnit, state_to_model};
 pub use cartesian_pd::cartesian_pd;
 pub use error::{ParamError, ShapeError};
 pub use gains::{PdGains, PdGainsConfig};

@@ -1,1 +1,84 @@
-fn main() {}
+//! `launcher`: runs the paper's scenarios.
+//!
+//! * `launcher sim SCENARIO --out DIR`: the deterministic multi-rate simulation in one process.
+//! * `launcher report DIR`: redraws the figures of a recording.
+
+mod sim_command;
+
+use anyhow::Result;
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    version,
+    about = "Multi-rate control of a manipulator on an actuated base"
+)]
+struct Cli {
+    /// More log output (repeat for more); RUST_LOG overrides.
+    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    verbose: u8,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scenario in one process on virtual time (same schedule as the nodes).
+    Sim {
+        scenario: PathBuf,
+        /// Output folder for recording.csv, summary.json and the figures.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Skip drawing the figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
+    /// Draw the figures of a recording again.
+    Report { dir: PathBuf },
+}
+
+fn init_logging(verbose: u8) {
+    let default = match verbose {
+        0 => "info",
+        1 => "debug",
+        _ => "trace",
+    };
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(default));
+    tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .with_target(false)
+        .init();
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    init_logging(cli.verbose);
+    match run(cli.command) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("launcher: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(command: Command) -> Result<ExitCode> {
+    match command {
+        Command::Sim {
+            scenario,
+            out,
+            no_figures,
+        } => sim_command::sim(&scenario, &out, !no_figures),
+        Command::Report { dir } => {
+            let written = report::render_run(&dir)?;
+            for p in written {
+                println!("{}", p.display());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}

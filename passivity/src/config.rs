@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 /// v_min_angular = 1e-3      # rad/s, PC dead zone on rotation dofs
 /// f_max_linear = inf        # N, PC force cap per translation dof (inf = none)
 /// f_max_angular = inf       # N m, PC torque cap per rotation dof
-/// application = "slow_rate" # or "fast_rate", eq. (22)
+/// application = "fast_rate" # or "slow_rate", eq. (22)
 /// sampling = "paper"        # or "interval": observer correlation (EnergySampling)
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -39,7 +39,8 @@ pub struct PassivityConfig {
     pub f_max_linear: f64,
     /// Cap on each rotation PC torque (N m), ≥ 0, `inf` = no cap. Default `inf`.
     pub f_max_angular: f64,
-    /// How the caller applies `F_pc` (eq. 22). Default `slow_rate` (as printed).
+    /// Where `F_pc` reaches the base (eq. 22). Default `fast_rate`: the one that reproduces
+    /// Fig. 10 (README, "Eq. (22)").
     pub application: PcApplication,
     /// Observer correlation. Default `paper` (eq. 19).
     pub sampling: EnergySampling,
@@ -55,7 +56,7 @@ impl Default for PassivityConfig {
             v_min_angular: 1e-3,
             f_max_linear: f64::INFINITY,
             f_max_angular: f64::INFINITY,
-            application: PcApplication::SlowRate,
+            application: PcApplication::FastRate,
             sampling: EnergySampling::Paper,
         }
     }
@@ -104,7 +105,7 @@ mod tests {
         let c = PassivityConfig::default();
         c.validate().unwrap();
         assert!(c.enabled && c.deficit == Deficit::Paper);
-        assert_eq!(c.application, PcApplication::SlowRate);
+        assert_eq!(c.application, PcApplication::FastRate);
         assert_eq!(c.sampling, EnergySampling::Paper);
         assert_eq!((c.v_min(2), c.f_max(5)), (1e-3, f64::INFINITY));
     }

@@ -25,7 +25,7 @@
 //! ```text
 //! f_b     = base.tick(k, &base_input);                       // held F_b, no PC inside
 //! out     = port.step(&f_b, &xdot_b, &applied_prev)?;         // eqs. 19-21
-//! applied = applied_pc(cfg.application, k, n, &out.f_pc, &applied_prev);
+//! applied = f_pc at the fast rate, or sampled at update ticks and held (slow rate);
 //! command base with f_b + applied;                            // eq. 22
 //! applied_prev = applied;
 //! ```
@@ -40,6 +40,7 @@ mod error;
 mod initial_energy;
 mod passivity_controller;
 mod passivity_observer;
+mod passivity_unit;
 mod pc_application;
 mod port_passivity;
 
@@ -48,5 +49,6 @@ pub use error::PassivityError;
 pub use initial_energy::spring_energy_per_dof;
 pub use passivity_controller::{Deficit, PassivityController, PcDof};
 pub use passivity_observer::{EnergySampling, PassivityObserver};
-pub use pc_application::{PcApplication, applied_pc};
+pub use passivity_unit::PassivityUnit;
+pub use pc_application::PcApplication;
 pub use port_passivity::{PcOutput, PortPassivity};

@@ -26,7 +26,7 @@ pub struct PcOutput {
 ///
 /// Per fast tick `k`, with `F_b` the (held) base-controller wrench WITHOUT the PC force:
 /// 1. `out = step(F_b(k), ẋ_b(k), F_pc_applied(k−1))?`
-/// 2. `F_pc_applied(k) = applied_pc(application, k, n, out.f_pc, F_pc_applied(k−1))`
+/// 2. `F_pc_applied(k)`: `out.f_pc` at the fast rate, or sampled every `n` ticks and held
 /// 3. command `F_b(k) + F_pc_applied(k)` to the base (eq. 22); keep `F_pc_applied(k)`.
 ///
 /// Non-finite inputs, or energies that would overflow, return an error and leave all six

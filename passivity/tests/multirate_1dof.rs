@@ -6,8 +6,7 @@
 
 use nalgebra::Vector6;
 use passivity::{
-    Deficit, EnergySampling, PassivityConfig, PcApplication, PortPassivity, applied_pc,
-    spring_energy_per_dof,
+    Deficit, EnergySampling, PassivityConfig, PcApplication, PortPassivity, spring_energy_per_dof,
 };
 
 const T_M: f64 = 1e-3;
@@ -43,7 +42,12 @@ fn run(config: PassivityConfig, seconds: f64) -> Run {
         let fb = Vector6::new(f_b, 0.0, 0.0, 0.0, 0.0, 0.0);
         let xd = Vector6::new(v, 0.0, 0.0, 0.0, 0.0, 0.0);
         let out = port.step(&fb, &xd, &applied_prev).unwrap();
-        let applied = applied_pc(config.application, k, N, &out.f_pc, &applied_prev);
+        // Eq. (22): the PC force as it reaches the actuators (held with F_b at the slow rate).
+        let applied = match config.application {
+            PcApplication::FastRate => out.f_pc,
+            PcApplication::SlowRate if k % u64::from(N) == 0 => out.f_pc,
+            PcApplication::SlowRate => applied_prev,
+        };
         assert!(applied.iter().all(|f| f.is_finite()));
         // Plant: semi-implicit Euler on the mass.
         v += (f_b + applied[0]) / M * T_M;

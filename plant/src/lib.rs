@@ -5,9 +5,11 @@
 //! constant over the step (the zero-order hold of every command the plant receives).
 
 mod dynamics_tool;
+mod plant_unit;
 mod rk4;
 mod state;
 
 pub use dynamics_tool::{DynamicsInput, parse_input, run_dynamics_tool};
+pub use plant_unit::PlantUnit;
 pub use rk4::Rk4;
 pub use state::PlantState;

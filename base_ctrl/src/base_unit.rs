@@ -1,0 +1,57 @@
+//! The base controller as its node runs it: every `T_b`, plant state and the arm's `F_m` in,
+//! base wrench out (eq. 16), held by the receivers until the next update.
+
+use crate::{BaseController, BaseInput};
+use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
+
+/// Eq. (16) on messages, plus eq. (22) as printed when the PC reaches the base at this rate.
+pub struct BaseUnit {
+    controller: BaseController,
+    /// Add the latest PC wrench to the command at each update (`slow_rate`).
+    pc_at_update: bool,
+}
+
+impl BaseUnit {
+    pub fn new(controller: BaseController, pc_at_update: bool) -> Self {
+        Self {
+            controller,
+            pc_at_update,
+        }
+    }
+
+    pub fn controller(&self) -> &BaseController {
+        &self.controller
+    }
+
+    /// Whether fast tick `k` is an update tick (`k % n == 0`).
+    pub fn is_update_tick(&self, k: u64) -> bool {
+        self.controller.is_update_tick(k)
+    }
+
+    /// Computes the command for update tick `k` from the latest inputs.
+    pub fn step(
+        &mut self,
+        k: u64,
+        state: &PlantState,
+        arm: &ArmCommand,
+        pc: &PcCommand,
+    ) -> BaseCommand {
+        let [w, x, y, z] = state.base_quat;
+        let input = BaseInput {
+            position: Vector3::from(state.base_pos),
+            orientation: UnitQuaternion::new_normalize(Quaternion::new(w, x, y, z)),
+            twist: Vector6::from(state.base_twist()),
+            ee_position: Vector3::from(arm.ee_pos),
+            f_m: Vector6::from(arm.f_m),
+        };
+        let f_b = self.controller.tick(k, &input);
+        BaseCommand {
+            tick: k,
+            state_tick: state.tick,
+            stamp_ns: 0,
+            f_b: f_b.into(),
+            f_pc: if self.pc_at_update { pc.f_pc } else { [0.0; 6] },
+        }
+    }
+}

@@ -1,0 +1,122 @@
+//! `launcher sim` and `launcher report` as a user runs them: the real binary, real files.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("launcher-cli-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn launcher(args: &[&std::ffi::OsStr]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_launcher"))
+        .args(args)
+        .current_dir(repo())
+        .output()
+        .expect("launcher runs")
+}
+
+#[test]
+fn sim_writes_recording_summary_and_figures() {
+    let out = temp_dir("sim");
+    let r = launcher(&[
+        "sim".as_ref(),
+        "scenarios/paper_continuous.toml".as_ref(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    assert_eq!(summary["verdict"], "converged");
+    for key in [
+        "initial_pos",
+        "final_pos",
+        "max_pos",
+        "initial_rot",
+        "final_rot",
+        "max_rot",
+    ] {
+        assert!(summary["base_error"][key].is_f64(), "{key}");
+        assert!(summary["ee_error"][key].is_f64(), "{key}");
+    }
+    assert_eq!(
+        summary["energy"]["min_per_dof"].as_array().map(Vec::len),
+        Some(6)
+    );
+    assert_eq!(
+        summary["energy"]["final_per_dof"].as_array().map(Vec::len),
+        Some(6)
+    );
+    assert!(summary["pc"]["peak_force"].is_f64() && summary["pc"]["peak_torque"].is_f64());
+    assert!(summary["wall_s"].is_f64());
+    let csv = std::fs::read_to_string(out.join("recording.csv")).expect("csv");
+    let mut lines = csv.lines();
+    assert!(
+        lines
+            .next()
+            .is_some_and(|h| h.starts_with("t_s,base_err_x_m,"))
+    );
+    assert_eq!(lines.count(), 60_000);
+    let figures = ["fig_errors.png", "fig_energy.png", "fig_pc.png"];
+    for f in figures {
+        assert!(
+            std::fs::metadata(out.join(f))
+                .map(|m| m.len() > 10_000)
+                .unwrap_or(false),
+            "{f}"
+        );
+        std::fs::remove_file(out.join(f)).expect("remove");
+    }
+    // `report` draws them again from the recording alone.
+    let r = launcher(&["report".as_ref(), out.as_os_str()]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    for f in figures {
+        assert!(out.join(f).exists(), "{f} redrawn");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn a_broken_scenario_is_refused_by_name_and_writes_nothing() {
+    let out = temp_dir("broken");
+    let bad = out.with_extension("toml");
+    let text = std::fs::read_to_string(repo().join("scenarios/paper_passivity.toml"))
+        .expect("read")
+        .replace("t_b_s = 0.5", "t_b_s = 0.3333")
+        .replace("../robots/", &format!("{}/robots/", repo().display()));
+    std::fs::write(&bad, text).expect("write");
+    let r = launcher(&[
+        "sim".as_ref(),
+        bad.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(!r.status.success());
+    assert!(
+        err.contains(&*bad.to_string_lossy()) && err.contains("`t_b_s`"),
+        "{err}"
+    );
+    assert!(
+        !Path::new(&out).exists(),
+        "no output for a refused scenario"
+    );
+    let _ = std::fs::remove_file(&bad);
+}
+
+#[test]
+fn report_on_a_folder_without_recording_fails_clearly() {
+    let out = temp_dir("empty");
+    std::fs::create_dir_all(&out).expect("mkdir");
+    let r = launcher(&["report".as_ref(), out.as_os_str()]);
+    assert!(!r.status.success());
+    assert!(String::from_utf8_lossy(&r.stderr).contains("recording.csv"));
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -1,0 +1,49 @@
+/// The plant's state at tick `tick` (time `t_s = tick * T_m`), published every `T_m`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PlantState {
+    pub tick: u64,
+    /// Monotonic clock of the publisher when published (ns), for latency measurement.
+    pub stamp_ns: u64,
+    pub t_s: f64,
+    /// Base centre of mass in world (m).
+    pub base_pos: [f64; 3],
+    /// Base orientation, base to world, `[w, x, y, z]`.
+    pub base_quat: [f64; 4],
+    /// Joint angles (rad).
+    pub q: [f64; super::ARM_DOF],
+    /// Base centre-of-mass velocity in world (m/s).
+    pub base_vel: [f64; 3],
+    /// Base angular velocity in world (rad/s).
+    pub base_omega: [f64; 3],
+    /// Joint rates (rad/s).
+    pub dq: [f64; super::ARM_DOF],
+    /// Passivity-controller wrench that acted on the base over the last period, as the plant
+    /// applied it (zero when no PC acted). The passivity observer accounts this, not what it
+    /// asked for, so held, delayed or lost PC commands are honestly counted (eq. 19).
+    pub pc_applied: [f64; 6],
+}
+
+impl PlantState {
+    /// The base twist `xdot_b = [v; omega]` of eq. (2).
+    pub fn base_twist(&self) -> [f64; 6] {
+        let (v, w) = (self.base_vel, self.base_omega);
+        [v[0], v[1], v[2], w[0], w[1], w[2]]
+    }
+
+    /// Whether every number is finite (the divergence guard's first check).
+    pub fn is_finite(&self) -> bool {
+        self.t_s.is_finite()
+            && [
+                &self.base_pos[..],
+                &self.base_quat,
+                &self.q,
+                &self.base_vel,
+                &self.base_omega,
+                &self.dq,
+                &self.pc_applied,
+            ]
+            .iter()
+            .all(|s| s.iter().all(|x| x.is_finite()))
+    }
+}

@@ -1,0 +1,128 @@
+//! The plant as its node runs it: hold the last command of each input, integrate one `T_m`,
+//! publish the state.
+
+use crate::{PlantState as State, Rk4};
+use messages::{ARM_DOF, ArmCommand, BaseCommand, PcCommand, PlantState};
+use model::{Data, Model};
+use nalgebra::DVector;
+
+/// The simulated robot behind the message interface. A hardware bridge takes its place by
+/// offering the same inputs and the same state message.
+pub struct PlantUnit {
+    model: Model,
+    data: Data,
+    rk4: Rk4,
+    state: State,
+    force: DVector<f64>,
+    t_m: f64,
+    tick: u64,
+    /// Add the PC command to the base wrench every period (`fast_rate`).
+    pc_every_period: bool,
+    arm: ArmCommand,
+    base: BaseCommand,
+    pc: PcCommand,
+    /// The PC wrench that acted over the last period (reported in the state message).
+    pc_applied: [f64; 6],
+}
+
+impl PlantUnit {
+    pub fn new(model: Model, initial: State, t_m: f64, pc_every_period: bool) -> Self {
+        let data = Data::new(&model);
+        let rk4 = Rk4::new(&model);
+        let force = DVector::zeros(model.nv());
+        Self {
+            model,
+            data,
+            rk4,
+            state: initial,
+            force,
+            t_m,
+            tick: 0,
+            pc_every_period,
+            arm: ArmCommand::default(),
+            base: BaseCommand::default(),
+            pc: PcCommand::default(),
+            pc_applied: [0.0; 6],
+        }
+    }
+
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    pub fn tick(&self) -> u64 {
+        self.tick
+    }
+
+    /// Latest commands; each is held until the next one arrives.
+    pub fn set_arm(&mut self, c: &ArmCommand) {
+        self.arm = *c;
+    }
+    pub fn set_base(&mut self, c: &BaseCommand) {
+        self.base = *c;
+    }
+    pub fn set_pc(&mut self, c: &PcCommand) {
+        self.pc = *c;
+    }
+
+    /// The state message for the current tick.
+    pub fn message(&self) -> PlantState {
+        let s = &self.state;
+        let q = s.cfg.base_quat;
+        PlantState {
+            tick: self.tick,
+            stamp_ns: 0,
+            t_s: self.tick as f64 * self.t_m,
+            base_pos: s.cfg.base_pos.into(),
+            base_quat: [q.w, q.i, q.j, q.k],
+            q: std::array::from_fn(|j| s.cfg.q[j]),
+            base_vel: [s.nu[0], s.nu[1], s.nu[2]],
+            base_omega: [s.nu[3], s.nu[4], s.nu[5]],
+            dq: std::array::from_fn(|j| s.nu[6 + j]),
+            pc_applied: self.pc_applied,
+        }
+    }
+
+    /// The wrench on the base over the coming period: `F'_b` of eq. (22) plus the PC command
+    /// when it is applied at the fast rate.
+    pub fn base_wrench(&self) -> [f64; 6] {
+        let w = self.base.wrench();
+        let pc = self.pc_now();
+        std::array::from_fn(|i| w[i] + pc[i])
+    }
+
+    /// The PC wrench the coming period will apply (the `pc_applied` of the next message).
+    pub fn pc_applied_next(&self) -> [f64; 6] {
+        self.pc_now()
+    }
+
+    fn pc_now(&self) -> [f64; 6] {
+        if self.pc_every_period {
+            self.pc.f_pc
+        } else {
+            self.base.f_pc
+        }
+    }
+
+    /// Integrates one period `T_m` under the held commands (RK4) and advances the tick.
+    pub fn step(&mut self) {
+        let w = self.base_wrench();
+        self.force.fixed_rows_mut::<6>(0).copy_from_slice(&w);
+        self.force
+            .rows_mut(6, ARM_DOF)
+            .copy_from_slice(&self.arm.tau);
+        self.pc_applied = self.pc_now();
+        self.rk4.step(
+            &self.model,
+            &mut self.data,
+            &mut self.state,
+            &self.force,
+            self.t_m,
+        );
+        self.tick += 1;
+    }
+}

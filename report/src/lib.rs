@@ -1,0 +1,33 @@
+//! Figures of a simulation run and of a parameter sweep, as PNG files.
+//!
+//! * [`render_run`] / [`render_run_titled`] read a run directory's
+//!   `recording.csv` (streamed, columns found by header name) and draw the
+//!   paper's figures: pose errors (Figs. 2/3/10), observed energy (Figs. 7/9)
+//!   and the passivity-controller wrench (Fig. 8).
+//! * [`render_sweep`] draws a [`SweepGrid`] as a verdict / final-error heat map.
+//!
+//! Text uses an embedded font (Noto Sans), so no system font library is needed.
+
+#![cfg_attr(test, allow(clippy::unwrap_used))]
+
+mod colormap;
+mod csv_reader;
+mod decimate;
+mod error;
+mod font;
+mod grid_axis;
+mod png_backend;
+mod run_figures;
+mod sweep;
+mod sweep_heatmap;
+mod tick_format;
+mod ticked_range;
+mod time_panel;
+
+pub use csv_reader::read_columns;
+pub use error::ReportError;
+pub use run_figures::{
+    RECORDING_FILE, TIME_COLUMN, render_run, render_run_titled, required_columns,
+};
+pub use sweep::{SweepCell, SweepGrid, Verdict};
+pub use sweep_heatmap::{SWEEP_SIZE, render_sweep};

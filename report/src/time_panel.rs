@@ -1,0 +1,145 @@
+//! One panel of a time-history figure: several labelled traces over a shared
+//! time range, with a legend, readable ticks and light grid lines.
+//!
+//! Shared by every run figure so that they all look alike.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use crate::font::FAMILY;
+use crate::png_backend::PngBackend;
+use crate::tick_format::tick_label;
+
+/// Error type of drawing calls on a bitmap; converted to `ReportError::Draw` by callers.
+pub(crate) type DrawResult = Result<(), Box<dyn std::error::Error>>;
+
+/// One line of a panel.
+pub(crate) struct Trace<'a> {
+    /// Legend text.
+    pub label: &'a str,
+    /// Line colour.
+    pub color: RGBColor,
+    /// Finite points, ordered by time.
+    pub points: &'a [(f64, f64)],
+}
+
+/// Text of a panel.
+pub(crate) struct PanelText<'a> {
+    /// Caption above the panel.
+    pub caption: &'a str,
+    /// y axis description (quantity and unit).
+    pub y_desc: &'a str,
+    /// x axis description; `None` on panels that are not on the bottom row.
+    pub x_desc: Option<&'a str>,
+}
+
+/// Draws `traces` into `area` with x spanning `t_range`.
+pub(crate) fn draw_time_panel(
+    area: &DrawingArea<PngBackend<'_>, Shift>,
+    text: &PanelText<'_>,
+    t_range: (f64, f64),
+    traces: &[Trace<'_>],
+) -> DrawResult {
+    let (t0, t1) = t_range;
+    let (lo, hi) = value_range(traces);
+    let mut chart = ChartBuilder::on(area)
+        .caption(text.caption, (FAMILY, 20))
+        .margin(8)
+        .margin_right(22)
+        .x_label_area_size(if text.x_desc.is_some() { 48 } else { 28 })
+        .y_label_area_size(78)
+        .build_cartesian_2d(t0..t1, lo..hi)?;
+
+    let x_fmt = |v: &f64| tick_label(*v, t0, t1);
+    let y_fmt = |v: &f64| tick_label(*v, lo, hi);
+    let mut mesh = chart.configure_mesh();
+    mesh.x_labels(8)
+        .y_labels(7)
+        .max_light_lines(0)
+        .bold_line_style(RGBColor(228, 228, 228))
+        .axis_style(RGBColor(90, 90, 90))
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
+        .y_desc(text.y_desc)
+        .label_style((FAMILY, 15))
+        .axis_desc_style((FAMILY, 16));
+    if let Some(x_desc) = text.x_desc {
+        mesh.x_desc(x_desc);
+    }
+    mesh.draw()?;
+
+    for trace in traces {
+        let color = trace.color;
+        chart
+            .draw_series(LineSeries::new(
+                trace.points.iter().copied(),
+                color.stroke_width(2),
+            ))?
+            .label(trace.label)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(3))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(170, 170, 170))
+        .label_font((FAMILY, 15))
+        .draw()?;
+
+    if traces.iter().all(|t| t.points.is_empty()) {
+        let style = TextStyle::from((FAMILY, 18).into_font())
+            .color(&RGBColor(120, 120, 120))
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        chart.draw_series(std::iter::once(Text::new(
+            "no finite data",
+            ((t0 + t1) / 2.0, (lo + hi) / 2.0),
+            style,
+        )))?;
+    }
+    Ok(())
+}
+
+/// y range covering every finite point with 5 % headroom; `(-1, 1)` when empty,
+/// widened around a constant signal, and clamped so the span stays finite.
+pub(crate) fn value_range(traces: &[Trace<'_>]) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &(_, v) in traces.iter().flat_map(|t| t.points.iter()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    padded(lo, hi)
+}
+
+/// Pads a `lo..=hi` data range for drawing (see [`value_range`]).
+pub(crate) fn padded(lo: f64, hi: f64) -> (f64, f64) {
+    const LIMIT: f64 = f64::MAX / 8.0;
+    if !lo.is_finite() || !hi.is_finite() || lo > hi {
+        return (-1.0, 1.0);
+    }
+    let (lo, hi) = (lo.max(-LIMIT), hi.min(LIMIT));
+    if hi - lo <= f64::EPSILON * lo.abs().max(hi.abs()) || hi == lo {
+        let pad = if lo == 0.0 { 1.0 } else { lo.abs() * 0.1 };
+        return (lo - pad, hi + pad);
+    }
+    let pad = 0.05 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges() {
+        assert_eq!(padded(f64::INFINITY, f64::NEG_INFINITY), (-1.0, 1.0));
+        assert_eq!(padded(0.0, 0.0), (-1.0, 1.0));
+        let (lo, hi) = padded(2.0, 2.0);
+        assert!(lo < 2.0 && hi > 2.0);
+        let (lo, hi) = padded(-f64::MAX, f64::MAX);
+        assert!((hi - lo).is_finite());
+        assert_eq!(padded(0.0, 10.0), (-0.5, 10.5));
+    }
+}

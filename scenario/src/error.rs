@@ -1,0 +1,23 @@
+use std::path::PathBuf;
+
+/// A scenario that cannot be run; every variant names the file and, where there is one, the
+/// key.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    #[error("{path}: cannot read: {message}")]
+    Read { path: PathBuf, message: String },
+    #[error("{path}: {message}")]
+    Parse { path: PathBuf, message: String },
+    #[error("{path}: `{key}`: {message}")]
+    Invalid {
+        path: PathBuf,
+        key: String,
+        message: String,
+    },
+    #[error("{path}: `robot`: {source}")]
+    Robot {
+        path: PathBuf,
+        #[source]
+        source: model::ModelError,
+    },
+}

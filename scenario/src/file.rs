@@ -1,0 +1,140 @@
+//! The scenario file format. Keys carry their unit in their name (`_s`, `_m`, `_rad`, ...);
+//! unknown keys are errors.
+
+use arm_ctrl::PdGainsConfig;
+use passivity::PassivityConfig;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// One scenario, as written in TOML.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Short name, used in figure titles and output folders.
+    pub name: String,
+    /// What the scenario shows, and why its numbers are what they are.
+    #[serde(default)]
+    pub description: String,
+    /// URDF of the robot, relative to the scenario file.
+    pub robot: PathBuf,
+    /// End-effector link (default: the URDF's only leaf link).
+    #[serde(default)]
+    pub ee_link: Option<String>,
+    /// Simulated time (s).
+    pub duration_s: f64,
+    /// Arm controller and passivity observer period `T_m` (s); also the plant's step.
+    pub t_m_s: f64,
+    /// Base controller period `T_b = n T_m` (s), `n` a positive integer.
+    pub t_b_s: f64,
+    pub initial: Initial,
+    /// Cartesian PD of the end effector, eq. (8): `kp` (N/m x3, N m/rad x3), `kd` (N s/m x3,
+    /// N m s/rad x3), world axes.
+    pub arm: PdGainsConfig,
+    /// PD of the base, eq. (9), same units.
+    pub base: PdGainsConfig,
+    /// Passivity observer and controller, eqs. (19)-(22).
+    #[serde(default)]
+    pub passivity: PassivityConfig,
+    #[serde(default)]
+    pub delays: Delays,
+    #[serde(default)]
+    pub verdict: VerdictRule,
+    #[serde(default)]
+    pub record: Record,
+}
+
+/// Initial state and initial errors. The desired poses are the initial poses moved by the
+/// errors: `p_d = p(0) + dp`, `R_d = exp([dphi]x) R(0)` (world rotation vector), so the errors at
+/// `t = 0` are exactly these (eqs. 3-6).
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Initial {
+    /// Joint angles (rad).
+    pub q_rad: [f64; 7],
+    #[serde(default)]
+    pub dq_radps: [f64; 7],
+    /// Base centre of mass in world (m).
+    #[serde(default)]
+    pub base_pos_m: [f64; 3],
+    /// Base orientation as roll, pitch, yaw about fixed world x, y, z (rad).
+    #[serde(default)]
+    pub base_rpy_rad: [f64; 3],
+    #[serde(default)]
+    pub base_vel_mps: [f64; 3],
+    #[serde(default)]
+    pub base_omega_radps: [f64; 3],
+    /// Desired minus actual base position at t = 0 (m).
+    pub base_pos_error_m: [f64; 3],
+    /// Rotation (world rotation vector) from the actual to the desired base orientation (rad).
+    pub base_rot_error_rad: [f64; 3],
+    /// Desired minus actual end-effector position at t = 0 (m).
+    pub ee_pos_error_m: [f64; 3],
+    /// Rotation from the actual to the desired end-effector orientation (rad).
+    pub ee_rot_error_rad: [f64; 3],
+}
+
+/// Delay of each channel in fast periods `T_m` (0 = the value produced in the same period).
+/// A tick is the schedule's unit of time: within a period the arm controller runs first, then
+/// the base controller (on its update periods), then the passivity observer, then the plant.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Delays {
+    pub state_to_arm: u32,
+    pub state_to_base: u32,
+    pub state_to_passivity: u32,
+    pub arm_to_plant: u32,
+    pub arm_to_base: u32,
+    pub base_to_plant: u32,
+    pub base_to_passivity: u32,
+    pub pc_to_plant: u32,
+    pub pc_to_base: u32,
+}
+
+/// How a run is judged (README, "Verdict"). Errors are the norms of the position error (m) and
+/// of the rotation error angle (rad), for the base and for the end effector: four numbers.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct VerdictRule {
+    /// Converged: every final error at most this fraction of its initial value.
+    pub converged_ratio: f64,
+    /// Diverged: some error grew past this multiple of its initial value.
+    pub diverged_ratio: f64,
+    /// Errors whose initial value is below these floors are judged against the floor.
+    pub floor_pos_m: f64,
+    pub floor_rot_rad: f64,
+    /// "Final" error = the largest error over this last stretch of the run (s), so that an
+    /// oscillation that happens to cross zero at the last period is not taken for convergence.
+    pub settle_window_s: f64,
+    /// Divergence guard: the run stops when a position error exceeds this (m) ...
+    pub guard_pos_m: f64,
+    /// ... or a joint rate or base angular rate exceeds this (rad/s), or anything is not finite.
+    pub guard_rate_radps: f64,
+}
+
+impl Default for VerdictRule {
+    fn default() -> Self {
+        Self {
+            converged_ratio: 0.01,
+            diverged_ratio: 10.0,
+            floor_pos_m: 1e-3,
+            floor_rot_rad: 1e-3,
+            settle_window_s: 5.0,
+            guard_pos_m: 100.0,
+            guard_rate_radps: 100.0,
+        }
+    }
+}
+
+/// What is written per period.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Record {
+    /// Write every `every`-th period to the CSV (1 = every period).
+    pub every: u32,
+}
+
+impl Default for Record {
+    fn default() -> Self {
+        Self { every: 1 }
+    }
+}

@@ -1,0 +1,139 @@
+//! Broken scenarios are refused with the file, the key and what was expected.
+
+use scenario::Setup;
+use std::path::PathBuf;
+
+fn paper() -> (PathBuf, String) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity.toml");
+    let text = std::fs::read_to_string(&path).expect("read");
+    (path, text)
+}
+
+/// The paper scenario with `from` replaced by `to`, written next to the original (so that the
+/// robot path still resolves), loaded, and the error message returned.
+fn error_of(from: &str, to: &str) -> String {
+    let (path, text) = paper();
+    assert!(
+        text.contains(from),
+        "test is stale: `{from}` not in the scenario"
+    );
+    let broken = text.replacen(from, to, 1);
+    let dir = path.parent().expect("dir");
+    let name = format!(
+        ".broken-{}-{}.toml",
+        std::process::id(),
+        from.len() * 31 + to.len()
+    );
+    let p = dir.join(name);
+    std::fs::write(&p, broken).expect("write");
+    let r = Setup::load(&p);
+    let _ = std::fs::remove_file(&p);
+    match r {
+        Ok(_) => panic!("`{from}` -> `{to}` was accepted"),
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(msg.contains(".broken-"), "message names the file: {msg}");
+            msg
+        }
+    }
+}
+
+#[test]
+fn the_paper_scenarios_load() {
+    for name in ["paper_continuous", "paper_multirate", "paper_passivity"] {
+        let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../scenarios/{name}.toml"));
+        let s = Setup::load(&p).expect("loads");
+        assert_eq!(s.ticks, 60_000);
+    }
+}
+
+#[test]
+fn table_of_broken_scenarios() {
+    let cases: &[(&str, &str, &[&str])] = &[
+        (
+            "t_b_s = 0.5",
+            "t_b_s = 0.5005",
+            &["t_b_s", "integer multiple"],
+        ),
+        ("t_b_s = 0.5", "t_b_s = 0.0", &["t_b_s", "positive"]),
+        ("t_m_s = 0.001", "t_m_s = -0.001", &["t_m_s"]),
+        ("duration_s = 60.0", "duration_s = nan", &["duration_s"]),
+        (
+            "kp = [500.0",
+            "kp = [-500.0",
+            &["base.kp[0]", "non-negative"],
+        ),
+        (
+            "kd = [300.0, 300.0, 300.0, 30.0, 30.0, 30.0]",
+            "kd = [300.0, 300.0, 300.0, 30.0, inf, 30.0]",
+            &["arm.kd[4]", "finite"],
+        ),
+        (
+            "kp = [300.0, 300.0, 300.0, 30.0, 30.0, 30.0]",
+            "kp = [300.0, 300.0]",
+            &["kp"],
+        ),
+        (
+            "ee_link = \"lwr_ee\"",
+            "ee_link = \"tool\"",
+            &["robot", "`tool`"],
+        ),
+        (
+            "robot = \"../robots/satellite_lwr.urdf\"",
+            "robot = \"missing.urdf\"",
+            &["robot", "missing.urdf"],
+        ),
+        ("[verdict]", "[verdict]\nbogus_key = 1", &["bogus_key"]),
+        (
+            "name = \"paper_passivity\"",
+            "name = \"paper_passivity\"\nspeed = 3",
+            &["speed"],
+        ),
+        (
+            "v_min_linear = 1e-3",
+            "v_min_linear = 0.0",
+            &["passivity.v_min_linear"],
+        ),
+        (
+            "f_max_linear = inf",
+            "f_max_linear = -1.0",
+            &["passivity.f_max_linear"],
+        ),
+        (
+            "application = \"fast_rate\"",
+            "application = \"medium_rate\"",
+            &["medium_rate"],
+        ),
+        ("every = 1", "every = 0", &["record.every"]),
+        (
+            "base_rot_error_rad = [0.1, -0.05, 0.05]",
+            "base_rot_error_rad = [3.2, 0.0, 0.0]",
+            &["initial.base_rot_error_rad", "pi"],
+        ),
+        ("state_to_arm = 0", "state_to_arm = -1", &["state_to_arm"]),
+        (
+            "converged_ratio = 0.01",
+            "converged_ratio = 2.0",
+            &["verdict"],
+        ),
+        ("q_rad = [0.0, 0.6", "q_rad = [0.0, \"a\"", &["q_rad"]),
+    ];
+    for (from, to, needles) in cases {
+        let msg = error_of(from, to);
+        for n in *needles {
+            assert!(msg.contains(n), "`{to}`: message lacks `{n}`: {msg}");
+        }
+    }
+}
+
+#[test]
+fn unreadable_file_names_the_path() {
+    let msg = Setup::load("/nonexistent/scenario.toml")
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(
+        msg.contains("/nonexistent/scenario.toml") && msg.contains("cannot read"),
+        "{msg}"
+    );
+}

@@ -1,0 +1,114 @@
+//! The per-period CSV recording: one header row, SI units in the column names.
+
+use crate::Tick;
+use std::io::Write;
+
+const AXES6: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
+
+/// The header, built once. Column groups (world frame, `[linear; angular]`):
+/// time; base and end-effector pose errors (eq. 4 and yaw/pitch/roll of `R_d R^T`); observed
+/// energy per dof (eq. 19); PC wrench applied; base controller wrench `F_b` (eq. 16, held);
+/// arm wrench `F_m` (eq. 15); joint torques (eq. 7); the plant state; PC damping `beta`
+/// (eq. 20); kinetic energy.
+pub fn csv_header() -> String {
+    let mut cols: Vec<String> = vec!["t_s".into()];
+    for who in ["base", "ee"] {
+        for a in ["x_m", "y_m", "z_m", "yaw_rad", "pitch_rad", "roll_rad"] {
+            cols.push(format!("{who}_err_{a}"));
+        }
+    }
+    let wrench_units = |i: usize| if i < 3 { "N" } else { "Nm" };
+    cols.extend(AXES6.iter().map(|a| format!("e_obs_{a}_J")));
+    for name in ["f_pc", "f_b", "f_m"] {
+        cols.extend(
+            AXES6
+                .iter()
+                .enumerate()
+                .map(|(i, a)| format!("{name}_{a}_{}", wrench_units(i))),
+        );
+    }
+    cols.extend((1..=7).map(|j| format!("tau_{j}_Nm")));
+    cols.extend(["x", "y", "z"].iter().map(|a| format!("base_pos_{a}_m")));
+    cols.extend(
+        ["w", "x", "y", "z"]
+            .iter()
+            .map(|a| format!("base_quat_{a}")),
+    );
+    cols.extend((1..=7).map(|j| format!("q_{j}_rad")));
+    cols.extend(["x", "y", "z"].iter().map(|a| format!("base_vel_{a}_mps")));
+    cols.extend(
+        ["x", "y", "z"]
+            .iter()
+            .map(|a| format!("base_omega_{a}_radps")),
+    );
+    cols.extend((1..=7).map(|j| format!("dq_{j}_radps")));
+    cols.extend(
+        AXES6
+            .iter()
+            .enumerate()
+            .map(|(i, a)| format!("beta_{a}_{}", if i < 3 { "Nspm" } else { "Nmsprad" })),
+    );
+    cols.push("kinetic_energy_J".into());
+    cols.join(",")
+}
+
+/// The header as a constant-like accessor for readers that want to check it.
+pub static CSV_HEADER: std::sync::LazyLock<String> = std::sync::LazyLock::new(csv_header);
+
+/// Writes ticks as CSV rows, every `every`-th period.
+pub struct CsvRecorder<W: Write> {
+    out: W,
+    every: u64,
+}
+
+impl<W: Write> CsvRecorder<W> {
+    pub fn new(mut out: W, every: u32) -> std::io::Result<Self> {
+        writeln!(out, "{}", *CSV_HEADER)?;
+        Ok(Self {
+            out,
+            every: u64::from(every.max(1)),
+        })
+    }
+
+    pub fn record(&mut self, t: &Tick) -> std::io::Result<()> {
+        if t.state.tick % self.every != 0 {
+            return Ok(());
+        }
+        let s = &t.state;
+        let o = &mut self.out;
+        // ryu: shortest round-trip text, several times faster than `{}` (the recording is most
+        // of `launcher sim`'s time), and the same bytes for the same number on every run.
+        let mut buf = ryu::Buffer::new();
+        o.write_all(buf.format(s.t_s).as_bytes())?;
+        let mut put = |vals: &[f64]| -> std::io::Result<()> {
+            for &v in vals {
+                o.write_all(b",")?;
+                o.write_all(buf.format(v).as_bytes())?;
+            }
+            Ok(())
+        };
+        for e in [&t.base_err, &t.ee_err] {
+            put(e.pos.as_slice())?;
+            put(&e.ypr)?;
+        }
+        put(&t.pc.e_obs)?;
+        put(&t.pc_applied)?;
+        put(&t.base.f_b)?;
+        put(&t.arm.f_m)?;
+        put(&t.arm.tau)?;
+        put(&s.base_pos)?;
+        put(&s.base_quat)?;
+        put(&s.q)?;
+        put(&s.base_vel)?;
+        put(&s.base_omega)?;
+        put(&s.dq)?;
+        put(&t.pc.beta)?;
+        put(&[t.kinetic_energy])?;
+        writeln!(o)
+    }
+
+    pub fn finish(mut self) -> std::io::Result<W> {
+        self.out.flush()?;
+        Ok(self.out)
+    }
+}

@@ -1,0 +1,37 @@
+//! Same scenario, same bytes: the simulation is bit-for-bit repeatable.
+
+use scenario::{ScenarioFile, Setup};
+use sim::CsvRecorder;
+use std::path::PathBuf;
+
+fn record(delays: bool) -> Vec<u8> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity.toml");
+    let text = std::fs::read_to_string(&path).expect("read");
+    let mut file = ScenarioFile::parse(&text, &path).expect("parse");
+    file.duration_s = 3.0;
+    if delays {
+        // On the slow loop only: the heavily damped 1 kHz arm loop does not tolerate
+        // milliseconds of delay (kd 300 N s/m on a few kg), which is physics, not a bug.
+        file.delays.state_to_base = 5;
+        file.delays.base_to_plant = 7;
+        file.delays.pc_to_plant = 1;
+    }
+    let setup = Setup::new(file, &path).expect("valid");
+    let mut rec = CsvRecorder::new(Vec::new(), 1).expect("header");
+    let outcome = sim::run(&setup, |t| rec.record(t)).expect("run");
+    assert!(outcome.trip.is_none(), "{:?}", outcome.trip);
+    assert_eq!(outcome.ticks, 3000);
+    rec.finish().expect("flush")
+}
+
+#[test]
+fn repeat_runs_are_bit_identical() {
+    for delays in [false, true] {
+        let a = record(delays);
+        let b = record(delays);
+        assert!(a.len() > 100_000, "{} bytes", a.len());
+        assert!(a == b, "runs differ (delays {delays})");
+    }
+    // And delays change the run, so the comparison above is not vacuous.
+    assert!(record(false) != record(true));
+}

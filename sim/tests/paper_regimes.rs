@@ -1,0 +1,89 @@
+//! The three regimes of the paper, from the scenario files users run: continuous-time control
+//! converges (Fig. 2), the 2 Hz base loop diverges (Fig. 3) with a negative energy trend
+//! (Fig. 7), and the passivity controller restores convergence (Figs. 9-10).
+
+use scenario::{ScenarioFile, Setup};
+use sim::{Summary, SummaryBuilder, Verdict};
+use std::path::PathBuf;
+
+fn scenario(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../scenarios/{name}.toml"))
+}
+
+fn simulate(name: &str) -> Summary {
+    simulate_with(name, |_| {})
+}
+
+fn simulate_with(name: &str, change: impl FnOnce(&mut ScenarioFile)) -> Summary {
+    let path = scenario(name);
+    let text = std::fs::read_to_string(&path).expect("read");
+    let mut file = ScenarioFile::parse(&text, &path).expect("parse");
+    change(&mut file);
+    let setup = Setup::new(file, &path).expect("scenario loads");
+    let mut b = SummaryBuilder::new(setup.file.duration_s, setup.file.verdict.settle_window_s);
+    let outcome = sim::run(&setup, |t| {
+        b.add(t);
+        Ok::<(), ()>(())
+    })
+    .expect("no sink errors");
+    let s = b.finish(&setup.file.name, &setup.file.verdict, outcome.trip, 0.0);
+    eprintln!("{name}: {}", serde_json::to_string(&s).unwrap_or_default());
+    s
+}
+
+fn ratio(settled: f64, initial: f64) -> f64 {
+    settled / initial
+}
+
+#[test]
+fn continuous_time_control_converges() {
+    let s = simulate("paper_continuous");
+    assert_eq!(s.verdict, Verdict::Converged);
+    for e in [&s.base_error, &s.ee_error] {
+        assert!(ratio(e.settled_pos, e.initial_pos) < 0.01);
+        assert!(ratio(e.settled_rot, e.initial_rot) < 0.01);
+    }
+}
+
+#[test]
+fn multirate_control_diverges_and_the_port_is_active() {
+    let s = simulate("paper_multirate");
+    assert_eq!(s.verdict, Verdict::Diverged);
+    let grew = s.base_error.max_rot / s.base_error.initial_rot;
+    assert!(grew > 10.0 || s.stopped.is_some(), "errors grew {grew}x");
+    // Fig. 7: the observed energy trends down, far below zero.
+    assert!(
+        s.energy.trend_j_per_s < 0.0,
+        "trend {}",
+        s.energy.trend_j_per_s
+    );
+    assert!(s.energy.min_per_dof.iter().any(|&e| e < -100.0));
+    assert_eq!(s.pc.peak_force, 0.0, "PC off");
+}
+
+#[test]
+fn passivity_controller_restores_convergence() {
+    let s = simulate("paper_passivity");
+    assert!(s.stopped.is_none());
+    assert_eq!(s.verdict, Verdict::Converged);
+    // Passive: E(0) = 0 and the observed energy never goes below it by more than the one
+    // period that the controller needs to react (a few mJ).
+    let e_min = s
+        .energy
+        .min_per_dof
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    assert!(e_min > -0.01, "E_obs min {e_min} J");
+    assert!(s.pc.peak_force > 0.0 && s.pc.peak_torque > 0.0);
+}
+
+/// Eq. (22) as printed: the PC force joins the base command at the base controller's rate and
+/// is held for T_b. It does not stabilise; at the fast rate it does (the test above).
+#[test]
+fn passivity_controller_at_the_slow_rate_does_not_stabilise() {
+    let s = simulate_with("paper_passivity", |f| {
+        f.passivity.application = passivity::PcApplication::SlowRate;
+    });
+    assert_eq!(s.verdict, Verdict::Diverged);
+}
