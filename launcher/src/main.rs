@@ -2,8 +2,10 @@
 //!
 //! * `launcher sim SCENARIO --out DIR`: the deterministic multi-rate simulation in one process.
 //! * `launcher report DIR`: redraws the figures of a recording.
+//! * `launcher sweep SCENARIO`: a stability map over `T_b` and the base damping or a delay.
 
 mod sim_command;
+mod sweep_command;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -37,6 +39,8 @@ enum Command {
     },
     /// Draw the figures of a recording again.
     Report { dir: PathBuf },
+    /// Stability map: verdict and final error over T_b and a second parameter, PC off and on.
+    Sweep(sweep_command::SweepArgs),
 }
 
 fn init_logging(verbose: u8) {
@@ -73,6 +77,10 @@ fn run(command: Command) -> Result<ExitCode> {
             out,
             no_figures,
         } => sim_command::sim(&scenario, &out, !no_figures),
+        Command::Sweep(args) => {
+            sweep_command::sweep(&args)?;
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Report { dir } => {
             let written = report::render_run(&dir)?;
             for p in written {

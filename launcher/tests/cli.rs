@@ -120,3 +120,45 @@ fn report_on_a_folder_without_recording_fails_clearly() {
     assert!(String::from_utf8_lossy(&r.stderr).contains("recording.csv"));
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn sweep_draws_both_maps_and_writes_the_grid() {
+    let out = temp_dir("sweep");
+    let r = launcher(&[
+        "sweep".as_ref(),
+        "scenarios/paper_multirate.toml".as_ref(),
+        "--out".as_ref(),
+        out.as_os_str(),
+        "--duration".as_ref(),
+        "2".as_ref(),
+        "--x-steps".as_ref(),
+        "2".as_ref(),
+        "--y-steps".as_ref(),
+        "2".as_ref(),
+        "--tb-min".as_ref(),
+        "0.001".as_ref(),
+        "--tb-max".as_ref(),
+        "0.5".as_ref(),
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("sweep.json")).expect("json"))
+            .expect("parse");
+    assert_eq!(json["x"].as_array().map(Vec::len), Some(2));
+    assert_eq!(json["pc_off"].as_array().map(Vec::len), Some(4));
+    assert_eq!(json["pc_on"].as_array().map(Vec::len), Some(4));
+    for f in ["sweep_pc_off.png", "sweep_pc_on.png"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let bad = launcher(&[
+        "sweep".as_ref(),
+        "scenarios/paper_multirate.toml".as_ref(),
+        "--tb-min".as_ref(),
+        "0".as_ref(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--tb-min"));
+    let _ = std::fs::remove_dir_all(&out);
+}
