@@ -29,29 +29,38 @@ impl BaseUnit {
         self.controller.is_update_tick(k)
     }
 
-    /// Computes the command for update tick `k` from the latest inputs.
-    pub fn step(
-        &mut self,
-        k: u64,
-        state: &PlantState,
-        arm: &ArmCommand,
-        pc: &PcCommand,
-    ) -> BaseCommand {
+    /// The command for update tick `k` from the latest inputs: the scheduled (lock-step) form,
+    /// where the hold is the controller's.
+    pub fn step(&mut self, k: u64, state: &PlantState, arm: &ArmCommand, pc: &PcCommand) -> BaseCommand {
+        let f_b = self.controller.tick(k, &Self::input(state, arm));
+        self.command(k, state, f_b.into(), pc)
+    }
+
+    /// The command now, whatever the tick: the free-running form, where the node's own clock at
+    /// period `T_b` decides when to update and the receivers hold the value.
+    pub fn update(&mut self, state: &PlantState, arm: &ArmCommand, pc: &PcCommand) -> BaseCommand {
+        let f_b = self.controller.compute(&Self::input(state, arm)).f_b;
+        self.command(state.tick, state, f_b.into(), pc)
+    }
+
+    fn command(&self, k: u64, state: &PlantState, f_b: [f64; 6], pc: &PcCommand) -> BaseCommand {
+        BaseCommand {
+            tick: k,
+            state_tick: state.tick,
+            stamp_ns: 0,
+            f_b,
+            f_pc: if self.pc_at_update { pc.f_pc } else { [0.0; 6] },
+        }
+    }
+
+    fn input(state: &PlantState, arm: &ArmCommand) -> BaseInput {
         let [w, x, y, z] = state.base_quat;
-        let input = BaseInput {
+        BaseInput {
             position: Vector3::from(state.base_pos),
             orientation: UnitQuaternion::new_normalize(Quaternion::new(w, x, y, z)),
             twist: Vector6::from(state.base_twist()),
             ee_position: Vector3::from(arm.ee_pos),
             f_m: Vector6::from(arm.f_m),
-        };
-        let f_b = self.controller.tick(k, &input);
-        BaseCommand {
-            tick: k,
-            state_tick: state.tick,
-            stamp_ns: 0,
-            f_b: f_b.into(),
-            f_pc: if self.pc_at_update { pc.f_pc } else { [0.0; 6] },
         }
     }
 }

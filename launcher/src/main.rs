@@ -1,9 +1,11 @@
 //! `launcher`: runs the paper's scenarios.
 //!
+//! * `launcher run SCENARIO --mode lockstep|realtime`: the four node processes over iceoryx2.
 //! * `launcher sim SCENARIO --out DIR`: the deterministic multi-rate simulation in one process.
 //! * `launcher report DIR`: redraws the figures of a recording.
 //! * `launcher sweep SCENARIO`: a stability map over `T_b` and the base damping or a delay.
 
+mod run_command;
 mod sim_command;
 mod sweep_command;
 
@@ -27,6 +29,19 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run a scenario as four processes (plant, arm, base, passivity) over iceoryx2.
+    Run {
+        scenario: PathBuf,
+        #[arg(long, value_enum, default_value = "lockstep")]
+        mode: launcher::node::Mode,
+        #[arg(long, default_value = "out/run")]
+        out: PathBuf,
+        /// iceoryx2 resource prefix; runs with the same prefix share (and clean up) resources.
+        #[arg(long, default_value = "sat_")]
+        prefix: String,
+        #[arg(long)]
+        no_figures: bool,
+    },
     /// Run a scenario in one process on virtual time (same schedule as the nodes).
     Sim {
         scenario: PathBuf,
@@ -77,6 +92,13 @@ fn run(command: Command) -> Result<ExitCode> {
             out,
             no_figures,
         } => sim_command::sim(&scenario, &out, !no_figures),
+        Command::Run {
+            scenario,
+            mode,
+            out,
+            prefix,
+            no_figures,
+        } => run_command::run(&scenario, mode, &out, &prefix, !no_figures),
         Command::Sweep(args) => {
             sweep_command::sweep(&args)?;
             Ok(ExitCode::SUCCESS)

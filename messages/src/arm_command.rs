@@ -1,6 +1,8 @@
+use iceoryx2::prelude::*;
+
 /// The arm controller's output for one `T_m` period.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, ZeroCopySend)]
 pub struct ArmCommand {
     pub tick: u64,
     pub state_tick: u64,

@@ -1,6 +1,8 @@
+use iceoryx2::prelude::*;
+
 /// The base controller's output, produced every `T_b` and held in between.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, ZeroCopySend)]
 pub struct BaseCommand {
     pub tick: u64,
     pub state_tick: u64,

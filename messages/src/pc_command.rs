@@ -1,6 +1,8 @@
+use iceoryx2::prelude::*;
+
 /// The passivity observer and controller's output for one `T_m` period (eqs. 19-21).
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, ZeroCopySend)]
 pub struct PcCommand {
     pub tick: u64,
     pub state_tick: u64,

@@ -1,6 +1,8 @@
+use iceoryx2::prelude::*;
+
 /// The plant's state at tick `tick` (time `t_s = tick * T_m`), published every `T_m`.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, ZeroCopySend)]
 pub struct PlantState {
     pub tick: u64,
     /// Monotonic clock of the publisher when published (ns), for latency measurement.

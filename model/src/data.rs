@@ -45,6 +45,10 @@ pub struct Data {
     pub jb: Matrix6<f64>,
     /// Manipulator Jacobian `J_m` of eq. (2), `6 x nj`.
     pub jm: DMatrix<f64>,
+    /// CRBA scratch: the composite force `Y_i S_i` of each joint column, and the body whose
+    /// coordinates it is currently in as it is carried towards the base.
+    pub fcrb: Vec<Force>,
+    pub fcrb_at: Vec<usize>,
 }
 
 impl Data {
@@ -71,6 +75,8 @@ impl Data {
             ee: Se3::identity(),
             jb: Matrix6::identity(),
             jm: DMatrix::zeros(6, model.nj()),
+            fcrb: vec![Force::zero(); nb],
+            fcrb_at: vec![0; nb],
         }
     }
 }

@@ -17,6 +17,9 @@ pub struct Body {
     pub axis: Vector3<f64>,
     /// Whether `axis` is a coordinate axis (a fast path for the joint rotation).
     pub axis_kind: AxisKind,
+    /// Whether `placement.rotation` is exactly the identity (a fast path for CRBA: with a
+    /// coordinate axis, the body-to-parent transform is then one plane rotation and a shift).
+    pub placement_is_translation: bool,
     /// Spatial inertia in this body's frame.
     pub inertia: Inertia,
     /// Name of the URDF joint that moves this body (empty for the base).

@@ -191,6 +191,7 @@ fn build(
         placement: Se3::identity(),
         axis: Vector3::z(),
         axis_kind: AxisKind::General,
+        placement_is_translation: true,
         inertia: Inertia::zero(),
         joint_name: String::new(),
     }];
@@ -238,6 +239,7 @@ fn build(
                         placement: x_joint,
                         axis: axis / n,
                         axis_kind: AxisKind::of(&(axis / n)),
+                        placement_is_translation: false,
                         inertia: Inertia::zero(),
                         joint_name: joint.name.clone(),
                     });
@@ -285,6 +287,9 @@ fn build(
     }
     for f in frames.iter_mut().filter(|f| f.body == 0) {
         f.placement = shift * f.placement;
+    }
+    for b in bodies.iter_mut() {
+        b.placement_is_translation = b.placement.rotation == Matrix3::identity();
     }
 
     let ee_frame = match &options.ee_link {

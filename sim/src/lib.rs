@@ -10,11 +10,13 @@
 mod delay_line;
 mod pose_errors;
 mod recorder;
+mod run_files;
 mod schedule;
 mod summary;
 
 pub use delay_line::DelayLine;
 pub use pose_errors::{PoseErrors, pose_errors};
 pub use recorder::{CSV_HEADER, CsvRecorder};
-pub use schedule::{GuardTrip, Outcome, Tick, run};
+pub use run_files::RunFiles;
+pub use schedule::{GuardTrip, Outcome, Tick, TickMaker, guard, run};
 pub use summary::{ErrorSummary, Summary, SummaryBuilder, Verdict};

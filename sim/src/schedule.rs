@@ -3,6 +3,7 @@
 use crate::{DelayLine, PoseErrors, pose_errors};
 use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
 use model::{Data, forward_kinematics, kinetic_energy};
+use plant::PlantUnit;
 use scenario::Setup;
 
 /// What happened in one period, as the recorder and the summary see it: the state `x(k)` at
@@ -21,6 +22,49 @@ pub struct Tick {
     pub base_err: PoseErrors,
     pub ee_err: PoseErrors,
     pub kinetic_energy: f64,
+}
+
+/// Builds the [`Tick`] of a period from the plant and the commands it holds: the pose errors
+/// and the kinetic energy need the model, so this keeps a workspace. The plant node uses it too,
+/// so that its recording is the simulation's, byte for byte.
+pub struct TickMaker<'a> {
+    setup: &'a Setup,
+    data: Data,
+}
+
+impl<'a> TickMaker<'a> {
+    pub fn new(setup: &'a Setup) -> Self {
+        Self {
+            setup,
+            data: Data::new(&setup.model),
+        }
+    }
+
+    /// The period that starts at `state` (the plant's message) under the commands just given to
+    /// the plant.
+    pub fn make(&mut self, plant: &PlantUnit, state: PlantState, arm: ArmCommand, base: BaseCommand, pc: PcCommand) -> Tick {
+        let (setup, model) = (self.setup, &self.setup.model);
+        let s = plant.state();
+        forward_kinematics(model, &mut self.data, &s.cfg);
+        let base_err = pose_errors(
+            &setup.base_desired.0,
+            &setup.base_desired.1,
+            &s.cfg.base_pos,
+            &self.data.o_m[0].rotation,
+        );
+        let ee_err = pose_errors(&setup.ee_desired.0, &setup.ee_desired.1, &self.data.ee.translation, &self.data.ee.rotation);
+        Tick {
+            state,
+            arm,
+            base,
+            pc,
+            base_wrench: plant.base_wrench(),
+            pc_applied: plant.pc_applied_next(),
+            base_err,
+            ee_err,
+            kinetic_energy: kinetic_energy(model, &mut self.data, &s.cfg, &s.nu),
+        }
+    }
 }
 
 /// Why a run stopped early: the divergence guard saw a non-finite value or a bound exceeded.
@@ -52,8 +96,8 @@ pub struct Outcome {
     pub trip: Option<GuardTrip>,
 }
 
-/// The guard on one period; `None` when all is well.
-fn guard(setup: &Setup, t: &Tick) -> Option<GuardTrip> {
+/// The divergence guard on one period; `None` when all is well.
+pub fn guard(setup: &Setup, t: &Tick) -> Option<GuardTrip> {
     let rule = &setup.file.verdict;
     let trip = |node: &str, signal: &str, value: f64| GuardTrip {
         node: node.to_string(),
@@ -99,8 +143,7 @@ pub fn run<E>(setup: &Setup, mut sink: impl FnMut(&Tick) -> Result<(), E>) -> Re
     let mut arm = setup.arm_unit();
     let mut base = setup.base_unit();
     let mut passivity = setup.passivity_unit();
-    let model = &setup.model;
-    let mut data = Data::new(model);
+    let mut maker = TickMaker::new(setup);
 
     let mut state_to_arm = DelayLine::new(d.state_to_arm);
     let mut state_to_base = DelayLine::new(d.state_to_base);
@@ -155,32 +198,7 @@ pub fn run<E>(setup: &Setup, mut sink: impl FnMut(&Tick) -> Result<(), E>) -> Re
         plant.set_base(&base_to_plant.get().unwrap_or_default());
         plant.set_pc(&pc_to_plant.get().unwrap_or_default());
 
-        let s = plant.state();
-        forward_kinematics(model, &mut data, &s.cfg);
-        let base_err = pose_errors(
-            &setup.base_desired.0,
-            &setup.base_desired.1,
-            &s.cfg.base_pos,
-            &data.o_m[0].rotation,
-        );
-        let ee_err = pose_errors(
-            &setup.ee_desired.0,
-            &setup.ee_desired.1,
-            &data.ee.translation,
-            &data.ee.rotation,
-        );
-        let wrench = plant.base_wrench();
-        let tick = Tick {
-            state,
-            arm: arm_out,
-            base: base_out,
-            pc: pc_out,
-            base_wrench: wrench,
-            pc_applied: plant.pc_applied_next(),
-            base_err,
-            ee_err,
-            kinetic_energy: kinetic_energy(model, &mut data, &s.cfg, &s.nu),
-        };
+        let tick = maker.make(&plant, state, arm_out, base_out, pc_out);
         sink(&tick)?;
         trip = guard(setup, &tick).or_else(|| {
             pc_error.map(|e| GuardTrip {

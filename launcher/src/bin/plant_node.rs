@@ -1,0 +1,119 @@
+//! The plant node: integrates the robot every `T_m` under the commands it holds, publishes its
+//! state, and records the run (the same files as `launcher sim`).
+
+use anyhow::{Context, Result, bail};
+use launcher::node::{Mode, NodeShell, POLL};
+use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
+use sim::{DelayLine, RunFiles, TickMaker, guard};
+use std::time::{Duration, Instant};
+use transport::{Bus, Wake, deadline};
+
+/// A lock-step period that takes longer than this means a peer is gone.
+const PEER_TIMEOUT: Duration = Duration::from_secs(5);
+
+fn main() -> Result<()> {
+    let shell = NodeShell::start("plant")?;
+    let span = tracing::info_span!("node", node = "plant");
+    let _g = span.enter();
+    let setup = &shell.setup;
+    let d = setup.file.delays;
+    let bus = Bus::open("plant", &shell.args.prefix)?;
+    let state_out = bus.publisher::<PlantState>()?;
+    let arm_in = bus.subscriber::<ArmCommand>()?;
+    let base_in = bus.subscriber::<BaseCommand>()?;
+    let pc_in = bus.subscriber::<PcCommand>()?;
+    let mut files = RunFiles::create(&shell.args.out, setup)?;
+    let mut plant = setup.plant_unit();
+    let mut maker = TickMaker::new(setup);
+    let (mut arm, mut base, mut pc) = (ArmCommand::default(), BaseCommand::default(), PcCommand::default());
+    let mut trip = None;
+    let start = Instant::now();
+    let mut k = 0;
+    match shell.args.mode {
+        Mode::Lockstep => {
+            let first = bus.notifier(Wake::Arm)?;
+            let wake = bus.listener(Wake::Plant)?;
+            let (mut arm_line, mut base_line, mut pc_line) =
+                (DelayLine::new(d.arm_to_plant), DelayLine::new(d.base_to_plant), DelayLine::new(d.pc_to_plant));
+            shell.ready("plant");
+            while k < setup.ticks && !shell.stopped() {
+                let mut state = plant.message();
+                state.stamp_ns = deadline::now_ns();
+                state_out.send(&state)?;
+                first.notify()?;
+                let asked = Instant::now();
+                loop {
+                    if wake.wait(POLL)? {
+                        break;
+                    }
+                    if shell.stopped() {
+                        break;
+                    }
+                    if asked.elapsed() > PEER_TIMEOUT {
+                        bail!("no answer from the controllers for {PEER_TIMEOUT:?} at tick {k}");
+                    }
+                }
+                if shell.stopped() {
+                    break;
+                }
+                // Each peer published exactly once this period.
+                arm = arm_in.latest()?.unwrap_or(arm);
+                base = base_in.latest()?.unwrap_or(base);
+                pc = pc_in.latest()?.unwrap_or(pc);
+                arm_line.push(arm);
+                base_line.push(base);
+                pc_line.push(pc);
+                plant.set_arm(&arm_line.get().unwrap_or_default());
+                plant.set_base(&base_line.get().unwrap_or_default());
+                plant.set_pc(&pc_line.get().unwrap_or_default());
+                let mut tick = maker.make(&plant, state, arm, base, pc);
+                tick.state.stamp_ns = 0;
+                files.add(&tick)?;
+                k += 1;
+                trip = guard(setup, &tick);
+                if trip.is_some() {
+                    break;
+                }
+                plant.step();
+            }
+        }
+        Mode::Realtime => {
+            deadline::tighten_timer_slack();
+            shell.ready("plant");
+            let period = (setup.file.t_m_s * 1e9) as u64;
+            let mut next = deadline::now_ns();
+            while k < setup.ticks && !shell.stopped() {
+                let mut state = plant.message();
+                state.stamp_ns = deadline::now_ns();
+                state_out.send(&state)?;
+                next += period;
+                deadline::sleep_until(next);
+                // Whatever arrived during the period: the latest of each, else the held one.
+                arm = arm_in.latest()?.unwrap_or(arm);
+                base = base_in.latest()?.unwrap_or(base);
+                pc = pc_in.latest()?.unwrap_or(pc);
+                plant.set_arm(&arm);
+                plant.set_base(&base);
+                plant.set_pc(&pc);
+                let tick = maker.make(&plant, state, arm, base, pc);
+                files.add(&tick)?;
+                k += 1;
+                trip = guard(setup, &tick);
+                if trip.is_some() {
+                    break;
+                }
+                plant.step();
+            }
+        }
+    }
+    if let Some(t) = &trip {
+        tracing::warn!("{t}; recording kept up to that point");
+    }
+    let wall = start.elapsed().as_secs_f64();
+    files
+        .finish(setup, trip, wall, None)
+        .with_context(|| format!("{}: writing the run's files", shell.args.out.display()))?;
+    tracing::info!(ticks = k, wall_s = wall, "done");
+    println!("done {k}");
+    Ok(())
+}

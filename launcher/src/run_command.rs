@@ -1,0 +1,170 @@
+//! `launcher run`: the four node processes over iceoryx2, supervised.
+
+use anyhow::{Context, Result, anyhow, bail};
+use launcher::node::Mode;
+use scenario::Setup;
+use std::io::{BufRead, BufReader};
+use std::os::unix::process::CommandExt;
+use std::path::{Path, PathBuf};
+use std::process::{Child, ChildStdout, Command, ExitCode, Stdio};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+/// The nodes, in start order: the plant last, once every controller listens.
+const NODES: [(&str, &str); 4] = [
+    ("arm_ctrl", "arm_node"),
+    ("base_ctrl", "base_node"),
+    ("passivity", "passivity_node"),
+    ("plant", "plant_node"),
+];
+
+struct Running {
+    name: &'static str,
+    child: Child,
+}
+
+fn node_binary(bin: &str) -> Result<PathBuf> {
+    let exe = std::env::current_exe().context("locating the launcher executable")?;
+    let p = exe.parent().map(|d| d.join(bin)).ok_or_else(|| anyhow!("no folder for {}", exe.display()))?;
+    if !p.exists() {
+        bail!("node binary {} not found (build the launcher package: cargo build -p launcher)", p.display());
+    }
+    Ok(p)
+}
+
+/// Starts one node; it dies with the launcher (PR_SET_PDEATHSIG), whatever kills the launcher.
+fn spawn(name: &'static str, bin: &str, scenario: &Path, mode: Mode, prefix: &str, out: &Path) -> Result<(Running, ChildStdout)> {
+    let mut cmd = Command::new(node_binary(bin)?);
+    cmd.arg("--scenario")
+        .arg(scenario)
+        .arg("--mode")
+        .arg(match mode {
+            Mode::Lockstep => "lockstep",
+            Mode::Realtime => "realtime",
+        })
+        .arg("--prefix")
+        .arg(prefix)
+        .arg("--out")
+        .arg(out)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::inherit());
+    // SAFETY: prctl is async-signal-safe; nothing else runs between fork and exec.
+    unsafe {
+        cmd.pre_exec(|| {
+            libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL);
+            Ok(())
+        });
+    }
+    let mut child = cmd.spawn().with_context(|| format!("starting {name}"))?;
+    let stdout = child.stdout.take().ok_or_else(|| anyhow!("{name}: no stdout"))?;
+    Ok((Running { name, child }, stdout))
+}
+
+/// Reads a node's stdout lines into a channel (ready and done reports).
+fn forward(name: &'static str, stdout: ChildStdout, tx: mpsc::Sender<(&'static str, String)>) {
+    std::thread::spawn(move || {
+        for line in BufReader::new(stdout).lines() {
+            let Ok(line) = line else { break };
+            if tx.send((name, line)).is_err() {
+                break;
+            }
+        }
+    });
+}
+
+/// SIGTERM to every node still running, then SIGKILL to any left after `grace`.
+fn stop_all(nodes: &mut [Running], grace: Duration) {
+    for n in nodes.iter_mut() {
+        if let Ok(None) = n.child.try_wait() {
+            // SAFETY: kill(2) on our own child's pid.
+            unsafe { libc::kill(n.child.id() as libc::pid_t, libc::SIGTERM) };
+        }
+    }
+    let t0 = Instant::now();
+    while t0.elapsed() < grace && nodes.iter_mut().any(|n| matches!(n.child.try_wait(), Ok(None))) {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    for n in nodes.iter_mut() {
+        if let Ok(None) = n.child.try_wait() {
+            let _ = n.child.kill();
+            let _ = n.child.wait();
+        }
+    }
+}
+
+pub fn run(scenario: &Path, mode: Mode, out: &Path, prefix: &str, figures: bool) -> Result<ExitCode> {
+    let setup = Setup::load(scenario)?;
+    let config = transport::run_config(prefix)?;
+    let removed = transport::cleanup_stale(&config)?;
+    if removed > 0 {
+        tracing::warn!(removed, "removed the resources of nodes of an earlier run that died");
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
+
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst)).context("installing the SIGINT/SIGTERM handler")?;
+
+    let (tx, rx) = mpsc::channel();
+    let mut nodes: Vec<Running> = Vec::new();
+    let start = Instant::now();
+    let result = (|| -> Result<()> {
+        for (name, bin) in NODES {
+            let (running, stdout) = spawn(name, bin, scenario, mode, prefix, out)?;
+            nodes.push(running);
+            forward(name, stdout, tx.clone());
+            // Wait for this node's ready report before the next (the plant last).
+            let t0 = Instant::now();
+            loop {
+                if stop.load(Ordering::Relaxed) {
+                    bail!("interrupted while starting {name}");
+                }
+                match rx.recv_timeout(Duration::from_millis(20)) {
+                    Ok((n, line)) if n == name && line.starts_with("ready") => break,
+                    Ok(_) => {}
+                    Err(mpsc::RecvTimeoutError::Timeout) => {}
+                    Err(e) => bail!("{name}: {e}"),
+                }
+                for n in nodes.iter_mut() {
+                    if let Ok(Some(status)) = n.child.try_wait() {
+                        bail!("node {} exited while starting ({status})", n.name);
+                    }
+                }
+                if t0.elapsed() > Duration::from_secs(20) {
+                    bail!("node {name} did not report ready within 20 s");
+                }
+            }
+            tracing::debug!(node = name, "ready");
+        }
+        tracing::info!(node = "launcher", scenario = %setup.file.name, ?mode, "all nodes ready, running");
+        loop {
+            if stop.load(Ordering::Relaxed) {
+                tracing::warn!(node = "launcher", "interrupted: stopping the nodes");
+                return Ok(());
+            }
+            for n in nodes.iter_mut() {
+                if let Ok(Some(status)) = n.child.try_wait() {
+                    if n.name == "plant" && status.success() {
+                        return Ok(());
+                    }
+                    bail!("node {} exited ({status}) at {:.3} s", n.name, start.elapsed().as_secs_f64());
+                }
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    })();
+    // The plant stops itself on an interrupt and finishes the recording; give it a moment.
+    stop_all(&mut nodes, Duration::from_millis(900));
+    let _ = transport::cleanup_stale(&config);
+    result?;
+    let summary_path = out.join("summary.json");
+    let json = std::fs::read_to_string(&summary_path).with_context(|| format!("{}: the plant wrote no summary", summary_path.display()))?;
+    if figures {
+        report::render_run(out).with_context(|| format!("{}: drawing the figures", out.display()))?;
+    }
+    println!("{json}");
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,60 @@
+//! The files of a run: `recording.csv` and `summary.json` in one folder, the same whichever
+//! clock ran it.
+
+use crate::{CsvRecorder, GuardTrip, Summary, SummaryBuilder, Tick};
+use scenario::Setup;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+/// Writes a run's recording as it goes and its summary at the end.
+pub struct RunFiles {
+    dir: PathBuf,
+    recorder: CsvRecorder<BufWriter<File>>,
+    summary: SummaryBuilder,
+}
+
+fn io(path: &Path) -> impl Fn(std::io::Error) -> std::io::Error + '_ {
+    move |e| std::io::Error::new(e.kind(), format!("{}: {e}", path.display()))
+}
+
+impl RunFiles {
+    /// Creates `dir` and its `recording.csv`.
+    pub fn create(dir: &Path, setup: &Setup) -> std::io::Result<Self> {
+        std::fs::create_dir_all(dir).map_err(io(dir))?;
+        let csv = dir.join("recording.csv");
+        let file = File::create(&csv).map_err(io(&csv))?;
+        let recorder = CsvRecorder::new(BufWriter::with_capacity(1 << 20, file), setup.file.record.every).map_err(io(&csv))?;
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            recorder,
+            summary: SummaryBuilder::new(setup.file.duration_s, setup.file.verdict.settle_window_s),
+        })
+    }
+
+    pub fn add(&mut self, tick: &Tick) -> std::io::Result<()> {
+        self.summary.add(tick);
+        self.recorder.record(tick)
+    }
+
+    /// Flushes the recording and writes `summary.json`, with `extra` (e.g. timing) merged in.
+    pub fn finish(
+        self,
+        setup: &Setup,
+        trip: Option<GuardTrip>,
+        wall_s: f64,
+        extra: Option<(&str, serde_json::Value)>,
+    ) -> std::io::Result<(Summary, String)> {
+        let csv = self.dir.join("recording.csv");
+        self.recorder.finish().map_err(io(&csv))?;
+        let summary = self.summary.finish(&setup.file.name, &setup.file.verdict, trip, wall_s);
+        let mut value = serde_json::to_value(&summary).map_err(std::io::Error::other)?;
+        if let (Some((key, v)), Some(obj)) = (extra, value.as_object_mut()) {
+            obj.insert(key.to_string(), v);
+        }
+        let json = serde_json::to_string_pretty(&value).map_err(std::io::Error::other)?;
+        let path = self.dir.join("summary.json");
+        std::fs::write(&path, &json).map_err(io(&path))?;
+        Ok((summary, json))
+    }
+}

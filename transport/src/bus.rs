@@ -1,0 +1,173 @@
+//! One node's connection to the run: its iceoryx2 node and the ports it opens.
+
+use crate::error::err;
+use crate::{Topic, TransportError, Wake};
+use iceoryx2::prelude::*;
+use std::time::Duration;
+
+type Ipc = ipc::Service;
+
+/// The iceoryx2 configuration of one run: every file it creates carries `prefix`, so runs and
+/// parallel tests never share a service.
+pub fn run_config(prefix: &str) -> Result<Config, TransportError> {
+    let mut config = Config::global_config().clone();
+    config.global.prefix = FileName::new(prefix.as_bytes()).map_err(|e| err(format!("prefix `{prefix}`"), e))?;
+    Ok(config)
+}
+
+/// Removes the shared-memory resources of nodes that died (SIGKILL, power loss) under this
+/// configuration. Returns how many dead nodes were cleaned up.
+pub fn cleanup_stale(config: &Config) -> Result<usize, TransportError> {
+    let mut removed = 0;
+    Node::<Ipc>::list(config, |state| {
+        if let NodeState::Dead(view) = state
+            && view.try_remove_stale_resources().is_ok()
+        {
+            removed += 1;
+        }
+        CallbackProgression::Continue
+    })
+    .map_err(|e| err("listing nodes", e))?;
+    Ok(removed)
+}
+
+/// A node on the bus. Signal handling is left to the process (`ctrlc`), as iceoryx2's own
+/// handler would replace it.
+pub struct Bus {
+    node: Node<Ipc>,
+    config: Config,
+}
+
+/// Publisher of one topic.
+pub struct Publisher<T: Topic> {
+    port: iceoryx2::port::publisher::Publisher<Ipc, T, ()>,
+    _service: iceoryx2::service::port_factory::publish_subscribe::PortFactory<Ipc, T, ()>,
+}
+
+/// Latest-value subscriber of one topic (buffer of one, oldest dropped).
+pub struct Subscriber<T: Topic> {
+    port: iceoryx2::port::subscriber::Subscriber<Ipc, T, ()>,
+    _service: iceoryx2::service::port_factory::publish_subscribe::PortFactory<Ipc, T, ()>,
+}
+
+pub struct Notifier {
+    port: iceoryx2::port::notifier::Notifier<Ipc>,
+    _service: iceoryx2::service::port_factory::event::PortFactory<Ipc>,
+}
+
+pub struct Listener {
+    port: iceoryx2::port::listener::Listener<Ipc>,
+    _service: iceoryx2::service::port_factory::event::PortFactory<Ipc>,
+}
+
+impl Bus {
+    /// Joins the run `prefix` as node `name`.
+    pub fn open(name: &str, prefix: &str) -> Result<Bus, TransportError> {
+        let config = run_config(prefix)?;
+        let node_name = NodeName::new(name).map_err(|e| err(format!("node name `{name}`"), e))?;
+        let node = NodeBuilder::new()
+            .name(&node_name)
+            .config(&config)
+            .signal_handling_mode(SignalHandlingMode::Disabled)
+            .create::<Ipc>()
+            .map_err(|e| err(format!("creating node `{name}`"), e))?;
+        Ok(Bus { node, config })
+    }
+
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    fn service_name(name: &str) -> Result<ServiceName, TransportError> {
+        ServiceName::new(name).map_err(|e| err(format!("service name `{name}`"), e))
+    }
+
+    fn pubsub<T: Topic>(&self) -> Result<iceoryx2::service::port_factory::publish_subscribe::PortFactory<Ipc, T, ()>, TransportError> {
+        self.node
+            .service_builder(&Self::service_name(T::NAME)?)
+            .publish_subscribe::<T>()
+            .subscriber_max_buffer_size(1)
+            .history_size(0)
+            .enable_safe_overflow(true)
+            .max_publishers(1)
+            .max_subscribers(8)
+            .open_or_create()
+            .map_err(|e| err(format!("service `{}`", T::NAME), e))
+    }
+
+    pub fn publisher<T: Topic>(&self) -> Result<Publisher<T>, TransportError> {
+        let service = self.pubsub::<T>()?;
+        let port = service.publisher_builder().create().map_err(|e| err(format!("publisher on `{}`", T::NAME), e))?;
+        Ok(Publisher { port, _service: service })
+    }
+
+    pub fn subscriber<T: Topic>(&self) -> Result<Subscriber<T>, TransportError> {
+        let service = self.pubsub::<T>()?;
+        let port = service
+            .subscriber_builder()
+            .buffer_size(1)
+            .create()
+            .map_err(|e| err(format!("subscriber on `{}`", T::NAME), e))?;
+        Ok(Subscriber { port, _service: service })
+    }
+
+    fn event(&self, wake: Wake) -> Result<iceoryx2::service::port_factory::event::PortFactory<Ipc>, TransportError> {
+        self.node
+            .service_builder(&Self::service_name(wake.name())?)
+            .event()
+            .open_or_create()
+            .map_err(|e| err(format!("event `{}`", wake.name()), e))
+    }
+
+    /// Wakes `wake`'s node.
+    pub fn notifier(&self, wake: Wake) -> Result<Notifier, TransportError> {
+        let service = self.event(wake)?;
+        let port = service.notifier_builder().create().map_err(|e| err(format!("notifier on `{}`", wake.name()), e))?;
+        Ok(Notifier { port, _service: service })
+    }
+
+    /// Sleeps until woken as `wake`.
+    pub fn listener(&self, wake: Wake) -> Result<Listener, TransportError> {
+        let service = self.event(wake)?;
+        let port = service.listener_builder().create().map_err(|e| err(format!("listener on `{}`", wake.name()), e))?;
+        Ok(Listener { port, _service: service })
+    }
+}
+
+impl<T: Topic> Publisher<T> {
+    /// Copies `value` into a loaned shared-memory sample and publishes it.
+    pub fn send(&self, value: &T) -> Result<(), TransportError> {
+        let sample = self.port.loan_uninit().map_err(|e| err(format!("loan on `{}`", T::NAME), e))?;
+        sample
+            .write_payload(*value)
+            .send()
+            .map_err(|e| err(format!("send on `{}`", T::NAME), e))?;
+        Ok(())
+    }
+}
+
+impl<T: Topic> Subscriber<T> {
+    /// The newest sample since the last call, if any (older ones are dropped).
+    pub fn latest(&self) -> Result<Option<T>, TransportError> {
+        let mut out = None;
+        while let Some(sample) = self.port.receive().map_err(|e| err(format!("receive on `{}`", T::NAME), e))? {
+            out = Some(*sample);
+        }
+        Ok(out)
+    }
+}
+
+impl Notifier {
+    pub fn notify(&self) -> Result<(), TransportError> {
+        self.port.notify().map(|_| ()).map_err(|e| err("notify", e))
+    }
+}
+
+impl Listener {
+    /// Waits up to `timeout` for a wake-up; true if woken. Drains every pending wake-up so
+    /// that none is left to spin on.
+    pub fn wait(&self, timeout: Duration) -> Result<bool, TransportError> {
+        let n = self.port.timed_wait(|_| {}, timeout).map_err(|e| err("wait", e))?;
+        Ok(n > 0)
+    }
+}

@@ -1,0 +1,16 @@
+//! How the nodes talk: iceoryx2 zero-copy shared memory.
+//!
+//! * [`Topic`]: each message type has one topic, named `<run>/<node>/<what>`.
+//! * [`Bus`]: a node's iceoryx2 node with the run's isolated configuration; opens a publisher,
+//!   a latest-value subscriber, a wake-up notifier or listener in one line each.
+//! * [`deadline`]: sleeping until absolute deadlines of the monotonic clock (1 kHz loops).
+//! * [`cleanup_stale`]: removes what crashed runs left behind.
+
+mod bus;
+pub mod deadline;
+mod error;
+mod topic;
+
+pub use bus::{Bus, Listener, Notifier, Publisher, Subscriber, cleanup_stale, run_config};
+pub use error::TransportError;
+pub use topic::{Topic, Wake};
