@@ -31,7 +31,13 @@ impl BaseUnit {
 
     /// The command for update tick `k` from the latest inputs: the scheduled (lock-step) form,
     /// where the hold is the controller's.
-    pub fn step(&mut self, k: u64, state: &PlantState, arm: &ArmCommand, pc: &PcCommand) -> BaseCommand {
+    pub fn step(
+        &mut self,
+        k: u64,
+        state: &PlantState,
+        arm: &ArmCommand,
+        pc: &PcCommand,
+    ) -> BaseCommand {
         let f_b = self.controller.tick(k, &Self::input(state, arm));
         self.command(k, state, f_b.into(), pc)
     }

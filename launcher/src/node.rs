@@ -56,7 +56,8 @@ impl NodeShell {
             .init();
         let stop = Arc::new(AtomicBool::new(false));
         let flag = stop.clone();
-        ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst)).context("installing the SIGINT/SIGTERM handler")?;
+        ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))
+            .context("installing the SIGINT/SIGTERM handler")?;
         let setup = Setup::load(&args.scenario)?;
         tracing::debug!(node = name, "scenario loaded");
         Ok(NodeShell { args, setup, stop })

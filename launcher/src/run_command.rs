@@ -27,15 +27,28 @@ struct Running {
 
 fn node_binary(bin: &str) -> Result<PathBuf> {
     let exe = std::env::current_exe().context("locating the launcher executable")?;
-    let p = exe.parent().map(|d| d.join(bin)).ok_or_else(|| anyhow!("no folder for {}", exe.display()))?;
+    let p = exe
+        .parent()
+        .map(|d| d.join(bin))
+        .ok_or_else(|| anyhow!("no folder for {}", exe.display()))?;
     if !p.exists() {
-        bail!("node binary {} not found (build the launcher package: cargo build -p launcher)", p.display());
+        bail!(
+            "node binary {} not found (build the launcher package: cargo build -p launcher)",
+            p.display()
+        );
     }
     Ok(p)
 }
 
 /// Starts one node; it dies with the launcher (PR_SET_PDEATHSIG), whatever kills the launcher.
-fn spawn(name: &'static str, bin: &str, scenario: &Path, mode: Mode, prefix: &str, out: &Path) -> Result<(Running, ChildStdout)> {
+fn spawn(
+    name: &'static str,
+    bin: &str,
+    scenario: &Path,
+    mode: Mode,
+    prefix: &str,
+    out: &Path,
+) -> Result<(Running, ChildStdout)> {
     let mut cmd = Command::new(node_binary(bin)?);
     cmd.arg("--scenario")
         .arg(scenario)
@@ -59,7 +72,10 @@ fn spawn(name: &'static str, bin: &str, scenario: &Path, mode: Mode, prefix: &st
         });
     }
     let mut child = cmd.spawn().with_context(|| format!("starting {name}"))?;
-    let stdout = child.stdout.take().ok_or_else(|| anyhow!("{name}: no stdout"))?;
+    let stdout = child
+        .stdout
+        .take()
+        .ok_or_else(|| anyhow!("{name}: no stdout"))?;
     Ok((Running { name, child }, stdout))
 }
 
@@ -84,7 +100,11 @@ fn stop_all(nodes: &mut [Running], grace: Duration) {
         }
     }
     let t0 = Instant::now();
-    while t0.elapsed() < grace && nodes.iter_mut().any(|n| matches!(n.child.try_wait(), Ok(None))) {
+    while t0.elapsed() < grace
+        && nodes
+            .iter_mut()
+            .any(|n| matches!(n.child.try_wait(), Ok(None)))
+    {
         std::thread::sleep(Duration::from_millis(5));
     }
     for n in nodes.iter_mut() {
@@ -95,18 +115,39 @@ fn stop_all(nodes: &mut [Running], grace: Duration) {
     }
 }
 
-pub fn run(scenario: &Path, mode: Mode, out: &Path, prefix: &str, figures: bool) -> Result<ExitCode> {
+pub fn run(
+    scenario: &Path,
+    mode: Mode,
+    out: &Path,
+    prefix: &str,
+    figures: bool,
+) -> Result<ExitCode> {
     let setup = Setup::load(scenario)?;
     let config = transport::run_config(prefix)?;
     let removed = transport::cleanup_stale(&config)?;
     if removed > 0 {
-        tracing::warn!(removed, "removed the resources of nodes of an earlier run that died");
+        tracing::warn!(
+            node = "launcher",
+            removed,
+            "removed the resources of nodes of an earlier run that died"
+        );
     }
-    std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
+    let alive = transport::alive_nodes(&config)?;
+    if alive > 0 {
+        bail!(
+            "another run is active on the iceoryx2 prefix `{prefix}` ({alive} live nodes); stop it or pass another --prefix"
+        );
+    }
+    if transport::remove_run_files(&config, prefix) > 0 {
+        tracing::debug!(node = "launcher", "removed files left by an earlier run");
+    }
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
 
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
-    ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst)).context("installing the SIGINT/SIGTERM handler")?;
+    ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))
+        .context("installing the SIGINT/SIGTERM handler")?;
 
     let (tx, rx) = mpsc::channel();
     let mut nodes: Vec<Running> = Vec::new();
@@ -150,7 +191,11 @@ pub fn run(scenario: &Path, mode: Mode, out: &Path, prefix: &str, figures: bool)
                     if n.name == "plant" && status.success() {
                         return Ok(());
                     }
-                    bail!("node {} exited ({status}) at {:.3} s", n.name, start.elapsed().as_secs_f64());
+                    bail!(
+                        "node {} exited ({status}) at {:.3} s",
+                        n.name,
+                        start.elapsed().as_secs_f64()
+                    );
                 }
             }
             std::thread::sleep(Duration::from_millis(10));
@@ -159,11 +204,14 @@ pub fn run(scenario: &Path, mode: Mode, out: &Path, prefix: &str, figures: bool)
     // The plant stops itself on an interrupt and finishes the recording; give it a moment.
     stop_all(&mut nodes, Duration::from_millis(900));
     let _ = transport::cleanup_stale(&config);
+    transport::remove_run_files(&config, prefix);
     result?;
     let summary_path = out.join("summary.json");
-    let json = std::fs::read_to_string(&summary_path).with_context(|| format!("{}: the plant wrote no summary", summary_path.display()))?;
+    let json = std::fs::read_to_string(&summary_path)
+        .with_context(|| format!("{}: the plant wrote no summary", summary_path.display()))?;
     if figures {
-        report::render_run(out).with_context(|| format!("{}: drawing the figures", out.display()))?;
+        report::render_run(out)
+            .with_context(|| format!("{}: drawing the figures", out.display()))?;
     }
     println!("{json}");
     Ok(ExitCode::SUCCESS)

@@ -24,7 +24,8 @@ pub fn sim(scenario: &Path, out: &Path, figures: bool) -> Result<ExitCode> {
     }
     let (_, json) = files.finish(&setup, outcome.trip, wall, None)?;
     if figures {
-        report::render_run(out).with_context(|| format!("{}: drawing the figures", out.display()))?;
+        report::render_run(out)
+            .with_context(|| format!("{}: drawing the figures", out.display()))?;
     }
     println!("{json}");
     Ok(ExitCode::SUCCESS)

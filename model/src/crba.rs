@@ -1,6 +1,6 @@
 //! Composite rigid-body algorithm: the mass matrix `H` of eq. (1).
 
-use crate::kinematics::joint_transform;
+use crate::kinematics::joint_transform_into;
 use crate::spatial::{Force, Inertia, Se3};
 use crate::{AxisKind, Body, Configuration, Data, Model};
 use nalgebra::{DMatrix, Matrix3, Vector3};
@@ -34,22 +34,24 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, cfg: &Configuration) -> &'a D
     // Column-major `nv x nv`; joint `i` (body `i`) is row and column `5 + i`.
     let hs = h.as_mut_slice();
     ycrb[0] = model.bodies[0].inertia;
+    // The joint transforms first: libm's sincos saves and restores the rounding mode, which
+    // stalls the floating-point work around it, so it stays out of the sweep.
     for i in 1..nb {
         let body = &model.bodies[i];
         ycrb[i] = body.inertia;
         fcrb_at[i] = i;
+        let x = &mut li_m[i];
         match plane(body) {
             Some(k) => {
                 let (s, c) = (cfg.q[i - 1] * k.sign).sin_cos();
-                let m = &mut li_m[i];
-                m.translation = body.placement.translation;
-                m.rotation = Matrix3::identity();
-                m.rotation[(k.a, k.a)] = c;
-                m.rotation[(k.b, k.a)] = s;
-                m.rotation[(k.a, k.b)] = -s;
-                m.rotation[(k.b, k.b)] = c;
+                x.translation = body.placement.translation;
+                x.rotation = Matrix3::identity();
+                x.rotation[(k.a, k.a)] = c;
+                x.rotation[(k.b, k.a)] = s;
+                x.rotation[(k.a, k.b)] = -s;
+                x.rotation[(k.b, k.b)] = c;
             }
-            None => li_m[i] = joint_transform(body, cfg.q[i - 1]),
+            None => joint_transform_into(body, cfg.q[i - 1], x),
         }
     }
     for j in (1..nb).rev() {
@@ -64,16 +66,19 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, cfg: &Configuration) -> &'a D
         let cj = 5 + j;
         hs[cj * nv + cj] = s.dot(&fj.angular);
         fcrb[j] = fj;
+        let cols = Columns {
+            fcrb: &mut fcrb[j..],
+            at: &mut fcrb_at[j..],
+            j,
+            p,
+        };
         let x = &li_m[j];
         if p == 0 {
-            *yp += x.act_inertia(yj);
+            add_transformed(x, yj, yp);
             // Base rows: the forces in base coordinates, rotated to world, in one transform.
             let xw = Se3::new(r * x.rotation, r * x.translation);
-            for i in j..nb {
-                if fcrb_at[i] != j {
-                    continue;
-                }
-                let f = xw.act_force(&fcrb[i]);
+            cols.for_each(|i, f| {
+                let f = xw.act_force(f);
                 let ci = 5 + i;
                 for k in 0..3 {
                     hs[ci * nv + k] = f.linear[k];
@@ -81,34 +86,44 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, cfg: &Configuration) -> &'a D
                     hs[k * nv + ci] = f.linear[k];
                     hs[(3 + k) * nv + ci] = f.angular[k];
                 }
-            }
+            });
             continue;
         }
-        let sp = &model.bodies[p].axis;
-        let cols = Columns {
-            fcrb: &mut fcrb[j..],
-            at: &mut fcrb_at[j..],
-            j,
-            p,
-        };
+        let parent = &model.bodies[p];
         let cp = 5 + p;
         let mut put = |i: usize, f: &Force| {
-            let v = sp.dot(&f.angular);
+            let v = match parent.axis_kind {
+                AxisKind::Coordinate { index, sign } => sign * f.angular[index],
+                AxisKind::General => parent.axis.dot(&f.angular),
+            };
             hs[(5 + i) * nv + cp] = v;
             hs[cp * nv + 5 + i] = v;
         };
         match plane(body) {
             Some(k) => {
                 let (c, sn) = (x.rotation[(k.a, k.a)], x.rotation[(k.b, k.a)]);
-                let t = &x.translation;
+                let t = &body.placement.translation;
+                // The shift along one coordinate axis (`T`), or any (`T = 3`).
+                let along = |k: usize| (0..3).all(|l| l == k || t[l] == 0.0);
+                let tk = (0..3).find(|&k| along(k)).unwrap_or(3);
+                macro_rules! step {
+                    ($k:literal) => {
+                        match tk {
+                            0 => plane_step::<$k, 0>(c, sn, t, yj, yp, cols, &mut put),
+                            1 => plane_step::<$k, 1>(c, sn, t, yj, yp, cols, &mut put),
+                            2 => plane_step::<$k, 2>(c, sn, t, yj, yp, cols, &mut put),
+                            _ => plane_step::<$k, 3>(c, sn, t, yj, yp, cols, &mut put),
+                        }
+                    };
+                }
                 match k.a {
-                    0 => plane_step::<2>(c, sn, t, yj, yp, cols, &mut put),
-                    1 => plane_step::<0>(c, sn, t, yj, yp, cols, &mut put),
-                    _ => plane_step::<1>(c, sn, t, yj, yp, cols, &mut put),
+                    0 => step!(2),
+                    1 => step!(0),
+                    _ => step!(1),
                 }
             }
             None => {
-                *yp += x.act_inertia(yj);
+                add_transformed(x, yj, yp);
                 cols.for_each(|i, f| {
                     *f = x.act_force(f);
                     put(i, f);
@@ -192,7 +207,7 @@ impl Columns<'_> {
 /// the subtree's columns, with `X` the rotation `(c, s)` in the plane `(K + 1, K + 2)` and the
 /// shift `t`, written out on the entries it mixes.
 #[inline(always)]
-fn plane_step<const K: usize>(
+fn plane_step<const K: usize, const T: usize>(
     c: f64,
     s: f64,
     t: &Vector3<f64>,
@@ -231,13 +246,34 @@ fn plane_step<const K: usize>(
         ir[(x, y)] = v;
         ir[(y, x)] = v;
     }
-    if std::env::var_os("NOIN").is_none() { add_shifted(m, &hr, &ir, t, yp); }
-    if std::env::var_os("NOCOL").is_none() { cols.for_each(|i, f| {
+    add_shifted(m, &hr, &ir, t, yp);
+    cols.for_each(|i, f| {
         rot(&mut f.linear);
         rot(&mut f.angular);
-        f.angular += t.cross(&f.linear);
+        if T < 3 {
+            let (t1, t2) = ((T + 1) % 3, (T + 2) % 3);
+            f.angular[t1] -= t[T] * f.linear[t2];
+            f.angular[t2] += t[T] * f.linear[t1];
+        } else {
+            f.angular += t.cross(&f.linear);
+        }
         put(i, f);
-    }); }
+    });
+}
+
+/// `out += X Y` for any transform `X`: the rotated `h` and `R io R^T` (upper triangle), shifted.
+#[inline(always)]
+fn add_transformed(x: &Se3, y: &Inertia, out: &mut Inertia) {
+    let r = &x.rotation;
+    let hr = r * y.h;
+    let rm = r * y.io;
+    let mut ir = Matrix3::zeros();
+    for a in 0..3 {
+        for b in a..3 {
+            ir[(a, b)] = rm.row(a).dot(&r.row(b));
+        }
+    }
+    add_shifted(y.mass, &hr, &ir, &x.translation, out);
 }
 
 /// `out += ` the inertia `(m, h, io)` shifted by `t` (parallel-axis theorem as in
@@ -261,4 +297,85 @@ fn add_shifted(m: f64, h: &Vector3<f64>, io: &Matrix3<f64>, t: &Vector3<f64>, ou
     o[(2, 0)] += xz;
     o[(1, 2)] += yz;
     o[(2, 1)] += yz;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ModelOptions, rnea};
+    use nalgebra::{DVector, UnitQuaternion};
+
+    /// A branched tree that takes every path: joints on the base (identity and rotated
+    /// placements), general and coordinate axes, shifts along one axis or any, a fixed joint
+    /// with a rotation in between, and body numbers that are not depth-first.
+    const TREE: &str = r#"<robot name="tree">
+      <link name="base"><inertial><origin xyz="0.1 0 -0.05"/><mass value="20"/>
+        <inertia ixx="2" ixy="0.1" ixz="0" iyy="3" iyz="0.2" izz="4"/></inertial></link>
+      <link name="a"><inertial><origin xyz="0 0.05 0.1" rpy="0.3 0 0.2"/><mass value="2"/>
+        <inertia ixx="0.02" ixy="0" ixz="0.001" iyy="0.03" iyz="0" izz="0.01"/></inertial></link>
+      <link name="b"><inertial><origin xyz="0.02 0 0.1"/><mass value="1.5"/>
+        <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.015"/></inertial></link>
+      <link name="c"><inertial><origin xyz="0 0 0.1"/><mass value="1"/>
+        <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.005"/></inertial></link>
+      <link name="d"><inertial><origin xyz="0.05 0.01 0"/><mass value="0.8"/>
+        <inertia ixx="0.004" ixy="0.0005" ixz="0" iyy="0.006" iyz="0" izz="0.005"/></inertial></link>
+      <link name="e"/>
+      <link name="f"><inertial><origin xyz="0 0 0.05"/><mass value="0.5"/>
+        <inertia ixx="0.002" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.001"/></inertial></link>
+      <link name="h"><inertial><origin xyz="0 0 0.1"/><mass value="0.6"/>
+        <inertia ixx="0.003" ixy="0" ixz="0" iyy="0.003" iyz="0" izz="0.001"/></inertial></link>
+      <link name="g"><inertial><origin xyz="0 0.03 0.02"/><mass value="0.7"/>
+        <inertia ixx="0.003" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.003"/></inertial></link>
+      <joint name="ja" type="revolute"><parent link="base"/><child link="a"/>
+        <origin xyz="0.2 0 0.1"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+      <joint name="jb" type="continuous"><parent link="base"/><child link="b"/>
+        <origin xyz="-0.2 0.1 0" rpy="0.4 -0.3 0.2"/><axis xyz="0.3 0.4 0.866"/></joint>
+      <joint name="jh" type="revolute"><parent link="b"/><child link="h"/>
+        <origin xyz="0 0 0.2"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+      <joint name="jc" type="revolute"><parent link="a"/><child link="c"/>
+        <origin xyz="0 0 0.3"/><axis xyz="0 -1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+      <joint name="jd" type="revolute"><parent link="a"/><child link="d"/>
+        <origin xyz="0.1 -0.2 0.3"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+      <joint name="je" type="fixed"><parent link="c"/><child link="e"/>
+        <origin xyz="0 0 0.2" rpy="0 1.2 0"/></joint>
+      <joint name="jf" type="revolute"><parent link="e"/><child link="f"/>
+        <origin xyz="0 0.1 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+      <joint name="jg" type="revolute"><parent link="d"/><child link="g"/>
+        <origin xyz="0.15 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+    </robot>"#;
+
+    #[test]
+    fn every_path_matches_rnea_columns() {
+        let opts = ModelOptions {
+            ee_link: Some("f".into()),
+            ..Default::default()
+        };
+        let model = Model::from_urdf_str(TREE, &opts).expect("tree loads");
+        let parents: Vec<_> = model.bodies.iter().map(|b| b.parent).collect();
+
+        // Siblings are numbered before their subtrees: the subtree of 4 is {4, 7}.
+        let expected = [0, 0, 1, 0, 3, 3, 5, 4];
+        assert_eq!(parents[1..], expected[1..].map(Some));
+        let flags: Vec<_> = model.bodies.iter().map(|b| b.placement_is_translation).collect();
+        assert_eq!(flags, [true, true, false, true, true, true, false, true]);
+        let nv = model.nv();
+        let mut data = Data::new(&model);
+        for k in 0..5 {
+            let x = k as f64;
+            let cfg = Configuration {
+                base_pos: Vector3::new(0.1 * x, -0.2, 0.3),
+                base_quat: UnitQuaternion::from_euler_angles(0.3 + x, -0.2, 0.5 * x),
+                q: DVector::from_fn(model.nj(), |i, _| 0.7 * x - 0.9 * i as f64),
+            };
+            let h = crba(&model, &mut data, &cfg).clone();
+            let zero = DVector::zeros(nv);
+            let bias = rnea(&model, &mut data, &cfg, &zero, &zero).clone();
+            for i in 0..nv {
+                let e = DVector::from_fn(nv, |r, _| if r == i { 1.0 } else { 0.0 });
+                let col = rnea(&model, &mut data, &cfg, &zero, &e) - &bias;
+                let err = (&col - h.column(i)).norm() / h.norm();
+                assert!(err < 1e-13, "column {i}: {err:e}");
+            }
+        }
+    }
 }

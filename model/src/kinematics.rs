@@ -35,6 +35,28 @@ pub fn joint_transform(body: &Body, qi: f64) -> Se3 {
     Se3::new(rotation, body.placement.translation)
 }
 
+/// [`joint_transform`] written in place, for CRBA: there, copying a returned `Se3` into the
+/// workspace stalls (the copy's wide loads wait on the narrow stores that built it).
+#[inline]
+pub fn joint_transform_into(body: &Body, qi: f64, out: &mut Se3) {
+    let a = &body.placement.rotation;
+    out.translation = body.placement.translation;
+    match body.axis_kind {
+        AxisKind::Coordinate { index, sign } => {
+            let (s, c) = (qi * sign).sin_cos();
+            let k1 = (index + 1) % 3;
+            let k2 = (index + 2) % 3;
+            for r in 0..3 {
+                let (x, y) = (a[(r, k1)], a[(r, k2)]);
+                out.rotation[(r, k1)] = x * c + y * s;
+                out.rotation[(r, k2)] = y * c - x * s;
+                out.rotation[(r, index)] = a[(r, index)];
+            }
+        }
+        AxisKind::General => out.rotation = joint_transform(body, qi).rotation,
+    }
+}
+
 /// Pose of the base frame (at the base centre of mass) in world.
 #[inline]
 pub fn base_pose(cfg: &Configuration) -> Se3 {

@@ -24,7 +24,11 @@ impl RunFiles {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
         let csv = dir.join("recording.csv");
         let file = File::create(&csv).map_err(io(&csv))?;
-        let recorder = CsvRecorder::new(BufWriter::with_capacity(1 << 20, file), setup.file.record.every).map_err(io(&csv))?;
+        let recorder = CsvRecorder::new(
+            BufWriter::with_capacity(1 << 20, file),
+            setup.file.record.every,
+        )
+        .map_err(io(&csv))?;
         Ok(Self {
             dir: dir.to_path_buf(),
             recorder,
@@ -47,7 +51,9 @@ impl RunFiles {
     ) -> std::io::Result<(Summary, String)> {
         let csv = self.dir.join("recording.csv");
         self.recorder.finish().map_err(io(&csv))?;
-        let summary = self.summary.finish(&setup.file.name, &setup.file.verdict, trip, wall_s);
+        let summary = self
+            .summary
+            .finish(&setup.file.name, &setup.file.verdict, trip, wall_s);
         let mut value = serde_json::to_value(&summary).map_err(std::io::Error::other)?;
         if let (Some((key, v)), Some(obj)) = (extra, value.as_object_mut()) {
             obj.insert(key.to_string(), v);

@@ -42,7 +42,14 @@ impl<'a> TickMaker<'a> {
 
     /// The period that starts at `state` (the plant's message) under the commands just given to
     /// the plant.
-    pub fn make(&mut self, plant: &PlantUnit, state: PlantState, arm: ArmCommand, base: BaseCommand, pc: PcCommand) -> Tick {
+    pub fn make(
+        &mut self,
+        plant: &PlantUnit,
+        state: PlantState,
+        arm: ArmCommand,
+        base: BaseCommand,
+        pc: PcCommand,
+    ) -> Tick {
         let (setup, model) = (self.setup, &self.setup.model);
         let s = plant.state();
         forward_kinematics(model, &mut self.data, &s.cfg);
@@ -52,7 +59,12 @@ impl<'a> TickMaker<'a> {
             &s.cfg.base_pos,
             &self.data.o_m[0].rotation,
         );
-        let ee_err = pose_errors(&setup.ee_desired.0, &setup.ee_desired.1, &self.data.ee.translation, &self.data.ee.rotation);
+        let ee_err = pose_errors(
+            &setup.ee_desired.0,
+            &setup.ee_desired.1,
+            &self.data.ee.translation,
+            &self.data.ee.rotation,
+        );
         Tick {
             state,
             arm,

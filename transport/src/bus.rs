@@ -11,7 +11,8 @@ type Ipc = ipc::Service;
 /// parallel tests never share a service.
 pub fn run_config(prefix: &str) -> Result<Config, TransportError> {
     let mut config = Config::global_config().clone();
-    config.global.prefix = FileName::new(prefix.as_bytes()).map_err(|e| err(format!("prefix `{prefix}`"), e))?;
+    config.global.prefix =
+        FileName::new(prefix.as_bytes()).map_err(|e| err(format!("prefix `{prefix}`"), e))?;
     Ok(config)
 }
 
@@ -29,6 +30,45 @@ pub fn cleanup_stale(config: &Config) -> Result<usize, TransportError> {
     })
     .map_err(|e| err("listing nodes", e))?;
     Ok(removed)
+}
+
+/// How many nodes of this configuration are alive (another run on the same prefix).
+pub fn alive_nodes(config: &Config) -> Result<usize, TransportError> {
+    let mut alive = 0;
+    Node::<Ipc>::list(config, |state| {
+        if let NodeState::Alive(_) = state {
+            alive += 1;
+        }
+        CallbackProgression::Continue
+    })
+    .map_err(|e| err("listing nodes", e))?;
+    Ok(alive)
+}
+
+/// Removes every file of the run `prefix` from `/dev/shm` and the iceoryx2 root folder
+/// (iceoryx2 keeps a per-prefix management segment after its last node is gone). Call it only
+/// when no node of the run is alive. Returns the number of files removed.
+pub fn remove_run_files(config: &Config, prefix: &str) -> usize {
+    let root = std::path::PathBuf::from(config.global.root_path().to_string());
+    let mut removed = 0;
+    let mut dirs = vec![std::path::PathBuf::from("/dev/shm"), root];
+    while let Some(dir) = dirs.pop() {
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            let path = e.path();
+            let is_dir = e.file_type().map(|t| t.is_dir()).unwrap_or(false);
+            if is_dir && !dir.starts_with("/dev/shm") {
+                dirs.push(path);
+            } else if e.file_name().to_string_lossy().starts_with(prefix)
+                && std::fs::remove_file(&path).is_ok()
+            {
+                removed += 1;
+            }
+        }
+    }
+    removed
 }
 
 /// A node on the bus. Signal handling is left to the process (`ctrlc`), as iceoryx2's own
@@ -82,7 +122,12 @@ impl Bus {
         ServiceName::new(name).map_err(|e| err(format!("service name `{name}`"), e))
     }
 
-    fn pubsub<T: Topic>(&self) -> Result<iceoryx2::service::port_factory::publish_subscribe::PortFactory<Ipc, T, ()>, TransportError> {
+    fn pubsub<T: Topic>(
+        &self,
+    ) -> Result<
+        iceoryx2::service::port_factory::publish_subscribe::PortFactory<Ipc, T, ()>,
+        TransportError,
+    > {
         self.node
             .service_builder(&Self::service_name(T::NAME)?)
             .publish_subscribe::<T>()
@@ -97,8 +142,14 @@ impl Bus {
 
     pub fn publisher<T: Topic>(&self) -> Result<Publisher<T>, TransportError> {
         let service = self.pubsub::<T>()?;
-        let port = service.publisher_builder().create().map_err(|e| err(format!("publisher on `{}`", T::NAME), e))?;
-        Ok(Publisher { port, _service: service })
+        let port = service
+            .publisher_builder()
+            .create()
+            .map_err(|e| err(format!("publisher on `{}`", T::NAME), e))?;
+        Ok(Publisher {
+            port,
+            _service: service,
+        })
     }
 
     pub fn subscriber<T: Topic>(&self) -> Result<Subscriber<T>, TransportError> {
@@ -108,10 +159,16 @@ impl Bus {
             .buffer_size(1)
             .create()
             .map_err(|e| err(format!("subscriber on `{}`", T::NAME), e))?;
-        Ok(Subscriber { port, _service: service })
+        Ok(Subscriber {
+            port,
+            _service: service,
+        })
     }
 
-    fn event(&self, wake: Wake) -> Result<iceoryx2::service::port_factory::event::PortFactory<Ipc>, TransportError> {
+    fn event(
+        &self,
+        wake: Wake,
+    ) -> Result<iceoryx2::service::port_factory::event::PortFactory<Ipc>, TransportError> {
         self.node
             .service_builder(&Self::service_name(wake.name())?)
             .event()
@@ -122,22 +179,37 @@ impl Bus {
     /// Wakes `wake`'s node.
     pub fn notifier(&self, wake: Wake) -> Result<Notifier, TransportError> {
         let service = self.event(wake)?;
-        let port = service.notifier_builder().create().map_err(|e| err(format!("notifier on `{}`", wake.name()), e))?;
-        Ok(Notifier { port, _service: service })
+        let port = service
+            .notifier_builder()
+            .create()
+            .map_err(|e| err(format!("notifier on `{}`", wake.name()), e))?;
+        Ok(Notifier {
+            port,
+            _service: service,
+        })
     }
 
     /// Sleeps until woken as `wake`.
     pub fn listener(&self, wake: Wake) -> Result<Listener, TransportError> {
         let service = self.event(wake)?;
-        let port = service.listener_builder().create().map_err(|e| err(format!("listener on `{}`", wake.name()), e))?;
-        Ok(Listener { port, _service: service })
+        let port = service
+            .listener_builder()
+            .create()
+            .map_err(|e| err(format!("listener on `{}`", wake.name()), e))?;
+        Ok(Listener {
+            port,
+            _service: service,
+        })
     }
 }
 
 impl<T: Topic> Publisher<T> {
     /// Copies `value` into a loaned shared-memory sample and publishes it.
     pub fn send(&self, value: &T) -> Result<(), TransportError> {
-        let sample = self.port.loan_uninit().map_err(|e| err(format!("loan on `{}`", T::NAME), e))?;
+        let sample = self
+            .port
+            .loan_uninit()
+            .map_err(|e| err(format!("loan on `{}`", T::NAME), e))?;
         sample
             .write_payload(*value)
             .send()
@@ -150,7 +222,11 @@ impl<T: Topic> Subscriber<T> {
     /// The newest sample since the last call, if any (older ones are dropped).
     pub fn latest(&self) -> Result<Option<T>, TransportError> {
         let mut out = None;
-        while let Some(sample) = self.port.receive().map_err(|e| err(format!("receive on `{}`", T::NAME), e))? {
+        while let Some(sample) = self
+            .port
+            .receive()
+            .map_err(|e| err(format!("receive on `{}`", T::NAME), e))?
+        {
             out = Some(*sample);
         }
         Ok(out)
@@ -167,7 +243,10 @@ impl Listener {
     /// Waits up to `timeout` for a wake-up; true if woken. Drains every pending wake-up so
     /// that none is left to spin on.
     pub fn wait(&self, timeout: Duration) -> Result<bool, TransportError> {
-        let n = self.port.timed_wait(|_| {}, timeout).map_err(|e| err("wait", e))?;
+        let n = self
+            .port
+            .timed_wait(|_| {}, timeout)
+            .map_err(|e| err("wait", e))?;
         Ok(n > 0)
     }
 }

@@ -11,6 +11,9 @@ pub mod deadline;
 mod error;
 mod topic;
 
-pub use bus::{Bus, Listener, Notifier, Publisher, Subscriber, cleanup_stale, run_config};
+pub use bus::{
+    Bus, Listener, Notifier, Publisher, Subscriber, alive_nodes, cleanup_stale, remove_run_files,
+    run_config,
+};
 pub use error::TransportError;
 pub use topic::{Topic, Wake};

@@ -21,8 +21,11 @@ fn main() -> Result<()> {
     let mut cmd = BaseCommand::default();
     match shell.args.mode {
         Mode::Lockstep => {
-            let (mut state_line, mut arm_line, mut pc_line) =
-                (DelayLine::new(d.state_to_base), DelayLine::new(d.arm_to_base), DelayLine::new(d.pc_to_base));
+            let (mut state_line, mut arm_line, mut pc_line) = (
+                DelayLine::new(d.state_to_base),
+                DelayLine::new(d.arm_to_base),
+                DelayLine::new(d.pc_to_base),
+            );
             let wake = bus.listener(Wake::Base)?;
             let next = bus.notifier(Wake::Passivity)?;
             shell.ready("base_ctrl");
@@ -30,7 +33,9 @@ fn main() -> Result<()> {
                 if !wake.wait(POLL)? {
                     continue;
                 }
-                let Some(now) = state_in.latest()? else { continue };
+                let Some(now) = state_in.latest()? else {
+                    continue;
+                };
                 state_line.push(now);
                 if let Some(a) = arm_in.latest()? {
                     arm_line.push(a);
@@ -57,7 +62,9 @@ fn main() -> Result<()> {
             let (mut s, mut a, mut p) = (None, ArmCommand::default(), PcCommand::default());
             while !shell.stopped() {
                 // Wake every T_m to keep the latest inputs, compute every T_b.
-                deadline::sleep_until(next.min(deadline::now_ns() + (setup.file.t_m_s * 1e9) as u64));
+                deadline::sleep_until(
+                    next.min(deadline::now_ns() + (setup.file.t_m_s * 1e9) as u64),
+                );
                 if let Some(x) = state_in.latest()? {
                     s = Some(x);
                 }

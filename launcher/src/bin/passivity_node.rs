@@ -29,7 +29,10 @@ fn main() -> Result<()> {
     };
     match shell.args.mode {
         Mode::Lockstep => {
-            let (mut state_line, mut base_line) = (DelayLine::new(d.state_to_passivity), DelayLine::new(d.base_to_passivity));
+            let (mut state_line, mut base_line) = (
+                DelayLine::new(d.state_to_passivity),
+                DelayLine::new(d.base_to_passivity),
+            );
             let wake = bus.listener(Wake::Passivity)?;
             let next = bus.notifier(Wake::Plant)?;
             shell.ready("passivity");

@@ -25,7 +25,11 @@ fn main() -> Result<()> {
     let mut files = RunFiles::create(&shell.args.out, setup)?;
     let mut plant = setup.plant_unit();
     let mut maker = TickMaker::new(setup);
-    let (mut arm, mut base, mut pc) = (ArmCommand::default(), BaseCommand::default(), PcCommand::default());
+    let (mut arm, mut base, mut pc) = (
+        ArmCommand::default(),
+        BaseCommand::default(),
+        PcCommand::default(),
+    );
     let mut trip = None;
     let start = Instant::now();
     let mut k = 0;
@@ -33,8 +37,11 @@ fn main() -> Result<()> {
         Mode::Lockstep => {
             let first = bus.notifier(Wake::Arm)?;
             let wake = bus.listener(Wake::Plant)?;
-            let (mut arm_line, mut base_line, mut pc_line) =
-                (DelayLine::new(d.arm_to_plant), DelayLine::new(d.base_to_plant), DelayLine::new(d.pc_to_plant));
+            let (mut arm_line, mut base_line, mut pc_line) = (
+                DelayLine::new(d.arm_to_plant),
+                DelayLine::new(d.base_to_plant),
+                DelayLine::new(d.pc_to_plant),
+            );
             shell.ready("plant");
             while k < setup.ticks && !shell.stopped() {
                 let mut state = plant.message();

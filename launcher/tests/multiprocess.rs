@@ -1,0 +1,264 @@
+//! The four node processes over iceoryx2, as `launcher run` starts them. Each test uses its own
+//! iceoryx2 prefix, so the tests run in parallel without sharing a service.
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn prefix(tag: &str) -> String {
+    format!("t{}{tag}_", std::process::id())
+}
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("launcher-mp-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn launcher() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_launcher"));
+    c.current_dir(repo());
+    c
+}
+
+/// Files of the run's prefix left in /dev/shm or under /tmp/iceoryx2.
+fn leftovers(prefix: &str) -> Vec<PathBuf> {
+    let mut found = Vec::new();
+    let mut dirs = vec![PathBuf::from("/dev/shm"), PathBuf::from("/tmp/iceoryx2")];
+    while let Some(d) = dirs.pop() {
+        let Ok(rd) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in rd.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                dirs.push(p);
+            } else if e.file_name().to_string_lossy().starts_with(prefix) {
+                found.push(p);
+            }
+        }
+    }
+    found
+}
+
+/// Node processes whose command line names `prefix`.
+fn live_nodes(prefix: &str) -> Vec<u32> {
+    let mut pids = Vec::new();
+    let Ok(rd) = std::fs::read_dir("/proc") else {
+        return pids;
+    };
+    for e in rd.flatten() {
+        let Ok(pid) = e.file_name().to_string_lossy().parse::<u32>() else {
+            continue;
+        };
+        let Ok(cmd) = std::fs::read(e.path().join("cmdline")) else {
+            continue;
+        };
+        let cmd = String::from_utf8_lossy(&cmd);
+        if cmd.contains("_node") && cmd.contains(prefix) {
+            pids.push(pid);
+        }
+    }
+    pids
+}
+
+fn run_args(c: &mut Command, scenario: &str, mode: &str, out: &Path, prefix: &str) {
+    c.args([
+        "run",
+        scenario,
+        "--mode",
+        mode,
+        "--no-figures",
+        "--prefix",
+        prefix,
+        "--out",
+    ])
+    .arg(out);
+}
+
+fn wait_for(mut f: impl FnMut() -> bool, limit: Duration) -> bool {
+    let t0 = Instant::now();
+    while t0.elapsed() < limit {
+        if f() {
+            return true;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    f()
+}
+
+fn kill(child: &Child, sig: i32) {
+    // SAFETY: kill(2) on our own child.
+    unsafe { libc_kill(child.id() as i32, sig) };
+}
+
+unsafe extern "C" {
+    #[link_name = "kill"]
+    fn libc_kill(pid: i32, sig: i32) -> i32;
+}
+
+#[test]
+fn lockstep_run_records_exactly_what_the_simulation_records() {
+    let (sim_out, run_out, p) = (temp_dir("sim"), temp_dir("lock"), prefix("ls"));
+    let scenario = "scenarios/paper_passivity.toml";
+    let s = launcher()
+        .args(["sim", scenario, "--no-figures", "--out"])
+        .arg(&sim_out)
+        .output()
+        .expect("sim");
+    assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
+    let mut c = launcher();
+    run_args(&mut c, scenario, "lockstep", &run_out, &p);
+    let r = c.output().expect("run");
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let a = std::fs::read(sim_out.join("recording.csv")).expect("sim csv");
+    let b = std::fs::read(run_out.join("recording.csv")).expect("run csv");
+    assert_eq!(a.len(), b.len());
+    assert!(
+        a == b,
+        "the lock-step recording differs from the simulation's"
+    );
+    let sa: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(sim_out.join("summary.json")).expect("s"))
+            .expect("json");
+    let sb: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(run_out.join("summary.json")).expect("s"))
+            .expect("json");
+    assert_eq!(sa["verdict"], sb["verdict"]);
+    assert_eq!(sa["base_error"], sb["base_error"]);
+    assert_eq!(sa["ee_error"], sb["ee_error"]);
+    assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
+    assert!(live_nodes(&p).is_empty());
+    let _ = std::fs::remove_dir_all(&sim_out);
+    let _ = std::fs::remove_dir_all(&run_out);
+}
+
+#[test]
+fn sigterm_stops_every_node_within_a_second_and_keeps_the_recording() {
+    let (out, p) = (temp_dir("term"), prefix("tm"));
+    let mut c = launcher();
+    run_args(
+        &mut c,
+        "scenarios/paper_passivity.toml",
+        "lockstep",
+        &out,
+        &p,
+    );
+    let mut child = c
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("spawn");
+    assert!(
+        wait_for(|| live_nodes(&p).len() == 4, Duration::from_secs(20)),
+        "nodes did not start"
+    );
+    // Let it run a little, so there is something to record.
+    std::thread::sleep(Duration::from_millis(500));
+    let t0 = Instant::now();
+    kill(&child, 15);
+    assert!(
+        wait_for(|| live_nodes(&p).is_empty(), Duration::from_secs(1)),
+        "nodes alive 1 s after SIGTERM: {:?}",
+        live_nodes(&p)
+    );
+    let stopped_in = t0.elapsed();
+    let status = child.wait().expect("wait");
+    assert!(
+        status.success(),
+        "an interrupted run that kept its recording exits 0: {status}"
+    );
+    assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    let ticks = summary["ticks"].as_u64().expect("ticks");
+    let rows = std::fs::read_to_string(out.join("recording.csv"))
+        .expect("csv")
+        .lines()
+        .count() as u64;
+    assert!(
+        ticks > 0 && rows == ticks + 1,
+        "{ticks} ticks, {rows} lines"
+    );
+    eprintln!("stopped in {stopped_in:?} after {ticks} periods");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn a_run_killed_with_sigkill_does_not_block_the_next() {
+    let (out, p) = (temp_dir("kill"), prefix("kl"));
+    let mut c = launcher();
+    run_args(
+        &mut c,
+        "scenarios/paper_passivity.toml",
+        "lockstep",
+        &out,
+        &p,
+    );
+    let mut child = c
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("spawn");
+    assert!(
+        wait_for(|| live_nodes(&p).len() == 4, Duration::from_secs(20)),
+        "nodes did not start"
+    );
+    std::thread::sleep(Duration::from_millis(300));
+    kill(&child, 9);
+    let _ = child.wait();
+    // The nodes die with their parent (PR_SET_PDEATHSIG) and leave their files behind.
+    assert!(
+        wait_for(|| live_nodes(&p).is_empty(), Duration::from_secs(2)),
+        "orphans: {:?}",
+        live_nodes(&p)
+    );
+    // The next run on the same prefix cleans up and runs.
+    let mut c = launcher();
+    let mut short =
+        std::fs::read_to_string(repo().join("scenarios/paper_continuous.toml")).expect("read");
+    short = short
+        .replace("duration_s = 60.0", "duration_s = 1.0")
+        .replace("../robots/", &format!("{}/robots/", repo().display()));
+    let scenario = out.with_extension("toml");
+    std::fs::write(&scenario, short).expect("write");
+    run_args(&mut c, &scenario.to_string_lossy(), "lockstep", &out, &p);
+    let r = c.output().expect("second run");
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
+    let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_file(&scenario);
+}
+
+#[test]
+fn realtime_smoke_run_keeps_time_and_converges() {
+    let (out, p) = (temp_dir("rt"), prefix("rt"));
+    let mut text =
+        std::fs::read_to_string(repo().join("scenarios/paper_continuous.toml")).expect("read");
+    text = text
+        .replace("duration_s = 60.0", "duration_s = 3.0")
+        .replace("../robots/", &format!("{}/robots/", repo().display()));
+    let scenario = out.with_extension("toml");
+    std::fs::write(&scenario, text).expect("write");
+    let mut c = launcher();
+    run_args(&mut c, &scenario.to_string_lossy(), "realtime", &out, &p);
+    let t0 = Instant::now();
+    let r = c.output().expect("run");
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    assert_eq!(summary["ticks"].as_u64(), Some(3000));
+    // Free-running on the wall clock: 3 s of simulated time take about 3 s (no assert on
+    // jitter here: the timing report measures it).
+    assert!(t0.elapsed() >= Duration::from_millis(2900));
+    assert!(summary["stopped"].is_null());
+    assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
+    let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_file(&scenario);
+}
