@@ -41,6 +41,14 @@ pub struct NodeShell {
     stop: Arc<AtomicBool>,
 }
 
+/// Phases of the real-time loops on the shared grid of the monotonic clock, in percent of
+/// `T_m` after the plant's publication: the arm reads the state 20 % into the period, the base
+/// (on its own `T_b` grid) and the observer 40 % in, so each normally sees this period's state
+/// and the plant next period sees their commands.
+pub const ARM_PHASE: u64 = 20;
+pub const BASE_PHASE: u64 = 40;
+pub const PASSIVITY_PHASE: u64 = 40;
+
 /// How long a lock-step node waits for its wake-up before it checks the stop flag again.
 pub const POLL: Duration = Duration::from_millis(100);
 
@@ -70,5 +78,40 @@ impl NodeShell {
     /// Tells the launcher this node's ports are open.
     pub fn ready(&self, name: &str) {
         println!("ready {name}");
+    }
+}
+
+/// Real-time settings for a node's loop, each where the system permits it and with a warning
+/// where it does not: 1 ns timer slack; with `SATBOT_RT_PRIORITY=N` (1-99) in the environment,
+/// SCHED_FIFO at priority N and memory locked (mlockall), so that page faults and ordinary
+/// processes cannot delay a period. Off by default: four FIFO loops can starve a 2-core desktop
+/// if one misbehaves.
+pub fn realtime_setup(node: &str) {
+    transport::deadline::tighten_timer_slack();
+    let Some(prio) = std::env::var("SATBOT_RT_PRIORITY")
+        .ok()
+        .and_then(|v| v.parse::<i32>().ok())
+    else {
+        return;
+    };
+    let param = libc::sched_param {
+        sched_priority: prio.clamp(1, 99),
+    };
+    // SAFETY: plain syscalls on this process with valid arguments.
+    unsafe {
+        if libc::sched_setscheduler(0, libc::SCHED_FIFO, &param) != 0 {
+            tracing::warn!(
+                node,
+                "SCHED_FIFO not permitted here ({}); running with the default scheduler",
+                std::io::Error::last_os_error()
+            );
+        }
+        if libc::mlockall(libc::MCL_CURRENT | libc::MCL_FUTURE) != 0 {
+            tracing::warn!(
+                node,
+                "mlockall not permitted here ({})",
+                std::io::Error::last_os_error()
+            );
+        }
     }
 }

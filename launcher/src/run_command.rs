@@ -109,6 +109,10 @@ fn stop_all(nodes: &mut [Running], grace: Duration) {
     }
     for n in nodes.iter_mut() {
         if let Ok(None) = n.child.try_wait() {
+            tracing::warn!(
+                node = n.name,
+                "did not stop within {grace:?} of SIGTERM; killed"
+            );
             let _ = n.child.kill();
             let _ = n.child.wait();
         }
@@ -149,6 +153,25 @@ pub fn run(
     ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))
         .context("installing the SIGINT/SIGTERM handler")?;
 
+    // A bare loop on absolute 1 ms deadlines beside the nodes, like cyclictest: what the
+    // operating system gives, to compare the stack's figures with.
+    let baseline_stop = Arc::new(AtomicBool::new(false));
+    let baseline = (mode == Mode::Realtime).then(|| {
+        let stop = baseline_stop.clone();
+        let period = (setup.file.t_m_s * 1e9) as u64;
+        std::thread::spawn(move || -> Option<serde_json::Value> {
+            let mut stats = transport::LoopStats::new("baseline").ok()?;
+            launcher::node::realtime_setup("baseline");
+            let mut next = transport::deadline::now_ns() + period;
+            while !stop.load(Ordering::Relaxed) {
+                transport::deadline::sleep_until(next);
+                let woke = transport::deadline::now_ns();
+                stats.cycle(next, woke, transport::deadline::now_ns(), period);
+                next += period;
+            }
+            Some(stats.to_json())
+        })
+    });
     let (tx, rx) = mpsc::channel();
     let mut nodes: Vec<Running> = Vec::new();
     let start = Instant::now();
@@ -205,14 +228,71 @@ pub fn run(
     stop_all(&mut nodes, Duration::from_millis(900));
     let _ = transport::cleanup_stale(&config);
     transport::remove_run_files(&config, prefix);
+    baseline_stop.store(true, Ordering::Relaxed);
+    let baseline = baseline.and_then(|h| h.join().ok().flatten());
     result?;
+    // The nodes' timing reports, printed as they exited.
+    let mut timing = serde_json::Map::new();
+    while let Ok((name, line)) = rx.try_recv() {
+        if let Some(j) = line.strip_prefix("timing ")
+            && let Ok(v) = serde_json::from_str::<serde_json::Value>(j)
+        {
+            timing.insert(name.to_string(), v);
+        }
+    }
+    if let Some(b) = baseline {
+        timing.insert("baseline".to_string(), b);
+    }
     let summary_path = out.join("summary.json");
-    let json = std::fs::read_to_string(&summary_path)
+    let text = std::fs::read_to_string(&summary_path)
         .with_context(|| format!("{}: the plant wrote no summary", summary_path.display()))?;
+    let mut summary: serde_json::Value = serde_json::from_str(&text)
+        .with_context(|| format!("{}: not JSON", summary_path.display()))?;
+    if let Some(obj) = summary.as_object_mut() {
+        obj.insert(
+            "mode".into(),
+            serde_json::json!(format!("{mode:?}").to_lowercase()),
+        );
+        obj.insert("timing".into(), serde_json::Value::Object(timing.clone()));
+    }
+    let json = serde_json::to_string_pretty(&summary)?;
+    std::fs::write(&summary_path, &json)
+        .with_context(|| format!("{}: cannot write", summary_path.display()))?;
+    print_timing(&timing);
     if figures {
         report::render_run(out)
             .with_context(|| format!("{}: drawing the figures", out.display()))?;
     }
     println!("{json}");
     Ok(ExitCode::SUCCESS)
+}
+
+/// The timing table on stderr: one row per loop, microseconds.
+fn print_timing(timing: &serde_json::Map<String, serde_json::Value>) {
+    let f = |v: &serde_json::Value, a: &str, b: &str| {
+        v[a][b]
+            .as_f64()
+            .map(|x| format!("{x:9.1}"))
+            .unwrap_or_else(|| "        -".into())
+    };
+    eprintln!(
+        "{:<10} {:>8} {:>7} | wake p50   p99      max | compute p50  p99      max | state->torque p50  p99   max",
+        "loop", "cycles", "misses"
+    );
+    for (name, v) in timing {
+        eprintln!(
+            "{name:<10} {:>8} {:>7} | {}{}{} | {}{}{} | {}{}{}",
+            v["cycles"].as_u64().unwrap_or(0),
+            v["deadline_misses"].as_u64().unwrap_or(0),
+            f(v, "wake_latency", "p50_us"),
+            f(v, "wake_latency", "p99_us"),
+            f(v, "wake_latency", "max_us"),
+            f(v, "compute", "p50_us"),
+            f(v, "compute", "p99_us"),
+            f(v, "compute", "max_us"),
+            f(v, "state_to_torque_latency", "p50_us"),
+            f(v, "state_to_torque_latency", "p99_us"),
+            f(v, "state_to_torque_latency", "max_us"),
+        );
+    }
 }

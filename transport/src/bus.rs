@@ -10,6 +10,8 @@ type Ipc = ipc::Service;
 /// The iceoryx2 configuration of one run: every file it creates carries `prefix`, so runs and
 /// parallel tests never share a service.
 pub fn run_config(prefix: &str) -> Result<Config, TransportError> {
+    // iceoryx2 warns that no config file was found; its defaults are what we want.
+    set_log_level_from_env_or(LogLevel::Error);
     let mut config = Config::global_config().clone();
     config.global.prefix =
         FileName::new(prefix.as_bytes()).map_err(|e| err(format!("prefix `{prefix}`"), e))?;

@@ -42,3 +42,12 @@ pub fn tighten_timer_slack() {
     // SAFETY: PR_SET_TIMERSLACK takes a plain integer; failure only leaves the default.
     unsafe { libc::prctl(libc::PR_SET_TIMERSLACK, 1 as libc::c_ulong, 0, 0, 0) };
 }
+
+/// The first deadline of a loop: the next multiple of `period_ns` of the monotonic clock (one
+/// full period ahead), plus `phase_ns`. The monotonic clock is the same for every process, so
+/// loops started this way share one grid: the plant at phase 0, the controllers a fixed fraction
+/// of a period later, without any message synchronising them.
+pub fn aligned_start(period_ns: u64, phase_ns: u64) -> u64 {
+    let now = now_ns();
+    (now / period_ns + 2) * period_ns + phase_ns
+}

@@ -9,6 +9,7 @@
 mod bus;
 pub mod deadline;
 mod error;
+mod loop_stats;
 mod topic;
 
 pub use bus::{
@@ -16,4 +17,5 @@ pub use bus::{
     run_config,
 };
 pub use error::TransportError;
+pub use loop_stats::LoopStats;
 pub use topic::{Topic, Wake};

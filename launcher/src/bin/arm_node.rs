@@ -4,7 +4,7 @@ use anyhow::Result;
 use launcher::node::{Mode, NodeShell, POLL};
 use messages::{ArmCommand, PlantState};
 use sim::DelayLine;
-use transport::{Bus, Wake, deadline};
+use transport::{Bus, LoopStats, Wake, deadline};
 
 fn main() -> Result<()> {
     let shell = NodeShell::start("arm_ctrl")?;
@@ -17,6 +17,7 @@ fn main() -> Result<()> {
     let mut unit = setup.arm_unit();
     let mut state_line = DelayLine::new(setup.file.delays.state_to_arm);
     let mut cmd = ArmCommand::default();
+    let mut stats = LoopStats::new("arm_ctrl")?;
     match shell.args.mode {
         Mode::Lockstep => {
             let wake = bus.listener(Wake::Arm)?;
@@ -26,6 +27,7 @@ fn main() -> Result<()> {
                 if !wake.wait(POLL)? {
                     continue;
                 }
+                let t0 = deadline::now_ns();
                 if let Some(s) = state_in.latest()? {
                     state_line.push(s);
                 }
@@ -33,24 +35,29 @@ fn main() -> Result<()> {
                     cmd = unit.step(&s);
                 }
                 out.send(&cmd)?;
+                stats.work(t0, deadline::now_ns());
                 next.notify()?;
             }
         }
         Mode::Realtime => {
-            deadline::tighten_timer_slack();
+            launcher::node::realtime_setup("arm_ctrl");
             shell.ready("arm_ctrl");
             let period = (setup.file.t_m_s * 1e9) as u64;
-            let mut next = deadline::now_ns() + period;
+            let mut next =
+                deadline::aligned_start(period, launcher::node::ARM_PHASE * period / 100);
             while !shell.stopped() {
                 deadline::sleep_until(next);
-                next += period;
+                let woke = deadline::now_ns();
                 if let Some(s) = state_in.latest()? {
                     cmd = unit.step(&s);
                     cmd.stamp_ns = deadline::now_ns();
                     out.send(&cmd)?;
                 }
+                stats.cycle(next, woke, deadline::now_ns(), period);
+                next += period;
             }
         }
     }
+    println!("timing {}", stats.to_json());
     Ok(())
 }

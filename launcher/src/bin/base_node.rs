@@ -4,7 +4,7 @@ use anyhow::Result;
 use launcher::node::{Mode, NodeShell, POLL};
 use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
 use sim::DelayLine;
-use transport::{Bus, Wake, deadline};
+use transport::{Bus, LoopStats, Wake, deadline};
 
 fn main() -> Result<()> {
     let shell = NodeShell::start("base_ctrl")?;
@@ -19,6 +19,7 @@ fn main() -> Result<()> {
     let out = bus.publisher::<BaseCommand>()?;
     let mut unit = setup.base_unit();
     let mut cmd = BaseCommand::default();
+    let mut stats = LoopStats::new("base_ctrl")?;
     match shell.args.mode {
         Mode::Lockstep => {
             let (mut state_line, mut arm_line, mut pc_line) = (
@@ -33,6 +34,7 @@ fn main() -> Result<()> {
                 if !wake.wait(POLL)? {
                     continue;
                 }
+                let t0 = deadline::now_ns();
                 let Some(now) = state_in.latest()? else {
                     continue;
                 };
@@ -51,39 +53,41 @@ fn main() -> Result<()> {
                     cmd = unit.step(now.tick, &s, &a, &p);
                 }
                 out.send(&cmd)?;
+                stats.work(t0, deadline::now_ns());
                 next.notify()?;
             }
         }
         Mode::Realtime => {
-            deadline::tighten_timer_slack();
+            launcher::node::realtime_setup("base_ctrl");
             shell.ready("base_ctrl");
             let period = (setup.file.t_b_s * 1e9) as u64;
-            let mut next = deadline::now_ns();
-            let (mut s, mut a, mut p) = (None, ArmCommand::default(), PcCommand::default());
+            let t_m = (setup.file.t_m_s * 1e9) as u64;
+            let mut next = deadline::aligned_start(period, launcher::node::BASE_PHASE * t_m / 100);
+            let (mut a, mut p) = (ArmCommand::default(), PcCommand::default());
             while !shell.stopped() {
-                // Wake every T_m to keep the latest inputs, compute every T_b.
-                deadline::sleep_until(
-                    next.min(deadline::now_ns() + (setup.file.t_m_s * 1e9) as u64),
-                );
-                if let Some(x) = state_in.latest()? {
-                    s = Some(x);
+                // Sleep a whole T_b: each subscriber keeps only its newest sample meanwhile.
+                // Sliced into 100 ms so that a stop request is seen promptly.
+                while deadline::now_ns() + 100_000_000 < next && !shell.stopped() {
+                    deadline::sleep_until(deadline::now_ns() + 100_000_000);
                 }
+                deadline::sleep_until(next);
+                let woke = deadline::now_ns();
                 if let Some(x) = arm_in.latest()? {
                     a = x;
                 }
                 if let Some(x) = pc_in.latest()? {
                     p = x;
                 }
-                if deadline::now_ns() >= next
-                    && let Some(state) = s
-                {
+                if let Some(state) = state_in.latest()? {
                     cmd = unit.update(&state, &a, &p);
                     cmd.stamp_ns = deadline::now_ns();
                     out.send(&cmd)?;
-                    next += period;
                 }
+                stats.cycle(next, woke, deadline::now_ns(), period);
+                next += period;
             }
         }
     }
+    println!("timing {}", stats.to_json());
     Ok(())
 }

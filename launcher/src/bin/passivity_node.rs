@@ -4,7 +4,7 @@ use anyhow::Result;
 use launcher::node::{Mode, NodeShell, POLL};
 use messages::{BaseCommand, PcCommand, PlantState};
 use sim::DelayLine;
-use transport::{Bus, Wake, deadline};
+use transport::{Bus, LoopStats, Wake, deadline};
 
 fn main() -> Result<()> {
     let shell = NodeShell::start("passivity")?;
@@ -18,6 +18,7 @@ fn main() -> Result<()> {
     let out = bus.publisher::<PcCommand>()?;
     let mut unit = setup.passivity_unit();
     let mut cmd = PcCommand::default();
+    let mut stats = LoopStats::new("passivity")?;
     let mut warned = false;
     let mut step = |s: &PlantState, b: &BaseCommand, cmd: &mut PcCommand| match unit.step(s, b) {
         Ok(c) => *cmd = c,
@@ -40,6 +41,7 @@ fn main() -> Result<()> {
                 if !wake.wait(POLL)? {
                     continue;
                 }
+                let t0 = deadline::now_ns();
                 if let Some(s) = state_in.latest()? {
                     state_line.push(s);
                 }
@@ -50,18 +52,20 @@ fn main() -> Result<()> {
                     step(&s, &base_line.get().unwrap_or_default(), &mut cmd);
                 }
                 out.send(&cmd)?;
+                stats.work(t0, deadline::now_ns());
                 next.notify()?;
             }
         }
         Mode::Realtime => {
-            deadline::tighten_timer_slack();
+            launcher::node::realtime_setup("passivity");
             shell.ready("passivity");
             let period = (setup.file.t_m_s * 1e9) as u64;
-            let mut next = deadline::now_ns() + period;
+            let mut next =
+                deadline::aligned_start(period, launcher::node::PASSIVITY_PHASE * period / 100);
             let mut base = BaseCommand::default();
             while !shell.stopped() {
                 deadline::sleep_until(next);
-                next += period;
+                let woke = deadline::now_ns();
                 if let Some(b) = base_in.latest()? {
                     base = b;
                 }
@@ -70,8 +74,11 @@ fn main() -> Result<()> {
                     cmd.stamp_ns = deadline::now_ns();
                     out.send(&cmd)?;
                 }
+                stats.cycle(next, woke, deadline::now_ns(), period);
+                next += period;
             }
         }
     }
+    println!("timing {}", stats.to_json());
     Ok(())
 }

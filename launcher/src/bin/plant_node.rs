@@ -6,7 +6,7 @@ use launcher::node::{Mode, NodeShell, POLL};
 use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
 use sim::{DelayLine, RunFiles, TickMaker, guard};
 use std::time::{Duration, Instant};
-use transport::{Bus, Wake, deadline};
+use transport::{Bus, LoopStats, Wake, deadline};
 
 /// A lock-step period that takes longer than this means a peer is gone.
 const PEER_TIMEOUT: Duration = Duration::from_secs(5);
@@ -31,6 +31,7 @@ fn main() -> Result<()> {
         PcCommand::default(),
     );
     let mut trip = None;
+    let mut stats = LoopStats::new("plant")?;
     let start = Instant::now();
     let mut k = 0;
     match shell.args.mode {
@@ -63,6 +64,7 @@ fn main() -> Result<()> {
                 if shell.stopped() {
                     break;
                 }
+                let t0 = deadline::now_ns();
                 // Each peer published exactly once this period.
                 arm = arm_in.latest()?.unwrap_or(arm);
                 base = base_in.latest()?.unwrap_or(base);
@@ -82,21 +84,29 @@ fn main() -> Result<()> {
                     break;
                 }
                 plant.step();
+                stats.work(t0, deadline::now_ns());
             }
         }
         Mode::Realtime => {
-            deadline::tighten_timer_slack();
+            launcher::node::realtime_setup("plant");
             shell.ready("plant");
             let period = (setup.file.t_m_s * 1e9) as u64;
-            let mut next = deadline::now_ns();
+            let mut next = deadline::aligned_start(period, 0) - period;
+            deadline::sleep_until(next);
             while k < setup.ticks && !shell.stopped() {
                 let mut state = plant.message();
                 state.stamp_ns = deadline::now_ns();
                 state_out.send(&state)?;
                 next += period;
                 deadline::sleep_until(next);
+                let woke = deadline::now_ns();
                 // Whatever arrived during the period: the latest of each, else the held one.
-                arm = arm_in.latest()?.unwrap_or(arm);
+                if let Some(a) = arm_in.latest()? {
+                    if a.state_stamp_ns > 0 && a.stamp_ns >= a.state_stamp_ns {
+                        stats.latency(a.stamp_ns - a.state_stamp_ns);
+                    }
+                    arm = a;
+                }
                 base = base_in.latest()?.unwrap_or(base);
                 pc = pc_in.latest()?.unwrap_or(pc);
                 plant.set_arm(&arm);
@@ -110,6 +120,7 @@ fn main() -> Result<()> {
                     break;
                 }
                 plant.step();
+                stats.cycle(next, woke, deadline::now_ns(), period);
             }
         }
     }
@@ -121,6 +132,7 @@ fn main() -> Result<()> {
         .finish(setup, trip, wall, None)
         .with_context(|| format!("{}: writing the run's files", shell.args.out.display()))?;
     tracing::info!(ticks = k, wall_s = wall, "done");
+    println!("timing {}", stats.to_json());
     println!("done {k}");
     Ok(())
 }

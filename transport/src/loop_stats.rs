@@ -1,0 +1,86 @@
+//! Timing of a periodic loop, measured instead of assumed: wake-up latency against the absolute
+//! deadline, compute time, deadline misses. Histograms, not stored samples, so a loop of any
+//! length costs the same memory and recording a cycle never allocates.
+
+use hdrhistogram::Histogram;
+
+/// Statistics of one loop. Times in nanoseconds inside, microseconds in the report.
+pub struct LoopStats {
+    name: &'static str,
+    wake: Histogram<u64>,
+    compute: Histogram<u64>,
+    latency: Histogram<u64>,
+    cycles: u64,
+    misses: u64,
+}
+
+fn histogram() -> Result<Histogram<u64>, crate::TransportError> {
+    // 1 ns to 10 s at 3 significant digits; fixed size, so recording never resizes.
+    Histogram::new_with_bounds(1, 10_000_000_000, 3).map_err(|e| crate::error::err("histogram", e))
+}
+
+impl LoopStats {
+    pub fn new(name: &'static str) -> Result<Self, crate::TransportError> {
+        Ok(Self {
+            name,
+            wake: histogram()?,
+            compute: histogram()?,
+            latency: histogram()?,
+            cycles: 0,
+            misses: 0,
+        })
+    }
+
+    /// One cycle: woke at `woke_ns` for `deadline_ns`, finished its work at `done_ns`; a cycle
+    /// whose work ends after the next deadline (`deadline_ns + period_ns`) is a miss.
+    pub fn cycle(&mut self, deadline_ns: u64, woke_ns: u64, done_ns: u64, period_ns: u64) {
+        self.cycles += 1;
+        let _ = self.wake.record(woke_ns.saturating_sub(deadline_ns).max(1));
+        let _ = self.compute.record(done_ns.saturating_sub(woke_ns).max(1));
+        if done_ns > deadline_ns + period_ns {
+            self.misses += 1;
+        }
+    }
+
+    /// A period that went by without its input.
+    pub fn miss(&mut self) {
+        self.cycles += 1;
+        self.misses += 1;
+    }
+
+    /// Compute time only (lock-step loops have no deadline).
+    pub fn work(&mut self, start_ns: u64, done_ns: u64) {
+        self.cycles += 1;
+        let _ = self.compute.record(done_ns.saturating_sub(start_ns).max(1));
+    }
+
+    /// A latency sample (e.g. state published to torque published).
+    pub fn latency(&mut self, ns: u64) {
+        let _ = self.latency.record(ns.max(1));
+    }
+
+    /// The report: cycles, misses, and p50 / p99 / max in microseconds.
+    pub fn to_json(&self) -> serde_json::Value {
+        let q = |h: &Histogram<u64>| {
+            if h.is_empty() {
+                serde_json::Value::Null
+            } else {
+                serde_json::json!({
+                    "p50_us": h.value_at_quantile(0.5) as f64 / 1e3,
+                    "p99_us": h.value_at_quantile(0.99) as f64 / 1e3,
+                    "p999_us": h.value_at_quantile(0.999) as f64 / 1e3,
+                    "max_us": h.max() as f64 / 1e3,
+                })
+            }
+        };
+        serde_json::json!({
+            "node": self.name,
+            "cycles": self.cycles,
+            "deadline_misses": self.misses,
+            "on_time_fraction": if self.cycles > 0 { 1.0 - self.misses as f64 / self.cycles as f64 } else { 1.0 },
+            "wake_latency": q(&self.wake),
+            "compute": q(&self.compute),
+            "state_to_torque_latency": q(&self.latency),
+        })
+    }
+}
