@@ -258,6 +258,13 @@ fn realtime_smoke_run_keeps_time_and_converges() {
     // jitter here: the timing report measures it).
     assert!(t0.elapsed() >= Duration::from_millis(2900));
     assert!(summary["stopped"].is_null());
+    assert_eq!(summary["mode"], "realtime");
+    for node in ["plant", "arm_ctrl", "base_ctrl", "passivity", "baseline"] {
+        let t = &summary["timing"][node];
+        assert!(t["cycles"].as_u64().is_some_and(|c| c > 0), "{node}: {t}");
+        assert!(t["wake_latency"]["p99_us"].is_f64(), "{node}: {t}");
+    }
+    assert!(summary["timing"]["plant"]["state_to_torque_latency"]["p99_us"].is_f64());
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     let _ = std::fs::remove_dir_all(&out);
     let _ = std::fs::remove_file(&scenario);
