@@ -66,6 +66,18 @@ fn live_nodes(prefix: &str) -> Vec<u32> {
     pids
 }
 
+/// A paper scenario cut to `duration_s`, written beside `out` with the robot path made
+/// absolute.
+fn short_scenario(name: &str, duration_s: f64, out: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(repo().join(format!("scenarios/{name}.toml")))
+        .expect("read")
+        .replace("duration_s = 60.0", &format!("duration_s = {duration_s:?}"))
+        .replace("../robots/", &format!("{}/robots/", repo().display()));
+    let path = out.with_extension("toml");
+    std::fs::write(&path, text).expect("write");
+    path
+}
+
 fn run_args(c: &mut Command, scenario: &str, mode: &str, out: &Path, prefix: &str) {
     c.args([
         "run",
@@ -220,13 +232,7 @@ fn a_run_killed_with_sigkill_does_not_block_the_next() {
     );
     // The next run on the same prefix cleans up and runs.
     let mut c = launcher();
-    let mut short =
-        std::fs::read_to_string(repo().join("scenarios/paper_continuous.toml")).expect("read");
-    short = short
-        .replace("duration_s = 60.0", "duration_s = 1.0")
-        .replace("../robots/", &format!("{}/robots/", repo().display()));
-    let scenario = out.with_extension("toml");
-    std::fs::write(&scenario, short).expect("write");
+    let scenario = short_scenario("paper_continuous", 1.0, &out);
     run_args(&mut c, &scenario.to_string_lossy(), "lockstep", &out, &p);
     let r = c.output().expect("second run");
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
@@ -238,13 +244,7 @@ fn a_run_killed_with_sigkill_does_not_block_the_next() {
 #[test]
 fn realtime_smoke_run_keeps_time_and_converges() {
     let (out, p) = (temp_dir("rt"), prefix("rt"));
-    let mut text =
-        std::fs::read_to_string(repo().join("scenarios/paper_continuous.toml")).expect("read");
-    text = text
-        .replace("duration_s = 60.0", "duration_s = 3.0")
-        .replace("../robots/", &format!("{}/robots/", repo().display()));
-    let scenario = out.with_extension("toml");
-    std::fs::write(&scenario, text).expect("write");
+    let scenario = short_scenario("paper_continuous", 3.0, &out);
     let mut c = launcher();
     run_args(&mut c, &scenario.to_string_lossy(), "realtime", &out, &p);
     let t0 = Instant::now();

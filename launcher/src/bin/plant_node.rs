@@ -11,6 +11,25 @@ use transport::{Bus, LoopStats, Wake, deadline};
 /// A lock-step period that takes longer than this means a peer is gone.
 const PEER_TIMEOUT: Duration = Duration::from_secs(5);
 
+/// The end of a period, the same for both clocks: record it, judge it, and integrate unless
+/// the divergence guard tripped (then the recording ends with the offending period).
+fn close_period(
+    setup: &scenario::Setup,
+    plant: &mut plant::PlantUnit,
+    maker: &mut TickMaker,
+    files: &mut RunFiles,
+    state: PlantState,
+    (arm, base, pc): (ArmCommand, BaseCommand, PcCommand),
+) -> Result<Option<sim::GuardTrip>> {
+    let tick = maker.make(plant, state, arm, base, pc);
+    files.add(&tick)?;
+    let trip = guard(setup, &tick);
+    if trip.is_none() {
+        plant.step();
+    }
+    Ok(trip)
+}
+
 fn main() -> Result<()> {
     let shell = NodeShell::start("plant")?;
     let span = tracing::info_span!("node", node = "plant");
@@ -75,15 +94,18 @@ fn main() -> Result<()> {
                 plant.set_arm(&arm_line.get().unwrap_or_default());
                 plant.set_base(&base_line.get().unwrap_or_default());
                 plant.set_pc(&pc_line.get().unwrap_or_default());
-                let mut tick = maker.make(&plant, state, arm, base, pc);
-                tick.state.stamp_ns = 0;
-                files.add(&tick)?;
                 k += 1;
-                trip = guard(setup, &tick);
+                trip = close_period(
+                    setup,
+                    &mut plant,
+                    &mut maker,
+                    &mut files,
+                    state,
+                    (arm, base, pc),
+                )?;
                 if trip.is_some() {
                     break;
                 }
-                plant.step();
                 stats.work(t0, deadline::now_ns());
             }
         }
@@ -112,14 +134,18 @@ fn main() -> Result<()> {
                 plant.set_arm(&arm);
                 plant.set_base(&base);
                 plant.set_pc(&pc);
-                let tick = maker.make(&plant, state, arm, base, pc);
-                files.add(&tick)?;
                 k += 1;
-                trip = guard(setup, &tick);
+                trip = close_period(
+                    setup,
+                    &mut plant,
+                    &mut maker,
+                    &mut files,
+                    state,
+                    (arm, base, pc),
+                )?;
                 if trip.is_some() {
                     break;
                 }
-                plant.step();
                 stats.cycle(next, woke, deadline::now_ns(), period);
             }
         }
