@@ -91,15 +91,24 @@ fn forward(name: &'static str, stdout: ChildStdout, tx: mpsc::Sender<(&'static s
     });
 }
 
-/// SIGTERM to every node still running, then SIGKILL to any left after `grace`.
+/// Stops the run: SIGTERM to the plant first while the controllers still answer (in lock-step
+/// it needs one more period to notice, then finishes its recording), then SIGTERM to the rest;
+/// SIGKILL to anything left after `grace`.
 fn stop_all(nodes: &mut [Running], grace: Duration) {
-    for n in nodes.iter_mut() {
+    let t0 = Instant::now();
+    let term = |n: &mut Running| {
         if let Ok(None) = n.child.try_wait() {
             // SAFETY: kill(2) on our own child's pid.
             unsafe { libc::kill(n.child.id() as libc::pid_t, libc::SIGTERM) };
         }
+    };
+    if let Some(plant) = nodes.iter_mut().find(|n| n.name == "plant") {
+        term(plant);
+        while t0.elapsed() < grace * 2 / 3 && matches!(plant.child.try_wait(), Ok(None)) {
+            std::thread::sleep(Duration::from_millis(2));
+        }
     }
-    let t0 = Instant::now();
+    nodes.iter_mut().for_each(term);
     while t0.elapsed() < grace
         && nodes
             .iter_mut()

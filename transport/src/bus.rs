@@ -244,11 +244,17 @@ impl Notifier {
 impl Listener {
     /// Waits up to `timeout` for a wake-up; true if woken. Drains every pending wake-up so
     /// that none is left to spin on.
+    ///
+    /// The timeout is raised to at least 1 ms (the socket-based wait is coarse below that, and a
+    /// timeout that rounds to zero would mean "no timeout").
     pub fn wait(&self, timeout: Duration) -> Result<bool, TransportError> {
-        let n = self
-            .port
-            .timed_wait(|_| {}, timeout)
-            .map_err(|e| err("wait", e))?;
-        Ok(n > 0)
+        let timeout = timeout.max(Duration::from_millis(1));
+        match self.port.timed_wait(|_| {}, timeout) {
+            Ok(n) => Ok(n > 0),
+            // A signal (SIGTERM, SIGINT) interrupted the wait: not a failure, the caller
+            // checks its stop flag next.
+            Err(iceoryx2::port::listener::ListenerWaitError::InterruptSignal) => Ok(false),
+            Err(e) => Err(err("wait", e)),
+        }
     }
 }
