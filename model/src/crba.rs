@@ -9,16 +9,22 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 /// of [`crate::conventions`]: `1/2 nu^T H nu` is the kinetic energy.
 ///
 /// Featherstone's CRBA (RBDA, Table 6.2) in body frames, with the floating base as a 6-dof
-/// root, in one backward sweep: at each body `j`, its composite inertia `Y_j` is complete, so
-/// the composite force `Y_j S_j` of its joint starts there; then every force of `j`'s subtree
-/// is carried to the parent's frame together, giving `H_pi = S_p . F_i` (and `H_ip`), and the
-/// base rows at the root, where the last transform also rotates to world. Carrying all the
-/// columns one transform at a time keeps them independent (no serial chain per column), and a
-/// joint with an identity placement rotation and a coordinate axis (every joint of the LWR but
-/// the first) moves forces and inertias by a plane rotation and a shift instead of a full
-/// transform. (Pinocchio's one-frame variant, with every `H_ij` a dot product, measured slower
-/// here: moving every inertia and axis to one frame costs more than these 21 cheap transforms
-/// of the 7-joint chain.) Fills `data.li_m` and `data.ycrb`.
+/// root, in one backward sweep. At body `j` the composite inertia `Y_j` is complete, so the
+/// column force `F_j = Y_j S_j` starts there; then `Y_j` and every force of `j`'s subtree are
+/// carried to the parent's frame together, giving `H_pi = S_p . F_i` (written with its mirror,
+/// so no triangle fill), and at the root the base rows, the rotation to world folded into that
+/// last transform. Carrying the columns one transform at a time keeps them independent (no
+/// serial chain per column). A joint with an identity placement rotation and a coordinate axis
+/// (every LWR joint but the first, which carries the arm mount's rotation) moves inertias and
+/// forces by a plane rotation and a shift, written out on the entries they mix. (Pinocchio's
+/// one-frame variant, with every `H_ij` a dot product, measured slower here even with full
+/// transforms: moving every inertia and axis to one frame costs more than the 21 force
+/// transforms of this 7-joint chain, and those are now the cheap ones.) Fills `data.li_m` and
+/// `data.ycrb`.
+// `#[inline]`: compiled in the caller's crate. Left among this crate's four codegen units, its
+// size reshuffled them and moved nalgebra's Cholesky and `Inertia::to_matrix` out of ABA's
+// unit (not inlined there: ABA 8 % slower).
+#[inline]
 pub fn crba<'a>(model: &Model, data: &'a mut Data, cfg: &Configuration) -> &'a DMatrix<f64> {
     let nb = model.bodies.len();
     let nv = model.nv();
@@ -59,13 +65,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, cfg: &Configuration) -> &'a D
         let p = body.parent.unwrap_or(0);
         let (head, tail) = ycrb.split_at_mut(j);
         let (yj, yp) = (&tail[0], &mut head[p]);
-        // Y_j S_j for a revolute joint: the first three columns of the spatial inertia times
-        // the axis.
-        let s = &body.axis;
-        let fj = Force::new(yj.io * s, s.cross(&yj.h));
         let cj = 5 + j;
-        hs[cj * nv + cj] = s.dot(&fj.angular);
-        fcrb[j] = fj;
         let cols = Columns {
             fcrb: &mut fcrb[j..],
             at: &mut fcrb_at[j..],
@@ -73,25 +73,10 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, cfg: &Configuration) -> &'a D
             p,
         };
         let x = &li_m[j];
-        if p == 0 {
-            add_transformed(x, yj, yp);
-            // Base rows: the forces in base coordinates, rotated to world, in one transform.
-            let xw = Se3::new(r * x.rotation, r * x.translation);
-            cols.for_each(|i, f| {
-                let f = xw.act_force(f);
-                let ci = 5 + i;
-                for k in 0..3 {
-                    hs[ci * nv + k] = f.linear[k];
-                    hs[ci * nv + 3 + k] = f.angular[k];
-                    hs[k * nv + ci] = f.linear[k];
-                    hs[(3 + k) * nv + ci] = f.angular[k];
-                }
-            });
-            continue;
-        }
         let parent = &model.bodies[p];
         let cp = 5 + p;
-        let mut put = |i: usize, f: &Force| {
+        // `H_pi = S_p . F_i` and its mirror.
+        let put = |hs: &mut [f64], i: usize, f: &Force| {
             let v = match parent.axis_kind {
                 AxisKind::Coordinate { index, sign } => sign * f.angular[index],
                 AxisKind::General => parent.axis.dot(&f.angular),
@@ -99,35 +84,65 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, cfg: &Configuration) -> &'a D
             hs[(5 + i) * nv + cp] = v;
             hs[cp * nv + 5 + i] = v;
         };
-        match plane(body) {
+        match plane(body).filter(|_| p != 0) {
             Some(k) => {
-                let (c, sn) = (x.rotation[(k.a, k.a)], x.rotation[(k.b, k.a)]);
+                // S_j = sign e_k: Y_j S_j is a column of the inertia (in `plane_step`) and
+                // H_jj = io_kk.
+                hs[cj * nv + cj] = yj.io[(k.k, k.k)];
+                let cs = (x.rotation[(k.a, k.a)], x.rotation[(k.b, k.a)]);
                 let t = &body.placement.translation;
+                let mut put = |i: usize, f: &Force| put(hs, i, f);
                 // The shift along one coordinate axis (`T`), or any (`T = 3`).
-                let along = |k: usize| (0..3).all(|l| l == k || t[l] == 0.0);
-                let tk = (0..3).find(|&k| along(k)).unwrap_or(3);
+                let tk = match (t.x != 0.0, t.y != 0.0, t.z != 0.0) {
+                    (_, false, false) => 0,
+                    (false, true, false) => 1,
+                    (false, false, true) => 2,
+                    _ => 3,
+                };
                 macro_rules! step {
                     ($k:literal) => {
                         match tk {
-                            0 => plane_step::<$k, 0>(c, sn, t, yj, yp, cols, &mut put),
-                            1 => plane_step::<$k, 1>(c, sn, t, yj, yp, cols, &mut put),
-                            2 => plane_step::<$k, 2>(c, sn, t, yj, yp, cols, &mut put),
-                            _ => plane_step::<$k, 3>(c, sn, t, yj, yp, cols, &mut put),
+                            0 => plane_step::<$k, 0>(cs, k.sign, t, yj, yp, cols, &mut put),
+                            1 => plane_step::<$k, 1>(cs, k.sign, t, yj, yp, cols, &mut put),
+                            2 => plane_step::<$k, 2>(cs, k.sign, t, yj, yp, cols, &mut put),
+                            _ => plane_step::<$k, 3>(cs, k.sign, t, yj, yp, cols, &mut put),
                         }
                     };
                 }
-                match k.a {
-                    0 => step!(2),
-                    1 => step!(0),
-                    _ => step!(1),
+                match k.k {
+                    0 => step!(0),
+                    1 => step!(1),
+                    _ => step!(2),
                 }
             }
             None => {
+                // Y_j S_j for a revolute joint: the first three columns of the spatial
+                // inertia times the axis.
+                let s = &body.axis;
+                let fj = Force::new(yj.io * s, s.cross(&yj.h));
+                hs[cj * nv + cj] = s.dot(&fj.angular);
+                cols.fcrb[0] = fj;
                 add_transformed(x, yj, yp);
-                cols.for_each(|i, f| {
-                    *f = x.act_force(f);
-                    put(i, f);
-                });
+                if p == 0 {
+                    // Base rows: the forces in base coordinates, rotated to world, in one
+                    // transform.
+                    let xw = Se3::new(r * x.rotation, r * x.translation);
+                    cols.for_each(|i, f| {
+                        let f = xw.act_force(f);
+                        let ci = 5 + i;
+                        for k in 0..3 {
+                            hs[ci * nv + k] = f.linear[k];
+                            hs[ci * nv + 3 + k] = f.angular[k];
+                            hs[k * nv + ci] = f.linear[k];
+                            hs[(3 + k) * nv + ci] = f.angular[k];
+                        }
+                    });
+                } else {
+                    cols.for_each(|i, f| {
+                        *f = x.act_force(f);
+                        put(hs, i, f);
+                    });
+                }
             }
         }
     }
@@ -166,6 +181,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, cfg: &Configuration) -> &'a D
 /// `e_k`, `k` the third index) followed by a shift: identity placement rotation and a
 /// coordinate axis.
 struct Plane {
+    k: usize,
     a: usize,
     b: usize,
     sign: f64,
@@ -174,6 +190,7 @@ struct Plane {
 fn plane(body: &Body) -> Option<Plane> {
     match body.axis_kind {
         AxisKind::Coordinate { index, sign } if body.placement_is_translation => Some(Plane {
+            k: index,
             a: (index + 1) % 3,
             b: (index + 2) % 3,
             sign,
@@ -203,13 +220,14 @@ impl Columns<'_> {
     }
 }
 
-/// One backward step through a plane joint about `e_K`: `Y_p += X Y_j` and `F_i <- X F_i` on
-/// the subtree's columns, with `X` the rotation `(c, s)` in the plane `(K + 1, K + 2)` and the
-/// shift `t`, written out on the entries it mixes.
+/// One backward step through a plane joint about `e_K` (axis `sign e_K`): starts the column
+/// `F_j = Y_j S_j`, then `Y_p += X Y_j` and `F_i <- X F_i` on the subtree's columns, with `X`
+/// the rotation `(c, s)` in the plane `(K + 1, K + 2)` and the shift `t` (along `e_T`, or any
+/// for `T = 3`), written out on the entries they mix.
 #[inline(always)]
 fn plane_step<const K: usize, const T: usize>(
-    c: f64,
-    s: f64,
+    (c, s): (f64, f64),
+    sign: f64,
     t: &Vector3<f64>,
     yj: &Inertia,
     yp: &mut Inertia,
@@ -217,6 +235,14 @@ fn plane_step<const K: usize, const T: usize>(
     put: &mut impl FnMut(usize, &Force),
 ) {
     let (a, b) = ((K + 1) % 3, (K + 2) % 3);
+    let io = &yj.io;
+    let f = &mut cols.fcrb[0];
+    for l in 0..3 {
+        f.angular[l] = sign * io[(l, K)];
+    }
+    f.linear[a] = -sign * yj.h[b];
+    f.linear[b] = sign * yj.h[a];
+    f.linear[K] = 0.0;
     let rot = |v: &mut Vector3<f64>| {
         let (x, y) = (v[a], v[b]);
         v[a] = c * x - s * y;
@@ -226,7 +252,6 @@ fn plane_step<const K: usize, const T: usize>(
     let m = yj.mass;
     let mut hr = yj.h;
     rot(&mut hr);
-    let io = &yj.io;
     let (c2, s2) = (c * c - s * s, 2.0 * c * s);
     let (mean, half, iab) = (
         0.5 * (io[(a, a)] + io[(b, b)]),
@@ -246,7 +271,11 @@ fn plane_step<const K: usize, const T: usize>(
         ir[(x, y)] = v;
         ir[(y, x)] = v;
     }
-    add_shifted(m, &hr, &ir, t, yp);
+    if T < 3 {
+        add_shifted_along::<T>(m, &hr, &ir, t[T], yp);
+    } else {
+        add_shifted(m, &hr, &ir, t, yp);
+    }
     cols.for_each(|i, f| {
         rot(&mut f.linear);
         rot(&mut f.angular);
@@ -274,6 +303,34 @@ fn add_transformed(x: &Se3, y: &Inertia, out: &mut Inertia) {
         }
     }
     add_shifted(y.mass, &hr, &ir, &x.translation, out);
+}
+
+/// [`add_shifted`] for a shift `tau e_T`: most of the terms vanish.
+#[inline(always)]
+fn add_shifted_along<const T: usize>(
+    m: f64,
+    h: &Vector3<f64>,
+    io: &Matrix3<f64>,
+    tau: f64,
+    out: &mut Inertia,
+) {
+    let d = tau * (m * tau + 2.0 * h[T]);
+    out.mass += m;
+    for k in 0..3 {
+        out.h[k] += if k == T { h[k] + tau * m } else { h[k] };
+        out.io[(k, k)] += if k == T { io[(k, k)] } else { io[(k, k)] + d };
+    }
+    for (x, y) in [(0, 1), (0, 2), (1, 2)] {
+        let v = if x == T {
+            io[(x, y)] - tau * h[y]
+        } else if y == T {
+            io[(x, y)] - tau * h[x]
+        } else {
+            io[(x, y)]
+        };
+        out.io[(x, y)] += v;
+        out.io[(y, x)] += v;
+    }
 }
 
 /// `out += ` the inertia `(m, h, io)` shifted by `t` (parallel-axis theorem as in
@@ -351,13 +408,16 @@ mod tests {
             ..Default::default()
         };
         let model = Model::from_urdf_str(TREE, &opts).expect("tree loads");
-        let parents: Vec<_> = model.bodies.iter().map(|b| b.parent).collect();
+        let parents: Vec<_> = model.bodies.iter().map(|b| b.parent.unwrap_or(0)).collect();
 
-        // Siblings are numbered before their subtrees: the subtree of 4 is {4, 7}.
-        let expected = [0, 0, 1, 0, 3, 3, 5, 4];
-        assert_eq!(parents[1..], expected[1..].map(Some));
-        let flags: Vec<_> = model.bodies.iter().map(|b| b.placement_is_translation).collect();
-        assert_eq!(flags, [true, true, false, true, true, true, false, true]);
+        // Siblings are numbered before their subtrees: the subtree of 1 is {1, 7}.
+        assert_eq!(parents, [0, 0, 0, 2, 2, 4, 3, 1]);
+        let flags: Vec<_> = model
+            .bodies
+            .iter()
+            .map(|b| b.placement_is_translation)
+            .collect();
+        assert_eq!(flags, [true, false, true, true, true, false, true, true]);
         let nv = model.nv();
         let mut data = Data::new(&model);
         for k in 0..5 {

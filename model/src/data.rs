@@ -23,6 +23,10 @@ pub struct Data {
     pub g: Vec<Vector3<f64>>,
     /// Composite rigid-body inertias in body frames (CRBA).
     pub ycrb: Vec<Inertia>,
+    /// CRBA scratch: the composite force `Y_i S_i` of each joint column, and the body whose
+    /// coordinates it is currently in as it is carried towards the base.
+    pub fcrb: Vec<Force>,
+    pub fcrb_at: Vec<usize>,
     /// Articulated-body inertias (ABA).
     pub ia: Vec<Matrix6<f64>>,
     /// ABA joint quantities: `U = I^A S`, `D = S^T U`, `u = tau - S^T p^A`.
@@ -45,10 +49,6 @@ pub struct Data {
     pub jb: Matrix6<f64>,
     /// Manipulator Jacobian `J_m` of eq. (2), `6 x nj`.
     pub jm: DMatrix<f64>,
-    /// CRBA scratch: the composite force `Y_i S_i` of each joint column, and the body whose
-    /// coordinates it is currently in as it is carried towards the base.
-    pub fcrb: Vec<Force>,
-    pub fcrb_at: Vec<usize>,
 }
 
 impl Data {
@@ -63,6 +63,8 @@ impl Data {
             f: vec![Force::zero(); nb],
             g: vec![Vector3::zeros(); nb],
             ycrb: vec![Inertia::zero(); nb],
+            fcrb: vec![Force::zero(); nb],
+            fcrb_at: vec![0; nb],
             ia: vec![Matrix6::zeros(); nb],
             u_vec: vec![Vector6::zeros(); nb],
             d: vec![0.0; nb],
@@ -75,8 +77,6 @@ impl Data {
             ee: Se3::identity(),
             jb: Matrix6::identity(),
             jm: DMatrix::zeros(6, model.nj()),
-            fcrb: vec![Force::zero(); nb],
-            fcrb_at: vec![0; nb],
         }
     }
 }

@@ -35,8 +35,8 @@ pub fn joint_transform(body: &Body, qi: f64) -> Se3 {
     Se3::new(rotation, body.placement.translation)
 }
 
-/// [`joint_transform`] written in place, for CRBA: there, copying a returned `Se3` into the
-/// workspace stalls (the copy's wide loads wait on the narrow stores that built it).
+/// [`joint_transform`] written in place (same arithmetic): copying a returned `Se3` into the
+/// workspace stalls, the copy's wide loads waiting on the narrow stores that built it.
 #[inline]
 pub fn joint_transform_into(body: &Body, qi: f64, out: &mut Se3) {
     let a = &body.placement.rotation;
@@ -97,9 +97,8 @@ pub fn velocity_pass(model: &Model, data: &mut Data, cfg: &Configuration, nu: &D
     data.v[0] = base_twist_body(cfg, nu);
     for (i, body) in model.bodies.iter().enumerate().skip(1) {
         let parent = body.parent.unwrap_or(0);
-        let m = joint_transform(body, cfg.q[i - 1]);
-        data.li_m[i] = m;
-        let mut v = m.inv_act_motion(&data.v[parent]);
+        joint_transform_into(body, cfg.q[i - 1], &mut data.li_m[i]);
+        let mut v = data.li_m[i].inv_act_motion(&data.v[parent]);
         v.angular += body.axis * nu[5 + i];
         data.v[i] = v;
     }

@@ -69,6 +69,7 @@ impl Inertia {
     }
 
     /// The 6x6 matrix in `[angular; linear]` order.
+    #[inline]
     pub fn to_matrix(&self) -> Matrix6<f64> {
         let hx = skew(&self.h);
         let mut m = Matrix6::zeros();
