@@ -78,6 +78,29 @@ fn short_scenario(name: &str, duration_s: f64, out: &Path) -> PathBuf {
     path
 }
 
+/// `launcher run` of the paper scenario in lock-step, in the background, once all four nodes
+/// are up.
+fn start_lockstep_run(out: &Path, prefix: &str) -> Child {
+    let mut c = launcher();
+    run_args(
+        &mut c,
+        "scenarios/paper_passivity.toml",
+        "lockstep",
+        out,
+        prefix,
+    );
+    let child = c
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("spawn");
+    assert!(
+        wait_for(|| live_nodes(prefix).len() == 4, Duration::from_secs(20)),
+        "nodes did not start"
+    );
+    child
+}
+
 fn run_args(c: &mut Command, scenario: &str, mode: &str, out: &Path, prefix: &str) {
     c.args([
         "run",
@@ -152,23 +175,7 @@ fn lockstep_run_records_exactly_what_the_simulation_records() {
 #[test]
 fn sigterm_stops_every_node_within_a_second_and_keeps_the_recording() {
     let (out, p) = (temp_dir("term"), prefix("tm"));
-    let mut c = launcher();
-    run_args(
-        &mut c,
-        "scenarios/paper_passivity.toml",
-        "lockstep",
-        &out,
-        &p,
-    );
-    let mut child = c
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("spawn");
-    assert!(
-        wait_for(|| live_nodes(&p).len() == 4, Duration::from_secs(20)),
-        "nodes did not start"
-    );
+    let mut child = start_lockstep_run(&out, &p);
     // Let it run a little, so there is something to record.
     std::thread::sleep(Duration::from_millis(500));
     let t0 = Instant::now();
@@ -204,23 +211,7 @@ fn sigterm_stops_every_node_within_a_second_and_keeps_the_recording() {
 #[test]
 fn a_run_killed_with_sigkill_does_not_block_the_next() {
     let (out, p) = (temp_dir("kill"), prefix("kl"));
-    let mut c = launcher();
-    run_args(
-        &mut c,
-        "scenarios/paper_passivity.toml",
-        "lockstep",
-        &out,
-        &p,
-    );
-    let mut child = c
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("spawn");
-    assert!(
-        wait_for(|| live_nodes(&p).len() == 4, Duration::from_secs(20)),
-        "nodes did not start"
-    );
+    let mut child = start_lockstep_run(&out, &p);
     std::thread::sleep(Duration::from_millis(300));
     kill(&child, 9);
     let _ = child.wait();
