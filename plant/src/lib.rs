@@ -7,9 +7,11 @@
 mod dynamics_tool;
 mod plant_unit;
 mod rk4;
+mod safe_state;
 mod state;
 
 pub use dynamics_tool::{DynamicsInput, parse_input, run_dynamics_tool};
 pub use plant_unit::PlantUnit;
 pub use rk4::Rk4;
+pub use safe_state::SafeState;
 pub use state::PlantState;

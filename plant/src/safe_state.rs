@@ -1,0 +1,106 @@
+//! The plant's safe state: what replaces a command whose sender went stale or died.
+//!
+//! A damping law on the measured rates, computed by the plant itself every `T_m`, so it needs no
+//! other process and is passive by construction (power `-xdot^T D xdot <= 0`). Applied at the
+//! plant's fast rate there is no zero-order-hold limit to respect (`d T_m / m` is tiny).
+//! Frames as in [`model::conventions`]: base wrench `[f; n]` in world at the base centre of mass,
+//! base twist `[v; omega]` in world.
+
+use messages::{ArmCommand, BaseCommand, PlantState};
+use serde::{Deserialize, Serialize};
+
+/// Gains of the damping laws (scenario table `[watchdog.safe_state]`).
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct SafeState {
+    /// Joint damping `tau = -d_q dq` (N m s/rad), the same for every joint.
+    pub joint_damping_nmsprad: f64,
+    /// Base damping hold `F_b = -D_b xdot_b`: `[N s/m x3, N m s/rad x3]`, world axes.
+    pub base_damping: [f64; 6],
+}
+
+impl Default for SafeState {
+    /// Joint damping of the order of the arm's own controller; base damping of the paper
+    /// scenarios' base PD (`k_D`), which at 1 kHz is far from any sampling limit.
+    fn default() -> Self {
+        Self {
+            joint_damping_nmsprad: 10.0,
+            base_damping: [600.0, 600.0, 600.0, 152.0, 80.0, 92.0],
+        }
+    }
+}
+
+impl SafeState {
+    /// Joint damping torques for the state `s` (replaces the arm command).
+    pub fn arm_command(&self, s: &PlantState) -> ArmCommand {
+        ArmCommand {
+            tick: s.tick,
+            state_tick: s.tick,
+            tau: std::array::from_fn(|j| -self.joint_damping_nmsprad * s.dq[j]),
+            ..ArmCommand::default()
+        }
+    }
+
+    /// Base damping hold for the state `s` (replaces the base command, PC part zero: the
+    /// damper is passive on its own).
+    pub fn base_command(&self, s: &PlantState) -> BaseCommand {
+        let xdot = s.base_twist();
+        BaseCommand {
+            tick: s.tick,
+            state_tick: s.tick,
+            f_b: std::array::from_fn(|i| -self.base_damping[i] * xdot[i]),
+            ..BaseCommand::default()
+        }
+    }
+
+    /// Gains must be finite and non-negative; the error names the key.
+    pub fn validate(&self) -> Result<(), String> {
+        let d = self.joint_damping_nmsprad;
+        if !(d.is_finite() && d >= 0.0) {
+            return Err(format!(
+                "`joint_damping_nmsprad` must be finite and >= 0, got {d}"
+            ));
+        }
+        if let Some(i) = self
+            .base_damping
+            .iter()
+            .position(|x| !(x.is_finite() && *x >= 0.0))
+        {
+            return Err(format!(
+                "`base_damping[{i}]` must be finite and >= 0, got {}",
+                self.base_damping[i]
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn damping_only_takes_energy_out() {
+        let s = PlantState {
+            dq: [1.0, -2.0, 0.5, 0.0, 3.0, -1.0, 0.2],
+            base_vel: [0.1, -0.2, 0.3],
+            base_omega: [-0.4, 0.5, 0.6],
+            ..PlantState::default()
+        };
+        let safe = SafeState::default();
+        let a = safe.arm_command(&s);
+        let p_arm: f64 = a.tau.iter().zip(&s.dq).map(|(t, w)| t * w).sum();
+        assert!(p_arm < 0.0);
+        let b = safe.base_command(&s);
+        let p_base: f64 = b.f_b.iter().zip(s.base_twist()).map(|(f, v)| f * v).sum();
+        assert!(p_base < 0.0);
+        assert_eq!(b.f_pc, [0.0; 6]);
+    }
+
+    #[test]
+    fn negative_gain_names_the_key() {
+        let mut s = SafeState::default();
+        s.base_damping[4] = -1.0;
+        assert!(s.validate().unwrap_err().contains("base_damping[4]"));
+    }
+}
