@@ -41,6 +41,12 @@ enum Command {
         prefix: String,
         #[arg(long)]
         no_figures: bool,
+        /// Impair a channel: `CHANNEL:key=value[,key=value]` with CHANNEL a channel name
+        /// (`base_to_plant`, ...), `base` (every link of the base controller) or `all`, keys
+        /// `delay_s`, `jitter_s`, `drop_probability`, `outage_start_s`, `outage_duration_s`.
+        /// Repeatable; applied on top of the scenario's `[channels]`.
+        #[arg(long, value_name = "CHANNEL:KEY=VALUE,...")]
+        impair: Vec<String>,
     },
     /// Run a scenario in one process on virtual time (same schedule as the nodes).
     Sim {
@@ -51,6 +57,9 @@ enum Command {
         /// Skip drawing the figures.
         #[arg(long)]
         no_figures: bool,
+        /// Impair a channel, as for `run`.
+        #[arg(long, value_name = "CHANNEL:KEY=VALUE,...")]
+        impair: Vec<String>,
     },
     /// Draw the figures of a recording again.
     Report { dir: PathBuf },
@@ -91,14 +100,16 @@ fn run(command: Command) -> Result<ExitCode> {
             scenario,
             out,
             no_figures,
-        } => sim_command::sim(&scenario, &out, !no_figures),
+            impair,
+        } => sim_command::sim(&scenario, &out, !no_figures, &impair),
         Command::Run {
             scenario,
             mode,
             out,
             prefix,
             no_figures,
-        } => run_command::run(&scenario, mode, &out, &prefix, !no_figures),
+            impair,
+        } => run_command::run(&scenario, mode, &out, &prefix, !no_figures, &impair),
         Command::Sweep(args) => {
             sweep_command::sweep(&args)?;
             Ok(ExitCode::SUCCESS)

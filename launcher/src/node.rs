@@ -31,6 +31,10 @@ pub struct NodeArgs {
     /// Output folder (the plant writes the recording there).
     #[arg(long, default_value = "out/run")]
     pub out: PathBuf,
+    /// Channel impairments on top of the scenario's (`CHANNEL:key=value,...`), as given to the
+    /// launcher.
+    #[arg(long)]
+    pub impair: Vec<String>,
 }
 
 /// A node's start: arguments, logging, the scenario, and the stop flag that SIGINT and SIGTERM
@@ -49,6 +53,44 @@ pub const ARM_PHASE: u64 = 20;
 pub const BASE_PHASE: u64 = 40;
 pub const PASSIVITY_PHASE: u64 = 40;
 
+/// Notices an input that stopped: no fresh message for `limit` of the node's own periods. The
+/// node says so once (the plant's watchdog acts on it; here it is only reported).
+pub struct Staleness {
+    input: &'static str,
+    limit: u64,
+    quiet: u64,
+    pub stale_spells: u64,
+}
+
+impl Staleness {
+    pub fn new(input: &'static str, limit: u64) -> Self {
+        Self {
+            input,
+            limit: limit.max(1),
+            quiet: 0,
+            stale_spells: 0,
+        }
+    }
+
+    /// One period: `fresh` if a new message of the input arrived.
+    pub fn period(&mut self, fresh: bool, node: &str) {
+        if fresh {
+            self.quiet = 0;
+            return;
+        }
+        self.quiet += 1;
+        if self.quiet == self.limit {
+            self.stale_spells += 1;
+            tracing::warn!(
+                node,
+                input = self.input,
+                periods = self.limit,
+                "input stale: no fresh message"
+            );
+        }
+    }
+}
+
 /// How long a lock-step node waits for its wake-up before it checks the stop flag again.
 pub const POLL: Duration = Duration::from_millis(100);
 
@@ -66,13 +108,34 @@ impl NodeShell {
         let flag = stop.clone();
         ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))
             .context("installing the SIGINT/SIGTERM handler")?;
-        let setup = Setup::load(&args.scenario)?;
+        let setup = Setup::load_with(&args.scenario, &args.impair)?;
         tracing::debug!(node = name, "scenario loaded");
         Ok(NodeShell { args, setup, stop })
     }
 
     pub fn stopped(&self) -> bool {
         self.stop.load(Ordering::Relaxed)
+    }
+
+    /// The clock the node's channels run on: periods in lock-step, nanoseconds in real time.
+    pub fn clock(&self) -> transport::Clock {
+        let t_m_s = self.setup.file.t_m_s;
+        match self.args.mode {
+            Mode::Lockstep => transport::Clock::Virtual { t_m_s },
+            Mode::Realtime => transport::Clock::Wall { t_m_s },
+        }
+    }
+
+    /// A subscriber for channel `c` deep enough for every message its impairment may hold back.
+    pub fn subscriber<T: transport::Topic>(
+        &self,
+        bus: &transport::Bus,
+        c: scenario::Channel,
+    ) -> Result<transport::Subscriber<T>> {
+        // The base controller reads once per T_b in real time: it needs every message of that
+        // span only to delay them, and then only the last `latency` of them.
+        let depth = self.setup.latency_ticks(c) as usize + 2;
+        Ok(bus.subscriber_buffered(depth)?)
     }
 
     /// Tells the launcher this node's ports are open.
@@ -114,4 +177,27 @@ pub fn realtime_setup(node: &str) {
             );
         }
     }
+}
+
+/// A node's closing report (its `timing` line): loop timing, what its input channels did, and
+/// how often an input went stale.
+pub fn report(
+    stats: &transport::LoopStats,
+    channels: &[(scenario::Channel, transport::ChannelCounts)],
+    stale: &[&Staleness],
+) -> serde_json::Value {
+    let mut v = stats.to_json();
+    if let Some(obj) = v.as_object_mut() {
+        let ch: serde_json::Map<String, serde_json::Value> = channels
+            .iter()
+            .map(|(c, n)| (c.name().to_string(), serde_json::json!(n)))
+            .collect();
+        obj.insert("channels".into(), ch.into());
+        let spells: serde_json::Map<String, serde_json::Value> = stale
+            .iter()
+            .map(|s| (s.input.to_string(), s.stale_spells.into()))
+            .collect();
+        obj.insert("stale_spells".into(), spells.into());
+    }
+    v
 }

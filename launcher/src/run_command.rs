@@ -12,6 +12,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
+/// How long the plant holds the safe state on the record after a node died, before the
+/// launcher stops the run.
+const SAFE_HOLD: Duration = Duration::from_millis(100);
+
 /// The nodes, in start order: the plant last, once every controller listens.
 const NODES: [(&str, &str); 4] = [
     ("arm_ctrl", "arm_node"),
@@ -23,6 +27,53 @@ const NODES: [(&str, &str); 4] = [
 struct Running {
     name: &'static str,
     child: Child,
+    /// A pidfd of the child: readable the moment it exits, so a death is seen at once.
+    pidfd: Option<std::os::fd::OwnedFd>,
+}
+
+/// The supervision bit of a node (what the plant replaces when it dies).
+fn supervision_bit(name: &str) -> u32 {
+    match name {
+        "arm_ctrl" => messages::Supervision::ARM,
+        "base_ctrl" => messages::Supervision::BASE,
+        "passivity" => messages::Supervision::PASSIVITY,
+        _ => 0,
+    }
+}
+
+fn pidfd_open(pid: u32) -> Option<std::os::fd::OwnedFd> {
+    use std::os::fd::FromRawFd;
+    // SAFETY: pidfd_open(2) on our own child's pid; the fd is owned from here on.
+    let fd = unsafe { libc::syscall(libc::SYS_pidfd_open, pid as libc::pid_t, 0) };
+    // SAFETY: a non-negative return is a new file descriptor nobody else owns.
+    (fd >= 0).then(|| unsafe { std::os::fd::OwnedFd::from_raw_fd(fd as i32) })
+}
+
+/// Sleeps until a child exits or `timeout` passes (poll(2) on the pidfds; a plain sleep where
+/// pidfds are not available).
+fn wait_any(nodes: &[Running], timeout: Duration) {
+    use std::os::fd::AsRawFd;
+    let mut fds: Vec<libc::pollfd> = nodes
+        .iter()
+        .filter_map(|n| n.pidfd.as_ref())
+        .map(|fd| libc::pollfd {
+            fd: fd.as_raw_fd(),
+            events: libc::POLLIN,
+            revents: 0,
+        })
+        .collect();
+    if fds.is_empty() {
+        std::thread::sleep(timeout);
+        return;
+    }
+    // SAFETY: fds is a valid array of pollfd for the duration of the call.
+    unsafe {
+        libc::poll(
+            fds.as_mut_ptr(),
+            fds.len() as libc::nfds_t,
+            timeout.as_millis() as i32,
+        )
+    };
 }
 
 fn node_binary(bin: &str) -> Result<PathBuf> {
@@ -48,6 +99,7 @@ fn spawn(
     mode: Mode,
     prefix: &str,
     out: &Path,
+    impair: &[String],
 ) -> Result<(Running, ChildStdout)> {
     let mut cmd = Command::new(node_binary(bin)?);
     cmd.arg("--scenario")
@@ -60,8 +112,11 @@ fn spawn(
         .arg("--prefix")
         .arg(prefix)
         .arg("--out")
-        .arg(out)
-        .stdin(Stdio::null())
+        .arg(out);
+    for i in impair {
+        cmd.arg("--impair").arg(i);
+    }
+    cmd.stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::inherit());
     // SAFETY: prctl is async-signal-safe; nothing else runs between fork and exec.
@@ -76,7 +131,8 @@ fn spawn(
         .stdout
         .take()
         .ok_or_else(|| anyhow!("{name}: no stdout"))?;
-    Ok((Running { name, child }, stdout))
+    let pidfd = pidfd_open(child.id());
+    Ok((Running { name, child, pidfd }, stdout))
 }
 
 /// Reads a node's stdout lines into a channel (ready and done reports).
@@ -134,8 +190,9 @@ pub fn run(
     out: &Path,
     prefix: &str,
     figures: bool,
+    impair: &[String],
 ) -> Result<ExitCode> {
-    let setup = Setup::load(scenario)?;
+    let setup = Setup::load_with(scenario, impair)?;
     let config = transport::run_config(prefix)?;
     let removed = transport::cleanup_stale(&config)?;
     if removed > 0 {
@@ -184,9 +241,13 @@ pub fn run(
     let (tx, rx) = mpsc::channel();
     let mut nodes: Vec<Running> = Vec::new();
     let start = Instant::now();
+    let bus = transport::Bus::open("launcher", prefix)?;
+    let supervision = bus.publisher::<messages::Supervision>()?;
+    let mut failure = None;
+    let failure = &mut failure;
     let result = (|| -> Result<()> {
         for (name, bin) in NODES {
-            let (running, stdout) = spawn(name, bin, scenario, mode, prefix, out)?;
+            let (running, stdout) = spawn(name, bin, scenario, mode, prefix, out, impair)?;
             nodes.push(running);
             forward(name, stdout, tx.clone());
             // Wait for this node's ready report before the next (the plant last).
@@ -223,23 +284,52 @@ pub fn run(
                     if n.name == "plant" && status.success() {
                         return Ok(());
                     }
-                    bail!(
-                        "node {} exited ({status}) at {:.3} s",
-                        n.name,
-                        start.elapsed().as_secs_f64()
-                    );
+                    let seen_ns = transport::deadline::now_ns();
+                    let at = start.elapsed().as_secs_f64();
+                    // Tell the plant at once, so it replaces that node's input by the safe
+                    // state, and let it hold the safe state for a few periods on the record.
+                    let bit = supervision_bit(n.name);
+                    if bit != 0 {
+                        supervision.send(&messages::Supervision {
+                            dead: bit,
+                            stamp_ns: seen_ns,
+                        })?;
+                        std::thread::sleep(SAFE_HOLD);
+                    }
+                    *failure = Some(serde_json::json!({
+                        "node": n.name,
+                        "status": status.to_string(),
+                        "t_s": at,
+                        "seen_ns": seen_ns,
+                    }));
+                    bail!("node {} exited ({status}) at {at:.3} s", n.name);
                 }
             }
-            std::thread::sleep(Duration::from_millis(10));
+            wait_any(&nodes, Duration::from_millis(50));
         }
     })();
     // The plant stops itself on an interrupt and finishes the recording; give it a moment.
     stop_all(&mut nodes, Duration::from_millis(900));
+    drop(supervision);
+    drop(bus);
     let _ = transport::cleanup_stale(&config);
     transport::remove_run_files(&config, prefix);
     baseline_stop.store(true, Ordering::Relaxed);
     let baseline = baseline.and_then(|h| h.join().ok().flatten());
-    result?;
+    if let Err(e) = result {
+        // The plant finished its files on SIGTERM: say in them what failed.
+        if let Some(f) = failure.take() {
+            let path = out.join("summary.json");
+            if let Ok(text) = std::fs::read_to_string(&path)
+                && let Ok(mut v) = serde_json::from_str::<serde_json::Value>(&text)
+                && let Some(obj) = v.as_object_mut()
+            {
+                obj.insert("failure".into(), f);
+                let _ = serde_json::to_string_pretty(&v).map(|j| std::fs::write(&path, j));
+            }
+        }
+        return Err(e);
+    }
     // The nodes' timing reports, printed as they exited.
     let mut timing = serde_json::Map::new();
     while let Ok((name, line)) = rx.try_recv() {

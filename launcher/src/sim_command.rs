@@ -10,8 +10,8 @@ use std::time::Instant;
 /// Runs the scenario, writes `recording.csv`, `summary.json` and the figures into `out`, and
 /// prints the summary. Exit status 0 whatever the verdict: a diverging scenario that diverges is
 /// a successful run.
-pub fn sim(scenario: &Path, out: &Path, figures: bool) -> Result<ExitCode> {
-    let setup = Setup::load(scenario)?;
+pub fn sim(scenario: &Path, out: &Path, figures: bool, impair: &[String]) -> Result<ExitCode> {
+    let setup = Setup::load_with(scenario, impair)?;
     let mut files = RunFiles::create(out, &setup)?;
     let span = tracing::info_span!("sim", node = "launcher", scenario = %setup.file.name);
     let _guard = span.enter();
@@ -22,7 +22,15 @@ pub fn sim(scenario: &Path, out: &Path, figures: bool) -> Result<ExitCode> {
     if let Some(trip) = &outcome.trip {
         tracing::warn!("{trip}; recording kept up to that point");
     }
-    let (_, json) = files.finish(&setup, outcome.trip, wall, None)?;
+    let (_, json) = files.finish(
+        &setup,
+        outcome.trip,
+        wall,
+        Some((
+            "inputs",
+            sim::inputs_report(&outcome.safe_events, &outcome.channels),
+        )),
+    )?;
     if figures {
         report::render_run(out)
             .with_context(|| format!("{}: drawing the figures", out.display()))?;

@@ -16,7 +16,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 pub enum YAxis {
     /// Scale factor on the base damping gains `base.kd`.
     KdScale,
-    /// Delay of the base command on its way to the plant (ms), `delays.base_to_plant`.
+    /// Delay of the base command on its way to the plant (ms), `channels.base_to_plant.delay_s`.
     BaseDelay,
 }
 
@@ -119,7 +119,7 @@ fn cell(
     f.passivity.enabled = pc;
     match axis {
         YAxis::KdScale => f.base.kd.iter_mut().for_each(|k| *k *= y),
-        YAxis::BaseDelay => f.delays.base_to_plant = (y * 1e-3 / f.t_m_s).round() as u32,
+        YAxis::BaseDelay => f.channels.base_to_plant.delay_s = y * 1e-3,
     }
     let setup = Setup::new(f, path)?;
     let mut b = SummaryBuilder::new(setup.file.duration_s, setup.file.verdict.settle_window_s);

@@ -6,19 +6,23 @@
 //! SI units, wrenches `[force (N); torque (N m)]` at the base centre of mass, twists
 //! `[linear; angular]`, quaternions `[w, x, y, z]`.
 //!
-//! Every message carries `tick`, the fast period (`T_m`) at which it was produced, and
+//! Every message carries `tick`, the fast period (`T_m`) in which it was published, and
 //! `state_tick`, the tick of the plant state it was computed from, so a receiver can measure
-//! its age and the state-to-command latency.
+//! its age and the state-to-command latency ([`Stamped`]).
 
 mod arm_command;
 mod base_command;
 mod pc_command;
 mod plant_state;
+mod stamped;
+mod supervision;
 
 pub use arm_command::ArmCommand;
 pub use base_command::BaseCommand;
 pub use pc_command::PcCommand;
 pub use plant_state::PlantState;
+pub use stamped::Stamped;
+pub use supervision::Supervision;
 
 /// Joints of the arm the stack is built for (the LWR of the paper). The model crate loads any
 /// tree; the messages are fixed-size, so the nodes check the model against this.

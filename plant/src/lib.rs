@@ -4,13 +4,17 @@
 //! [`model::conventions`]; [`Rk4`] advances it by one fixed step with the generalized force held
 //! constant over the step (the zero-order hold of every command the plant receives).
 
+#![cfg_attr(test, allow(clippy::unwrap_used))]
+
 mod dynamics_tool;
+mod input_guard;
 mod plant_unit;
 mod rk4;
 mod safe_state;
 mod state;
 
 pub use dynamics_tool::{DynamicsInput, parse_input, run_dynamics_tool};
+pub use input_guard::{Input, InputGuard, SafeEvent, SafeReason};
 pub use plant_unit::PlantUnit;
 pub use rk4::Rk4;
 pub use safe_state::SafeState;

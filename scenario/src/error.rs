@@ -14,6 +14,8 @@ pub enum ScenarioError {
         key: String,
         message: String,
     },
+    #[error("{arg}: {message}")]
+    Argument { arg: String, message: String },
     #[error("{path}: `robot`: {source}")]
     Robot {
         path: PathBuf,

@@ -1,8 +1,10 @@
 //! The scenario file format. Keys carry their unit in their name (`_s`, `_m`, `_rad`, ...);
 //! unknown keys are errors.
 
+use crate::Channels;
 use arm_ctrl::PdGainsConfig;
 use passivity::PassivityConfig;
+use plant::SafeState;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -35,8 +37,12 @@ pub struct ScenarioFile {
     /// Passivity observer and controller, eqs. (19)-(22).
     #[serde(default)]
     pub passivity: PassivityConfig,
+    /// Impairments of the nine channels (delay, jitter, losses, outage), applied by the
+    /// receivers on virtual time in simulation and lock-step, on wall time in real time.
     #[serde(default)]
-    pub delays: Delays,
+    pub channels: Channels,
+    #[serde(default)]
+    pub watchdog: Watchdog,
     #[serde(default)]
     pub verdict: VerdictRule,
     #[serde(default)]
@@ -73,21 +79,27 @@ pub struct Initial {
     pub ee_rot_error_rad: [f64; 3],
 }
 
-/// Delay of each channel in fast periods `T_m` (0 = the value produced in the same period).
-/// A tick is the schedule's unit of time: within a period the arm controller runs first, then
-/// the base controller (on its update periods), then the passivity observer, then the plant.
-#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+/// The watchdogs (`[watchdog]`): when an input counts as stale, and what the plant does then.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
-pub struct Delays {
-    pub state_to_arm: u32,
-    pub state_to_base: u32,
-    pub state_to_passivity: u32,
-    pub arm_to_plant: u32,
-    pub arm_to_base: u32,
-    pub base_to_plant: u32,
-    pub base_to_passivity: u32,
-    pub pc_to_plant: u32,
-    pub pc_to_base: u32,
+pub struct Watchdog {
+    /// An input is stale after this many periods without a fresh message, counted in the
+    /// sender's periods, on top of the channels' configured delay and jitter (so a 2 Hz base
+    /// command is stale after `stale_periods * T_b`). 20 by default: this 2-core VM has shown
+    /// single wake-ups 13 ms late, and a real-time run should not trip on those. A node that
+    /// dies is caught faster, by the launcher's supervision, whatever this says.
+    pub stale_periods: u32,
+    /// What replaces a stale or dead input (latched until the end of the run).
+    pub safe_state: SafeState,
+}
+
+impl Default for Watchdog {
+    fn default() -> Self {
+        Self {
+            stale_periods: 20,
+            safe_state: SafeState::default(),
+        }
+    }
 }
 
 /// How a run is judged (README, "Verdict"). Errors are the norms of the position error (m) and

@@ -6,10 +6,14 @@
 //! validated scenario with what follows from it: the robot model, the initial state, the
 //! desired poses and the units (the per-tick node logic) ready to run.
 
+#![cfg_attr(test, allow(clippy::unwrap_used))]
+
+mod channels;
 mod error;
 mod file;
 mod setup;
 
+pub use channels::{BASE_LINKS, CHANNEL_NAMES, Channel, Channels};
 pub use error::ScenarioError;
-pub use file::{Delays, Initial, Record, ScenarioFile, VerdictRule};
+pub use file::{Initial, Record, ScenarioFile, VerdictRule, Watchdog};
 pub use setup::Setup;

@@ -1,14 +1,17 @@
 //! A validated scenario and the units it builds.
 
+use crate::Channel;
 use crate::{ScenarioError, ScenarioFile};
 use arm_ctrl::{ArmController, ArmUnit};
 use base_ctrl::{BaseController, BaseUnit, rate_ratio};
 use messages::ARM_DOF;
+use messages::Stamped;
 use model::{Data, Model, ModelOptions, forward_kinematics};
 use nalgebra::{DVector, UnitQuaternion, Vector3};
 use passivity::{PassivityUnit, PcApplication, PortPassivity};
-use plant::{PlantState, PlantUnit};
+use plant::{InputGuard, PlantState, PlantUnit};
 use std::path::{Path, PathBuf};
+use transport::{Clock, ImpairedChannel};
 
 /// A scenario checked in full, with its robot loaded and its set-points computed.
 #[derive(Clone, Debug)]
@@ -81,6 +84,29 @@ impl Setup {
             message: e.to_string(),
         })?;
         Setup::new(ScenarioFile::parse(&text, path)?, path)
+    }
+
+    /// [`Setup::load`] with command-line channel impairments applied on top of the file's
+    /// (`--impair CHANNEL:key=value,...`, see [`crate::Channels::apply_override`]).
+    pub fn load_with(path: impl AsRef<Path>, impair: &[String]) -> Result<Setup, ScenarioError> {
+        if impair.is_empty() {
+            return Setup::load(path);
+        }
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Read {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let mut file = ScenarioFile::parse(&text, path)?;
+        for arg in impair {
+            file.channels
+                .apply_override(arg)
+                .map_err(|message| ScenarioError::Argument {
+                    arg: "--impair".into(),
+                    message,
+                })?;
+        }
+        Setup::new(file, path)
     }
 
     /// Validates a parsed scenario; `path` is where it came from (the robot is found relative
@@ -182,6 +208,22 @@ impl Setup {
                 "need converged_ratio < 1 < diverged_ratio",
             ));
         }
+        for name in crate::CHANNEL_NAMES {
+            let mut channels = file.channels;
+            if let Some(imp) = channels.by_name_mut(name) {
+                imp.validate().map_err(|e| {
+                    let (key, what) = prefixed(&format!("channels.{name}"), e);
+                    invalid(p, &key, what)
+                })?;
+            }
+        }
+        if file.watchdog.stale_periods == 0 {
+            return Err(invalid(p, "watchdog.stale_periods", "must be at least 1"));
+        }
+        file.watchdog.safe_state.validate().map_err(|e| {
+            let (key, what) = prefixed("watchdog.safe_state", e);
+            invalid(p, &key, what)
+        })?;
         if file.record.every == 0 {
             return Err(invalid(p, "record.every", "must be at least 1"));
         }
@@ -282,6 +324,37 @@ impl Setup {
             self.initial.clone(),
             self.file.t_m_s,
             self.pc_fast(),
+        )
+    }
+
+    /// The receiving end of channel `c` with its configured impairment, on `clock`.
+    pub fn channel<T: Stamped>(&self, c: Channel, clock: Clock) -> ImpairedChannel<T> {
+        let imp = self.file.channels.get(c);
+        let in_flight = (imp.max_latency_s() / self.file.t_m_s).ceil() as usize + 2;
+        ImpairedChannel::new(imp, c as u64, self.file.channels.seed, clock, in_flight)
+    }
+
+    /// The longest a message of `c` can be in flight, in periods `T_m` (rounded up).
+    pub fn latency_ticks(&self, c: Channel) -> u64 {
+        (self.file.channels.get(c).max_latency_s() / self.file.t_m_s - 1e-9)
+            .ceil()
+            .max(0.0) as u64
+    }
+
+    /// The plant's input watchdog: an input is stale after `stale_periods` of its sender's
+    /// periods without a fresh message, plus the longest the channels before it can hold the
+    /// first message back (a delayed state delays the first command too).
+    pub fn input_guard(&self) -> InputGuard {
+        let n = u64::from(self.file.watchdog.stale_periods);
+        let lat = |c| self.latency_ticks(c);
+        let r = u64::from(self.ratio);
+        let arm = n + lat(Channel::StateToArm) + lat(Channel::ArmToPlant);
+        // The first base command waits for the first update tick after its state arrives.
+        let base = n * r + lat(Channel::StateToBase).div_ceil(r) * r + lat(Channel::BaseToPlant);
+        let pc = n + lat(Channel::StateToPassivity) + lat(Channel::PcToPlant);
+        InputGuard::new(
+            self.file.watchdog.safe_state,
+            [Some(arm), Some(base), self.pc_fast().then_some(pc)],
         )
     }
 }

@@ -110,7 +110,31 @@ fn table_of_broken_scenarios() {
             "base_rot_error_rad = [3.2, 0.0, 0.0]",
             &["initial.base_rot_error_rad", "pi"],
         ),
-        ("state_to_arm = 0", "state_to_arm = -1", &["state_to_arm"]),
+        (
+            "seed = 1\n",
+            "seed = 1\nbase_to_plant = { delay_s = -0.01 }\n",
+            &["channels.base_to_plant.delay_s", ">= 0"],
+        ),
+        (
+            "seed = 1\n",
+            "seed = 1\npc_to_plant = { drop_probability = 1.5 }\n",
+            &["channels.pc_to_plant.drop_probability", "between 0 and 1"],
+        ),
+        (
+            "seed = 1\n",
+            "seed = 1\narm_to_base = { delay_s = 3.0 }\n",
+            &["channels.arm_to_base.delay_s", "buffer"],
+        ),
+        (
+            "seed = 1\n",
+            "seed = 1\nstate_to_moon = { delay_s = 0.1 }\n",
+            &["state_to_moon"],
+        ),
+        (
+            "stale_periods = 20",
+            "stale_periods = 0",
+            &["watchdog.stale_periods", "at least 1"],
+        ),
         (
             "converged_ratio = 0.01",
             "converged_ratio = 2.0",

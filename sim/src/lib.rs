@@ -1,22 +1,22 @@
 //! The multi-rate schedule of the paper on virtual time, in one process.
 //!
 //! The four units (plant, arm controller, base controller, passivity observer) are the very
-//! ones the node processes run; here they exchange messages through [`DelayLine`]s instead of
-//! shared memory. Within each fast period `T_m` the order is: the plant publishes `x(k)`; the
+//! ones the node processes run; here they exchange messages through `transport::ImpairedChannel`s on virtual time
+//! instead of shared memory. Within each fast period `T_m` the order is: the plant publishes `x(k)`; the
 //! arm controller computes `tau(k)`; on update periods (`k % n == 0`) the base controller computes
 //! `F_b(k_b)`; the passivity observer computes `E_obs(k)` and `F_pc(k)`; the plant integrates one
 //! period under the commands it holds. Same scenario, same numbers, bit for bit.
 
-mod delay_line;
 mod pose_errors;
 mod recorder;
 mod run_files;
 mod schedule;
 mod summary;
 
-pub use delay_line::DelayLine;
 pub use pose_errors::{PoseErrors, pose_errors};
 pub use recorder::{CSV_HEADER, CsvRecorder};
 pub use run_files::RunFiles;
-pub use schedule::{GuardTrip, Outcome, Tick, TickMaker, guard, run};
+pub use schedule::{
+    GuardTrip, HeldInputs, Outcome, Tick, TickMaker, guard, inputs_report, plant_inputs, run,
+};
 pub use summary::{ErrorSummary, Summary, SummaryBuilder, Verdict};

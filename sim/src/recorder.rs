@@ -9,7 +9,9 @@ const AXES6: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
 /// time; base and end-effector pose errors (eq. 4 and yaw/pitch/roll of `R_d R^T`); observed
 /// energy per dof (eq. 19); PC wrench applied; base controller wrench `F_b` (eq. 16, held);
 /// arm wrench `F_m` (eq. 15); joint torques (eq. 7); the plant state; PC damping `beta`
-/// (eq. 20); kinetic energy.
+/// (eq. 20); kinetic energy; the age (periods) of the arm, base and PC command the plant holds
+/// (-1 before the first; delays show as a steady age, losses and outages as a rising one);
+/// the inputs in the safe state (bit 0 arm, 1 base, 2 passivity).
 pub fn csv_header() -> String {
     let mut cols: Vec<String> = vec!["t_s".into()];
     for who in ["base", "ee"] {
@@ -49,6 +51,12 @@ pub fn csv_header() -> String {
             .map(|(i, a)| format!("beta_{a}_{}", if i < 3 { "Nspm" } else { "Nmsprad" })),
     );
     cols.push("kinetic_energy_J".into());
+    cols.extend(
+        ["arm", "base", "pc"]
+            .iter()
+            .map(|w| format!("{w}_cmd_age_ticks")),
+    );
+    cols.push("safe_state_mask".into());
     cols.join(",")
 }
 
@@ -104,7 +112,8 @@ impl<W: Write> CsvRecorder<W> {
         put(&s.dq)?;
         put(&t.pc.beta)?;
         put(&[t.kinetic_energy])?;
-        writeln!(o)
+        let [a, b, c] = t.cmd_age;
+        writeln!(o, ",{a},{b},{c},{}", t.safe_mask)
     }
 
     pub fn finish(mut self) -> std::io::Result<W> {

@@ -1,10 +1,14 @@
 //! The deterministic schedule: every unit, every channel, every period.
 
-use crate::{DelayLine, PoseErrors, pose_errors};
+use crate::{PoseErrors, pose_errors};
 use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
 use model::{Data, forward_kinematics, kinetic_energy};
-use plant::PlantUnit;
-use scenario::Setup;
+use plant::{Input, InputGuard, PlantUnit, SafeEvent};
+use scenario::{Channel, Setup};
+use transport::{ChannelCounts, Clock, ImpairedChannel};
+
+/// The commands the plant holds: the last delivered of each input.
+pub type HeldInputs = (Option<ArmCommand>, Option<BaseCommand>, Option<PcCommand>);
 
 /// What happened in one period, as the recorder and the summary see it: the state `x(k)` at
 /// its start and the commands the plant held over it.
@@ -22,6 +26,26 @@ pub struct Tick {
     pub base_err: PoseErrors,
     pub ee_err: PoseErrors,
     pub kinetic_energy: f64,
+    /// Inputs in the safe state (bit 0 arm, 1 base, 2 passivity), see `plant::InputGuard`.
+    pub safe_mask: u32,
+    /// Age at the plant of the held arm, base and PC command: periods since it was published
+    /// (-1: none yet). Delays show as a constant age, losses and outages as a rising one.
+    pub cmd_age: [i64; 3],
+}
+
+impl Tick {
+    /// Adds what the plant's input side knows: safe state and the age of each held command.
+    pub fn with_inputs(mut self, inputs: &InputGuard, held: HeldInputs) -> Tick {
+        let k = self.state.tick as i64;
+        let age = |t: Option<u64>| t.map_or(-1, |t| k - t as i64);
+        self.safe_mask = inputs.mask();
+        self.cmd_age = [
+            age(held.0.map(|c| c.tick)),
+            age(held.1.map(|c| c.tick)),
+            age(held.2.map(|c| c.tick)),
+        ];
+        self
+    }
 }
 
 /// Builds the [`Tick`] of a period from the plant and the commands it holds: the pose errors
@@ -75,6 +99,8 @@ impl<'a> TickMaker<'a> {
             base_err,
             ee_err,
             kinetic_energy: kinetic_energy(model, &mut self.data, &s.cfg, &s.nu),
+            safe_mask: 0,
+            cmd_age: [-1; 3],
         }
     }
 }
@@ -106,6 +132,10 @@ pub struct Outcome {
     /// Periods run.
     pub ticks: u64,
     pub trip: Option<GuardTrip>,
+    /// When the plant put an input into its safe state.
+    pub safe_events: Vec<SafeEvent>,
+    /// What each channel did (sent, delivered, lost, ...), by channel name.
+    pub channels: Vec<(&'static str, ChannelCounts)>,
 }
 
 /// The divergence guard on one period; `None` when all is well.
@@ -149,25 +179,32 @@ pub fn guard(setup: &Setup, t: &Tick) -> Option<GuardTrip> {
 
 /// Runs `setup` for its duration, handing every period to `sink` (which may stop the run with
 /// its own error, e.g. a failed write). Allocates only before the first period.
+///
+/// Messages travel through [`ImpairedChannel`]s on virtual time (one unit = one `T_m`); a unit
+/// publishes only when it computed something new (the arm and the observer on a fresh state,
+/// the base controller on its update ticks), and receivers hold the last message delivered.
 pub fn run<E>(setup: &Setup, mut sink: impl FnMut(&Tick) -> Result<(), E>) -> Result<Outcome, E> {
-    let d = &setup.file.delays;
+    let clock = Clock::Virtual {
+        t_m_s: setup.file.t_m_s,
+    };
     let mut plant = setup.plant_unit();
     let mut arm = setup.arm_unit();
     let mut base = setup.base_unit();
     let mut passivity = setup.passivity_unit();
     let mut maker = TickMaker::new(setup);
+    let mut inputs = setup.input_guard();
 
-    let mut state_to_arm = DelayLine::new(d.state_to_arm);
-    let mut state_to_base = DelayLine::new(d.state_to_base);
-    let mut state_to_pc = DelayLine::new(d.state_to_passivity);
-    let mut arm_to_plant = DelayLine::new(d.arm_to_plant);
-    let mut arm_to_base = DelayLine::new(d.arm_to_base);
-    let mut base_to_plant = DelayLine::new(d.base_to_plant);
-    let mut base_to_pc = DelayLine::new(d.base_to_passivity);
-    let mut pc_to_plant = DelayLine::new(d.pc_to_plant);
-    let mut pc_to_base: DelayLine<PcCommand> = DelayLine::new(d.pc_to_base);
+    let mut state_to_arm = setup.channel::<PlantState>(Channel::StateToArm, clock);
+    let mut state_to_base = setup.channel::<PlantState>(Channel::StateToBase, clock);
+    let mut state_to_pc = setup.channel::<PlantState>(Channel::StateToPassivity, clock);
+    let mut arm_to_plant = setup.channel::<ArmCommand>(Channel::ArmToPlant, clock);
+    let mut arm_to_base = setup.channel::<ArmCommand>(Channel::ArmToBase, clock);
+    let mut base_to_plant = setup.channel::<BaseCommand>(Channel::BaseToPlant, clock);
+    let mut base_to_pc = setup.channel::<BaseCommand>(Channel::BaseToPassivity, clock);
+    let mut pc_to_plant = setup.channel::<PcCommand>(Channel::PcToPlant, clock);
+    let mut pc_to_base = setup.channel::<PcCommand>(Channel::PcToBase, clock);
 
-    // What each unit last produced (held by the receivers).
+    // What each unit last produced (what the recording shows as its output).
     let mut arm_out = ArmCommand::default();
     let mut base_out = BaseCommand::default();
     let mut pc_out = PcCommand::default();
@@ -176,41 +213,59 @@ pub fn run<E>(setup: &Setup, mut sink: impl FnMut(&Tick) -> Result<(), E>) -> Re
     let mut k = 0;
     while k < setup.ticks {
         let state = plant.message();
-        state_to_arm.push(state);
-        state_to_base.push(state);
-        state_to_pc.push(state);
+        state_to_arm.offer(state);
+        state_to_base.offer(state);
+        state_to_pc.offer(state);
 
-        if let Some(s) = state_to_arm.get() {
+        if let Some(s) = state_to_arm.poll(k) {
             arm_out = arm.step(&s);
+            arm_out.tick = k;
+            arm_to_plant.offer(arm_out);
+            arm_to_base.offer(arm_out);
         }
-        arm_to_plant.push(arm_out);
-        arm_to_base.push(arm_out);
 
+        state_to_base.poll(k);
+        arm_to_base.poll(k);
+        pc_to_base.poll(k);
         if base.is_update_tick(k)
-            && let Some(s) = state_to_base.get()
+            && let Some(s) = state_to_base.held()
         {
-            let a = arm_to_base.get().unwrap_or_default();
-            let pc = pc_to_base.get().unwrap_or_default();
+            let a = arm_to_base.held().unwrap_or_default();
+            let pc = pc_to_base.held().unwrap_or_default();
             base_out = base.step(k, &s, &a, &pc);
+            base_out.tick = k;
+            base_to_plant.offer(base_out);
+            base_to_pc.offer(base_out);
         }
-        base_to_plant.push(base_out);
-        base_to_pc.push(base_out);
 
         let mut pc_error = None;
-        if let Some(s) = state_to_pc.get() {
-            match passivity.step(&s, &base_to_pc.get().unwrap_or_default()) {
-                Ok(out) => pc_out = out,
+        base_to_pc.poll(k);
+        if let Some(s) = state_to_pc.poll(k) {
+            match passivity.step(&s, &base_to_pc.held().unwrap_or_default()) {
+                Ok(out) => {
+                    pc_out = out;
+                    pc_out.tick = k;
+                    pc_to_plant.offer(pc_out);
+                    pc_to_base.offer(pc_out);
+                }
                 Err(e) => pc_error = Some(e),
             }
         }
-        pc_to_plant.push(pc_out);
-        pc_to_base.push(pc_out);
 
-        plant.set_arm(&arm_to_plant.get().unwrap_or_default());
-        plant.set_base(&base_to_plant.get().unwrap_or_default());
-        plant.set_pc(&pc_to_plant.get().unwrap_or_default());
+        let held = plant_inputs(
+            k,
+            k,
+            &mut inputs,
+            &mut arm_to_plant,
+            &mut base_to_plant,
+            &mut pc_to_plant,
+        );
+        inputs.check(&state, 0);
+        inputs.apply(&mut plant, &state, held);
 
-        let tick = maker.make(&plant, state, arm_out, base_out, pc_out);
+        let tick = maker
+            .make(&plant, state, arm_out, base_out, pc_out)
+            .with_inputs(&inputs, held);
         sink(&tick)?;
         trip = guard(setup, &tick).or_else(|| {
             pc_error.map(|e| GuardTrip {
@@ -228,5 +283,58 @@ pub fn run<E>(setup: &Setup, mut sink: impl FnMut(&Tick) -> Result<(), E>) -> Re
         plant.step();
         k += 1;
     }
-    Ok(Outcome { ticks: k, trip })
+    let channels = [
+        (Channel::StateToArm, state_to_arm.counts),
+        (Channel::StateToBase, state_to_base.counts),
+        (Channel::StateToPassivity, state_to_pc.counts),
+        (Channel::ArmToPlant, arm_to_plant.counts),
+        (Channel::ArmToBase, arm_to_base.counts),
+        (Channel::BaseToPlant, base_to_plant.counts),
+        (Channel::BaseToPassivity, base_to_pc.counts),
+        (Channel::PcToPlant, pc_to_plant.counts),
+        (Channel::PcToBase, pc_to_base.counts),
+    ];
+    Ok(Outcome {
+        ticks: k,
+        trip,
+        safe_events: inputs.events().copied().collect(),
+        channels: channels.map(|(c, n)| (c.name(), n)).into_iter().collect(),
+    })
+}
+
+/// The plant's side of its three input channels in period `k`, at channel time `now` (`k`
+/// itself on virtual time): what arrived is fresh for the watchdog, and the last delivered
+/// message of each is held.
+pub fn plant_inputs(
+    now: u64,
+    k: u64,
+    inputs: &mut InputGuard,
+    arm: &mut ImpairedChannel<ArmCommand>,
+    base: &mut ImpairedChannel<BaseCommand>,
+    pc: &mut ImpairedChannel<PcCommand>,
+) -> HeldInputs {
+    if arm.poll(now).is_some() {
+        inputs.fresh(Input::Arm, k);
+    }
+    if base.poll(now).is_some() {
+        inputs.fresh(Input::Base, k);
+    }
+    if pc.poll(now).is_some() {
+        inputs.fresh(Input::Passivity, k);
+    }
+    (arm.held(), base.held(), pc.held())
+}
+
+/// The `"inputs"` entry of `summary.json`: when inputs went to the safe state, and what each
+/// channel did.
+pub fn inputs_report<'a>(
+    safe_events: impl IntoIterator<Item = &'a SafeEvent>,
+    channels: &[(&str, ChannelCounts)],
+) -> serde_json::Value {
+    let events: Vec<&SafeEvent> = safe_events.into_iter().collect();
+    let channels: serde_json::Map<String, serde_json::Value> = channels
+        .iter()
+        .map(|(n, c)| (n.to_string(), serde_json::json!(c)))
+        .collect();
+    serde_json::json!({ "safe_state": events, "channels": channels })
 }

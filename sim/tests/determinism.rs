@@ -4,17 +4,22 @@ use scenario::{ScenarioFile, Setup};
 use sim::CsvRecorder;
 use std::path::PathBuf;
 
-fn record(delays: bool) -> Vec<u8> {
+fn record(impaired: bool) -> Vec<u8> {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity.toml");
     let text = std::fs::read_to_string(&path).expect("read");
     let mut file = ScenarioFile::parse(&text, &path).expect("parse");
     file.duration_s = 3.0;
-    if delays {
+    if impaired {
         // On the slow loop only: the heavily damped 1 kHz arm loop does not tolerate
         // milliseconds of delay (kd 300 N s/m on a few kg), which is physics, not a bug.
-        file.delays.state_to_base = 5;
-        file.delays.base_to_plant = 7;
-        file.delays.pc_to_plant = 1;
+        let c = &mut file.channels;
+        c.seed = 7;
+        c.state_to_base.delay_s = 0.005;
+        c.base_to_plant.delay_s = 0.007;
+        c.base_to_plant.jitter_s = 0.003;
+        c.base_to_plant.drop_probability = 0.2;
+        c.pc_to_plant.delay_s = 0.001;
+        c.pc_to_plant.drop_probability = 0.01;
     }
     let setup = Setup::new(file, &path).expect("valid");
     let mut rec = CsvRecorder::new(Vec::new(), 1).expect("header");
@@ -26,12 +31,12 @@ fn record(delays: bool) -> Vec<u8> {
 
 #[test]
 fn repeat_runs_are_bit_identical() {
-    for delays in [false, true] {
-        let a = record(delays);
-        let b = record(delays);
+    for impaired in [false, true] {
+        let a = record(impaired);
+        let b = record(impaired);
         assert!(a.len() > 100_000, "{} bytes", a.len());
-        assert!(a == b, "runs differ (delays {delays})");
+        assert!(a == b, "runs differ (impaired {impaired})");
     }
-    // And delays change the run, so the comparison above is not vacuous.
+    // And impairments change the run, so the comparison above is not vacuous.
     assert!(record(false) != record(true));
 }

@@ -7,6 +7,11 @@ use std::time::Duration;
 
 type Ipc = ipc::Service;
 
+/// Most samples a subscriber can queue: two seconds of a 1 kHz topic, the longest delay plus
+/// jitter an impaired channel may hold back (`impairment::MAX_LATENCY_S`). Every port of a
+/// topic must agree on it, so it is one constant.
+pub const MAX_BUFFER: usize = 2048;
+
 /// The iceoryx2 configuration of one run: every file it creates carries `prefix`, so runs and
 /// parallel tests never share a service.
 pub fn run_config(prefix: &str) -> Result<Config, TransportError> {
@@ -86,7 +91,7 @@ pub struct Publisher<T: Topic> {
     _service: iceoryx2::service::port_factory::publish_subscribe::PortFactory<Ipc, T, ()>,
 }
 
-/// Latest-value subscriber of one topic (buffer of one, oldest dropped).
+/// Subscriber of one topic: latest value (buffer of one) or a queue ([`Bus::subscriber_buffered`]).
 pub struct Subscriber<T: Topic> {
     port: iceoryx2::port::subscriber::Subscriber<Ipc, T, ()>,
     _service: iceoryx2::service::port_factory::publish_subscribe::PortFactory<Ipc, T, ()>,
@@ -133,7 +138,7 @@ impl Bus {
         self.node
             .service_builder(&Self::service_name(T::NAME)?)
             .publish_subscribe::<T>()
-            .subscriber_max_buffer_size(1)
+            .subscriber_max_buffer_size(MAX_BUFFER)
             .history_size(0)
             .enable_safe_overflow(true)
             .max_publishers(1)
@@ -155,10 +160,19 @@ impl Bus {
     }
 
     pub fn subscriber<T: Topic>(&self) -> Result<Subscriber<T>, TransportError> {
+        self.subscriber_buffered(1)
+    }
+
+    /// A subscriber that queues up to `buffer` samples (at most [`MAX_BUFFER`]; oldest dropped
+    /// beyond), for a receiver that must see every message, e.g. to delay each one.
+    pub fn subscriber_buffered<T: Topic>(
+        &self,
+        buffer: usize,
+    ) -> Result<Subscriber<T>, TransportError> {
         let service = self.pubsub::<T>()?;
         let port = service
             .subscriber_builder()
-            .buffer_size(1)
+            .buffer_size(buffer.clamp(1, MAX_BUFFER))
             .create()
             .map_err(|e| err(format!("subscriber on `{}`", T::NAME), e))?;
         Ok(Subscriber {
@@ -232,6 +246,22 @@ impl<T: Topic> Subscriber<T> {
             out = Some(*sample);
         }
         Ok(out)
+    }
+}
+
+impl<T: Topic> Subscriber<T> {
+    /// Hands every queued sample to `f`, oldest first; returns how many.
+    pub fn drain(&self, mut f: impl FnMut(T)) -> Result<usize, TransportError> {
+        let mut n = 0;
+        while let Some(sample) = self
+            .port
+            .receive()
+            .map_err(|e| err(format!("receive on `{}`", T::NAME), e))?
+        {
+            f(*sample);
+            n += 1;
+        }
+        Ok(n)
     }
 }
 

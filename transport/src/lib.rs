@@ -4,18 +4,23 @@
 //! * [`Bus`]: a node's iceoryx2 node with the run's isolated configuration; opens a publisher,
 //!   a latest-value subscriber, a wake-up notifier or listener in one line each.
 //! * [`deadline`]: sleeping until absolute deadlines of the monotonic clock (1 kHz loops).
+//! * [`impairment`]: delay, jitter, losses and outages of a channel, applied by its receiver.
 //! * [`cleanup_stale`]: removes what crashed runs left behind.
+
+#![cfg_attr(test, allow(clippy::unwrap_used))]
 
 mod bus;
 pub mod deadline;
 mod error;
+pub mod impairment;
 mod loop_stats;
 mod topic;
 
 pub use bus::{
-    Bus, Listener, Notifier, Publisher, Subscriber, alive_nodes, cleanup_stale, remove_run_files,
-    run_config,
+    Bus, Listener, MAX_BUFFER, Notifier, Publisher, Subscriber, alive_nodes, cleanup_stale,
+    remove_run_files, run_config,
 };
 pub use error::TransportError;
+pub use impairment::{ChannelCounts, Clock, ImpairedChannel, Impairment};
 pub use loop_stats::LoopStats;
 pub use topic::{Topic, Wake};

@@ -1,5 +1,5 @@
 use iceoryx2::prelude::ZeroCopySend;
-use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
+use messages::{ArmCommand, BaseCommand, PcCommand, PlantState, Supervision};
 
 /// A message type and the topic it travels on (`<run>/<NAME>`).
 pub trait Topic: ZeroCopySend + std::fmt::Debug + Copy + Default + 'static {
@@ -17,6 +17,9 @@ impl Topic for BaseCommand {
 }
 impl Topic for PcCommand {
     const NAME: &'static str = "passivity/command";
+}
+impl Topic for Supervision {
+    const NAME: &'static str = "launcher/supervision";
 }
 
 /// The wake-up events of the lock-step schedule: each node sleeps on its own and is woken by the

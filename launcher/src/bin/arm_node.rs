@@ -1,9 +1,9 @@
 //! The arm controller node: plant state in, joint torques out, every `T_m` (eqs. 2, 7, 15).
 
 use anyhow::Result;
-use launcher::node::{Mode, NodeShell, POLL};
+use launcher::node::{Mode, NodeShell, POLL, Staleness};
 use messages::{ArmCommand, PlantState};
-use sim::DelayLine;
+use scenario::Channel;
 use transport::{Bus, LoopStats, Wake, deadline};
 
 fn main() -> Result<()> {
@@ -12,12 +12,14 @@ fn main() -> Result<()> {
     let _g = span.enter();
     let setup = &shell.setup;
     let bus = Bus::open("arm_ctrl", &shell.args.prefix)?;
-    let state_in = bus.subscriber::<PlantState>()?;
+    let state_in = shell.subscriber::<PlantState>(&bus, Channel::StateToArm)?;
     let out = bus.publisher::<ArmCommand>()?;
     let mut unit = setup.arm_unit();
-    let mut state_line = DelayLine::new(setup.file.delays.state_to_arm);
-    let mut cmd = ArmCommand::default();
+    let mut state_ch = setup.channel::<PlantState>(Channel::StateToArm, shell.clock());
+    let mut stale = Staleness::new("plant/state", setup.file.watchdog.stale_periods.into());
     let mut stats = LoopStats::new("arm_ctrl")?;
+    // The newest period the plant has published (the tick this node's output belongs to).
+    let mut tick = 0;
     match shell.args.mode {
         Mode::Lockstep => {
             let wake = bus.listener(Wake::Arm)?;
@@ -28,13 +30,18 @@ fn main() -> Result<()> {
                     continue;
                 }
                 let t0 = deadline::now_ns();
-                if let Some(s) = state_in.latest()? {
-                    state_line.push(s);
+                state_in.drain(|s| {
+                    tick = s.tick;
+                    state_ch.offer(s);
+                })?;
+                // Publish only what was computed from a fresh state; the plant holds the rest.
+                let fresh = state_ch.poll(tick);
+                if let Some(s) = fresh {
+                    let mut cmd = unit.step(&s);
+                    cmd.tick = tick;
+                    out.send(&cmd)?;
                 }
-                if let Some(s) = state_line.get() {
-                    cmd = unit.step(&s);
-                }
-                out.send(&cmd)?;
+                stale.period(fresh.is_some(), "arm_ctrl");
                 stats.work(t0, deadline::now_ns());
                 next.notify()?;
             }
@@ -48,16 +55,26 @@ fn main() -> Result<()> {
             while !shell.stopped() {
                 deadline::sleep_until(next);
                 let woke = deadline::now_ns();
-                if let Some(s) = state_in.latest()? {
-                    cmd = unit.step(&s);
+                state_in.drain(|s| {
+                    tick = s.tick;
+                    state_ch.offer(s);
+                })?;
+                let fresh = state_ch.poll(woke);
+                if let Some(s) = fresh {
+                    let mut cmd = unit.step(&s);
+                    cmd.tick = tick;
                     cmd.stamp_ns = deadline::now_ns();
                     out.send(&cmd)?;
                 }
+                stale.period(fresh.is_some(), "arm_ctrl");
                 stats.cycle(next, woke, deadline::now_ns(), period);
                 next += period;
             }
         }
     }
-    println!("timing {}", stats.to_json());
+    println!(
+        "timing {}",
+        launcher::node::report(&stats, &[(Channel::StateToArm, state_ch.counts)], &[&stale])
+    );
     Ok(())
 }

@@ -1,32 +1,67 @@
 //! The base controller node: every `T_b`, the base wrench of eq. (16), held by its receivers.
 
 use anyhow::Result;
-use launcher::node::{Mode, NodeShell, POLL};
+use launcher::node::{Mode, NodeShell, POLL, Staleness};
 use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
-use sim::DelayLine;
-use transport::{Bus, LoopStats, Wake, deadline};
+use scenario::Channel;
+use transport::{Bus, ImpairedChannel, LoopStats, Subscriber, Wake, deadline};
+
+/// The three inputs of the base controller, each through its channel.
+struct BaseInputs {
+    state_in: Subscriber<PlantState>,
+    arm_in: Subscriber<ArmCommand>,
+    pc_in: Subscriber<PcCommand>,
+    state: ImpairedChannel<PlantState>,
+    arm: ImpairedChannel<ArmCommand>,
+    pc: ImpairedChannel<PcCommand>,
+    /// The newest period the plant has published.
+    tick: u64,
+}
+
+impl BaseInputs {
+    /// Takes everything that arrived; `wall_ns` is now in real time, `None` on virtual time
+    /// (now is the newest tick). True if a fresh state was delivered.
+    fn take(&mut self, wall_ns: Option<u64>) -> Result<bool> {
+        let (tick, state) = (&mut self.tick, &mut self.state);
+        self.state_in.drain(|s| {
+            *tick = s.tick;
+            state.offer(s);
+        })?;
+        let (arm, pc) = (&mut self.arm, &mut self.pc);
+        self.arm_in.drain(|a| arm.offer(a))?;
+        self.pc_in.drain(|p| pc.offer(p))?;
+        let now = wall_ns.unwrap_or(self.tick);
+        self.arm.poll(now);
+        self.pc.poll(now);
+        Ok(self.state.poll(now).is_some())
+    }
+}
 
 fn main() -> Result<()> {
     let shell = NodeShell::start("base_ctrl")?;
     let span = tracing::info_span!("node", node = "base_ctrl");
     let _g = span.enter();
     let setup = &shell.setup;
-    let d = setup.file.delays;
+    let clock = shell.clock();
     let bus = Bus::open("base_ctrl", &shell.args.prefix)?;
-    let state_in = bus.subscriber::<PlantState>()?;
-    let arm_in = bus.subscriber::<ArmCommand>()?;
-    let pc_in = bus.subscriber::<PcCommand>()?;
+    let mut inputs = BaseInputs {
+        state_in: shell.subscriber(&bus, Channel::StateToBase)?,
+        arm_in: shell.subscriber(&bus, Channel::ArmToBase)?,
+        pc_in: shell.subscriber(&bus, Channel::PcToBase)?,
+        state: setup.channel(Channel::StateToBase, clock),
+        arm: setup.channel(Channel::ArmToBase, clock),
+        pc: setup.channel(Channel::PcToBase, clock),
+        tick: 0,
+    };
     let out = bus.publisher::<BaseCommand>()?;
     let mut unit = setup.base_unit();
-    let mut cmd = BaseCommand::default();
+    let stale_periods = u64::from(setup.file.watchdog.stale_periods);
     let mut stats = LoopStats::new("base_ctrl")?;
+    let mut stale;
     match shell.args.mode {
         Mode::Lockstep => {
-            let (mut state_line, mut arm_line, mut pc_line) = (
-                DelayLine::new(d.state_to_base),
-                DelayLine::new(d.arm_to_base),
-                DelayLine::new(d.pc_to_base),
-            );
+            // Woken every period to take its inputs as they come; computes on update ticks.
+            stale = Staleness::new("plant/state", stale_periods);
             let wake = bus.listener(Wake::Base)?;
             let next = bus.notifier(Wake::Passivity)?;
             shell.ready("base_ctrl");
@@ -35,24 +70,18 @@ fn main() -> Result<()> {
                     continue;
                 }
                 let t0 = deadline::now_ns();
-                let Some(now) = state_in.latest()? else {
-                    continue;
-                };
-                state_line.push(now);
-                if let Some(a) = arm_in.latest()? {
-                    arm_line.push(a);
-                }
-                if let Some(p) = pc_in.latest()? {
-                    pc_line.push(p);
-                }
-                if unit.is_update_tick(now.tick)
-                    && let Some(s) = state_line.get()
+                let fresh = inputs.take(None)?;
+                stale.period(fresh, "base_ctrl");
+                let k = inputs.tick;
+                if unit.is_update_tick(k)
+                    && let Some(s) = inputs.state.held()
                 {
-                    let a = arm_line.get().unwrap_or_default();
-                    let p = pc_line.get().unwrap_or_default();
-                    cmd = unit.step(now.tick, &s, &a, &p);
+                    let a = inputs.arm.held().unwrap_or_default();
+                    let p = inputs.pc.held().unwrap_or_default();
+                    let mut cmd = unit.step(k, &s, &a, &p);
+                    cmd.tick = k;
+                    out.send(&cmd)?;
                 }
-                out.send(&cmd)?;
                 stats.work(t0, deadline::now_ns());
                 next.notify()?;
             }
@@ -62,24 +91,24 @@ fn main() -> Result<()> {
             shell.ready("base_ctrl");
             let period = (setup.file.t_b_s * 1e9) as u64;
             let t_m = (setup.file.t_m_s * 1e9) as u64;
+            // Its own period is T_b: stale after that many T_b without a fresh state.
+            stale = Staleness::new("plant/state", stale_periods);
             let mut next = deadline::aligned_start(period, launcher::node::BASE_PHASE * t_m / 100);
-            let (mut a, mut p) = (ArmCommand::default(), PcCommand::default());
             while !shell.stopped() {
-                // Sleep a whole T_b: each subscriber keeps only its newest sample meanwhile.
+                // Sleep a whole T_b: each subscriber queues what the channel delay needs.
                 // Sliced into 100 ms so that a stop request is seen promptly.
                 while deadline::now_ns() + 100_000_000 < next && !shell.stopped() {
                     deadline::sleep_until(deadline::now_ns() + 100_000_000);
                 }
                 deadline::sleep_until(next);
                 let woke = deadline::now_ns();
-                if let Some(x) = arm_in.latest()? {
-                    a = x;
-                }
-                if let Some(x) = pc_in.latest()? {
-                    p = x;
-                }
-                if let Some(state) = state_in.latest()? {
-                    cmd = unit.update(&state, &a, &p);
+                let fresh = inputs.take(Some(woke))?;
+                stale.period(fresh, "base_ctrl");
+                if let Some(state) = inputs.state.held() {
+                    let a = inputs.arm.held().unwrap_or_default();
+                    let p = inputs.pc.held().unwrap_or_default();
+                    let mut cmd = unit.update(&state, &a, &p);
+                    cmd.tick = inputs.tick;
                     cmd.stamp_ns = deadline::now_ns();
                     out.send(&cmd)?;
                 }
@@ -88,6 +117,14 @@ fn main() -> Result<()> {
             }
         }
     }
-    println!("timing {}", stats.to_json());
+    let channels = [
+        (Channel::StateToBase, inputs.state.counts),
+        (Channel::ArmToBase, inputs.arm.counts),
+        (Channel::PcToBase, inputs.pc.counts),
+    ];
+    println!(
+        "timing {}",
+        launcher::node::report(&stats, &channels, &[&stale])
+    );
     Ok(())
 }

@@ -1,39 +1,80 @@
 //! The passivity observer and controller node, every `T_m` (eqs. 19-21).
 
 use anyhow::Result;
-use launcher::node::{Mode, NodeShell, POLL};
+use launcher::node::{Mode, NodeShell, POLL, Staleness};
 use messages::{BaseCommand, PcCommand, PlantState};
-use sim::DelayLine;
-use transport::{Bus, LoopStats, Wake, deadline};
+use passivity::PassivityUnit;
+use scenario::Channel;
+use transport::{Bus, ImpairedChannel, LoopStats, Publisher, Subscriber, Wake, deadline};
+
+/// The node's ports and channels around the observer unit.
+struct Observer {
+    state_in: Subscriber<PlantState>,
+    base_in: Subscriber<BaseCommand>,
+    out: Publisher<PcCommand>,
+    unit: PassivityUnit,
+    state_ch: ImpairedChannel<PlantState>,
+    base_ch: ImpairedChannel<BaseCommand>,
+    stale: Staleness,
+    warned: bool,
+    /// The newest period the plant has published.
+    tick: u64,
+}
+
+impl Observer {
+    /// One period at wall time `wall_ns` (`None` on virtual time, where now is the newest
+    /// tick): take what arrived, and on a fresh state run the observer and publish.
+    fn period(&mut self, wall_ns: Option<u64>) -> Result<()> {
+        let (tick, state_ch) = (&mut self.tick, &mut self.state_ch);
+        self.state_in.drain(|s| {
+            *tick = s.tick;
+            state_ch.offer(s);
+        })?;
+        let base_ch = &mut self.base_ch;
+        self.base_in.drain(|b| base_ch.offer(b))?;
+        let now = wall_ns.unwrap_or(self.tick);
+        self.base_ch.poll(now);
+        let fresh = self.state_ch.poll(now);
+        if let Some(s) = fresh {
+            match self.unit.step(&s, &self.base_ch.held().unwrap_or_default()) {
+                Ok(mut cmd) => {
+                    cmd.tick = self.tick;
+                    cmd.stamp_ns = wall_ns.map_or(0, |_| deadline::now_ns());
+                    self.out.send(&cmd)?;
+                }
+                Err(e) if !self.warned => {
+                    self.warned = true;
+                    tracing::error!("{e}; the plant holds the last command");
+                }
+                Err(_) => {}
+            }
+        }
+        self.stale.period(fresh.is_some(), "passivity");
+        Ok(())
+    }
+}
 
 fn main() -> Result<()> {
     let shell = NodeShell::start("passivity")?;
     let span = tracing::info_span!("node", node = "passivity");
     let _g = span.enter();
     let setup = &shell.setup;
-    let d = setup.file.delays;
+    let clock = shell.clock();
     let bus = Bus::open("passivity", &shell.args.prefix)?;
-    let state_in = bus.subscriber::<PlantState>()?;
-    let base_in = bus.subscriber::<BaseCommand>()?;
-    let out = bus.publisher::<PcCommand>()?;
-    let mut unit = setup.passivity_unit();
-    let mut cmd = PcCommand::default();
-    let mut stats = LoopStats::new("passivity")?;
-    let mut warned = false;
-    let mut step = |s: &PlantState, b: &BaseCommand, cmd: &mut PcCommand| match unit.step(s, b) {
-        Ok(c) => *cmd = c,
-        Err(e) if !warned => {
-            warned = true;
-            tracing::error!("{e}; holding the last command");
-        }
-        Err(_) => {}
+    let mut node = Observer {
+        state_in: shell.subscriber(&bus, Channel::StateToPassivity)?,
+        base_in: shell.subscriber(&bus, Channel::BaseToPassivity)?,
+        out: bus.publisher()?,
+        unit: setup.passivity_unit(),
+        state_ch: setup.channel(Channel::StateToPassivity, clock),
+        base_ch: setup.channel(Channel::BaseToPassivity, clock),
+        stale: Staleness::new("plant/state", setup.file.watchdog.stale_periods.into()),
+        warned: false,
+        tick: 0,
     };
+    let mut stats = LoopStats::new("passivity")?;
     match shell.args.mode {
         Mode::Lockstep => {
-            let (mut state_line, mut base_line) = (
-                DelayLine::new(d.state_to_passivity),
-                DelayLine::new(d.base_to_passivity),
-            );
             let wake = bus.listener(Wake::Passivity)?;
             let next = bus.notifier(Wake::Plant)?;
             shell.ready("passivity");
@@ -42,16 +83,7 @@ fn main() -> Result<()> {
                     continue;
                 }
                 let t0 = deadline::now_ns();
-                if let Some(s) = state_in.latest()? {
-                    state_line.push(s);
-                }
-                if let Some(b) = base_in.latest()? {
-                    base_line.push(b);
-                }
-                if let Some(s) = state_line.get() {
-                    step(&s, &base_line.get().unwrap_or_default(), &mut cmd);
-                }
-                out.send(&cmd)?;
+                node.period(None)?;
                 stats.work(t0, deadline::now_ns());
                 next.notify()?;
             }
@@ -59,26 +91,25 @@ fn main() -> Result<()> {
         Mode::Realtime => {
             launcher::node::realtime_setup("passivity");
             shell.ready("passivity");
-            let period = (setup.file.t_m_s * 1e9) as u64;
+            let t_m = (setup.file.t_m_s * 1e9) as u64;
             let mut next =
-                deadline::aligned_start(period, launcher::node::PASSIVITY_PHASE * period / 100);
-            let mut base = BaseCommand::default();
+                deadline::aligned_start(t_m, launcher::node::PASSIVITY_PHASE * t_m / 100);
             while !shell.stopped() {
                 deadline::sleep_until(next);
                 let woke = deadline::now_ns();
-                if let Some(b) = base_in.latest()? {
-                    base = b;
-                }
-                if let Some(s) = state_in.latest()? {
-                    step(&s, &base, &mut cmd);
-                    cmd.stamp_ns = deadline::now_ns();
-                    out.send(&cmd)?;
-                }
-                stats.cycle(next, woke, deadline::now_ns(), period);
-                next += period;
+                node.period(Some(woke))?;
+                stats.cycle(next, woke, deadline::now_ns(), t_m);
+                next += t_m;
             }
         }
     }
-    println!("timing {}", stats.to_json());
+    let channels = [
+        (Channel::StateToPassivity, node.state_ch.counts),
+        (Channel::BaseToPassivity, node.base_ch.counts),
+    ];
+    println!(
+        "timing {}",
+        launcher::node::report(&stats, &channels, &[&node.stale])
+    );
     Ok(())
 }

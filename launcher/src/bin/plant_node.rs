@@ -1,15 +1,84 @@
 //! The plant node: integrates the robot every `T_m` under the commands it holds, publishes its
-//! state, and records the run (the same files as `launcher sim`).
+//! state, watches its inputs, and records the run (the same files as `launcher sim`).
 
 use anyhow::{Context, Result, bail};
 use launcher::node::{Mode, NodeShell, POLL};
-use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
-use sim::{DelayLine, RunFiles, TickMaker, guard};
+use messages::{ArmCommand, BaseCommand, PcCommand, PlantState, Supervision};
+use plant::{Input, InputGuard};
+use scenario::Channel;
+use sim::{RunFiles, TickMaker, guard, plant_inputs};
 use std::time::{Duration, Instant};
-use transport::{Bus, LoopStats, Wake, deadline};
+use transport::{Bus, ImpairedChannel, LoopStats, Subscriber, Wake, deadline};
 
 /// A lock-step period that takes longer than this means a peer is gone.
 const PEER_TIMEOUT: Duration = Duration::from_secs(5);
+
+/// The plant's input side: the three command channels, the supervisor's word and the watchdog.
+struct Inputs {
+    arm_in: Subscriber<ArmCommand>,
+    base_in: Subscriber<BaseCommand>,
+    pc_in: Subscriber<PcCommand>,
+    supervision: Subscriber<Supervision>,
+    arm: ImpairedChannel<ArmCommand>,
+    base: ImpairedChannel<BaseCommand>,
+    pc: ImpairedChannel<PcCommand>,
+    guard: InputGuard,
+    /// The controllers' latest outputs as published (what the recording shows).
+    raw: (ArmCommand, BaseCommand, PcCommand),
+}
+
+impl Inputs {
+    /// Everything that arrived for the period of `state`, at channel time `now`; gives the plant
+    /// its commands (held or safe) and returns the controllers' outputs for the recording.
+    fn take(
+        &mut self,
+        plant: &mut plant::PlantUnit,
+        state: &PlantState,
+        now: u64,
+        stats: &mut LoopStats,
+    ) -> Result<sim::HeldInputs> {
+        let (arm, base, pc) = (&mut self.arm, &mut self.base, &mut self.pc);
+        let raw = &mut self.raw;
+        self.arm_in.drain(|a| {
+            if a.state_stamp_ns > 0 && a.stamp_ns >= a.state_stamp_ns {
+                stats.latency(a.stamp_ns - a.state_stamp_ns);
+            }
+            raw.0 = a;
+            arm.offer(a);
+        })?;
+        self.base_in.drain(|b| {
+            raw.1 = b;
+            base.offer(b);
+        })?;
+        self.pc_in.drain(|p| {
+            raw.2 = p;
+            pc.offer(p);
+        })?;
+        let stamp = deadline::now_ns();
+        if let Some(s) = self.supervision.latest()? {
+            for (bit, input) in [
+                (Supervision::ARM, Input::Arm),
+                (Supervision::BASE, Input::Base),
+                (Supervision::PASSIVITY, Input::Passivity),
+            ] {
+                if s.dead & bit != 0 {
+                    self.guard.dead(input, state, stamp);
+                }
+            }
+        }
+        let held = plant_inputs(
+            now,
+            state.tick,
+            &mut self.guard,
+            &mut self.arm,
+            &mut self.base,
+            &mut self.pc,
+        );
+        self.guard.check(state, stamp);
+        self.guard.apply(plant, state, held);
+        Ok(held)
+    }
+}
 
 /// The end of a period, the same for both clocks: record it, judge it, and integrate unless
 /// the divergence guard tripped (then the recording ends with the offending period).
@@ -19,9 +88,13 @@ fn close_period(
     maker: &mut TickMaker,
     files: &mut RunFiles,
     state: PlantState,
-    (arm, base, pc): (ArmCommand, BaseCommand, PcCommand),
+    inputs: &Inputs,
+    held: sim::HeldInputs,
 ) -> Result<Option<sim::GuardTrip>> {
-    let tick = maker.make(plant, state, arm, base, pc);
+    let (arm, base, pc) = inputs.raw;
+    let tick = maker
+        .make(plant, state, arm, base, pc)
+        .with_inputs(&inputs.guard, held);
     files.add(&tick)?;
     let trip = guard(setup, &tick);
     if trip.is_none() {
@@ -35,20 +108,23 @@ fn main() -> Result<()> {
     let span = tracing::info_span!("node", node = "plant");
     let _g = span.enter();
     let setup = &shell.setup;
-    let d = setup.file.delays;
+    let clock = shell.clock();
     let bus = Bus::open("plant", &shell.args.prefix)?;
     let state_out = bus.publisher::<PlantState>()?;
-    let arm_in = bus.subscriber::<ArmCommand>()?;
-    let base_in = bus.subscriber::<BaseCommand>()?;
-    let pc_in = bus.subscriber::<PcCommand>()?;
+    let mut inputs = Inputs {
+        arm_in: shell.subscriber(&bus, Channel::ArmToPlant)?,
+        base_in: shell.subscriber(&bus, Channel::BaseToPlant)?,
+        pc_in: shell.subscriber(&bus, Channel::PcToPlant)?,
+        supervision: bus.subscriber()?,
+        arm: setup.channel(Channel::ArmToPlant, clock),
+        base: setup.channel(Channel::BaseToPlant, clock),
+        pc: setup.channel(Channel::PcToPlant, clock),
+        guard: setup.input_guard(),
+        raw: Default::default(),
+    };
     let mut files = RunFiles::create(&shell.args.out, setup)?;
     let mut plant = setup.plant_unit();
     let mut maker = TickMaker::new(setup);
-    let (mut arm, mut base, mut pc) = (
-        ArmCommand::default(),
-        BaseCommand::default(),
-        PcCommand::default(),
-    );
     let mut trip = None;
     let mut stats = LoopStats::new("plant")?;
     let start = Instant::now();
@@ -57,23 +133,14 @@ fn main() -> Result<()> {
         Mode::Lockstep => {
             let first = bus.notifier(Wake::Arm)?;
             let wake = bus.listener(Wake::Plant)?;
-            let (mut arm_line, mut base_line, mut pc_line) = (
-                DelayLine::new(d.arm_to_plant),
-                DelayLine::new(d.base_to_plant),
-                DelayLine::new(d.pc_to_plant),
-            );
             shell.ready("plant");
             while k < setup.ticks && !shell.stopped() {
-                let mut state = plant.message();
-                state.stamp_ns = deadline::now_ns();
+                let state = plant.message();
                 state_out.send(&state)?;
                 first.notify()?;
                 let asked = Instant::now();
                 loop {
-                    if wake.wait(POLL)? {
-                        break;
-                    }
-                    if shell.stopped() {
+                    if wake.wait(POLL)? || shell.stopped() {
                         break;
                     }
                     if asked.elapsed() > PEER_TIMEOUT {
@@ -84,24 +151,10 @@ fn main() -> Result<()> {
                     break;
                 }
                 let t0 = deadline::now_ns();
-                // Each peer published exactly once this period.
-                arm = arm_in.latest()?.unwrap_or(arm);
-                base = base_in.latest()?.unwrap_or(base);
-                pc = pc_in.latest()?.unwrap_or(pc);
-                arm_line.push(arm);
-                base_line.push(base);
-                pc_line.push(pc);
-                plant.set_arm(&arm_line.get().unwrap_or_default());
-                plant.set_base(&base_line.get().unwrap_or_default());
-                plant.set_pc(&pc_line.get().unwrap_or_default());
+                let held = inputs.take(&mut plant, &state, k, &mut stats)?;
                 k += 1;
                 trip = close_period(
-                    setup,
-                    &mut plant,
-                    &mut maker,
-                    &mut files,
-                    state,
-                    (arm, base, pc),
+                    setup, &mut plant, &mut maker, &mut files, state, &inputs, held,
                 )?;
                 if trip.is_some() {
                     break;
@@ -122,26 +175,11 @@ fn main() -> Result<()> {
                 next += period;
                 deadline::sleep_until(next);
                 let woke = deadline::now_ns();
-                // Whatever arrived during the period: the latest of each, else the held one.
-                if let Some(a) = arm_in.latest()? {
-                    if a.state_stamp_ns > 0 && a.stamp_ns >= a.state_stamp_ns {
-                        stats.latency(a.stamp_ns - a.state_stamp_ns);
-                    }
-                    arm = a;
-                }
-                base = base_in.latest()?.unwrap_or(base);
-                pc = pc_in.latest()?.unwrap_or(pc);
-                plant.set_arm(&arm);
-                plant.set_base(&base);
-                plant.set_pc(&pc);
+                // Whatever arrived during the period, through the channel impairments.
+                let held = inputs.take(&mut plant, &state, woke, &mut stats)?;
                 k += 1;
                 trip = close_period(
-                    setup,
-                    &mut plant,
-                    &mut maker,
-                    &mut files,
-                    state,
-                    (arm, base, pc),
+                    setup, &mut plant, &mut maker, &mut files, state, &inputs, held,
                 )?;
                 if trip.is_some() {
                     break;
@@ -153,9 +191,25 @@ fn main() -> Result<()> {
     if let Some(t) = &trip {
         tracing::warn!("{t}; recording kept up to that point");
     }
+    for e in inputs.guard.events() {
+        tracing::warn!(input = ?e.input, reason = ?e.reason, t_s = e.t_s, "input in the safe state");
+    }
     let wall = start.elapsed().as_secs_f64();
+    let channels = [
+        (Channel::ArmToPlant.name(), inputs.arm.counts),
+        (Channel::BaseToPlant.name(), inputs.base.counts),
+        (Channel::PcToPlant.name(), inputs.pc.counts),
+    ];
     files
-        .finish(setup, trip, wall, None)
+        .finish(
+            setup,
+            trip,
+            wall,
+            Some((
+                "inputs",
+                sim::inputs_report(inputs.guard.events(), &channels),
+            )),
+        )
         .with_context(|| format!("{}: writing the run's files", shell.args.out.display()))?;
     tracing::info!(ticks = k, wall_s = wall, "done");
     println!("timing {}", stats.to_json());

@@ -1,0 +1,81 @@
+//! The delay margin of the passivity controller: the smallest delay on the base controller's
+//! links (with 1 % losses) at which `paper_passivity` no longer converges, searched on a 10 ms
+//! grid. In-process: the lock-step processes record exactly what this simulation records, with
+//! impairments too (`launcher/tests/multiprocess.rs`), and the lock-step runs at 0, 10, 50 and
+//! 100 ms are in `launcher/tests/impairments.rs`.
+
+use scenario::{BASE_LINKS, ScenarioFile, Setup};
+use sim::{Summary, SummaryBuilder, Verdict};
+use std::path::PathBuf;
+
+fn run(delay_s: f64, pc: bool) -> Summary {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity.toml");
+    let text = std::fs::read_to_string(&path).expect("read");
+    let mut file = ScenarioFile::parse(&text, &path).expect("parse");
+    file.passivity.enabled = pc;
+    for link in BASE_LINKS {
+        let imp = file.channels.by_name_mut(link).expect("channel");
+        imp.delay_s = delay_s;
+        imp.drop_probability = 0.01;
+    }
+    let setup = Setup::new(file, &path).expect("valid");
+    let mut b = SummaryBuilder::new(setup.file.duration_s, setup.file.verdict.settle_window_s);
+    let outcome = sim::run(&setup, |t| {
+        b.add(t);
+        Ok::<(), ()>(())
+    })
+    .expect("run");
+    b.finish(&setup.file.name, &setup.file.verdict, outcome.trip, 0.0)
+}
+
+#[test]
+fn delay_margin_of_the_passivity_controller() {
+    // Two at a time (two cores), upwards until the first delay that does not converge.
+    let mut margin = None;
+    let mut verdicts = Vec::new();
+    let grid: Vec<u32> = (0..=20).map(|i| i * 10).collect();
+    'search: for pair in grid.chunks(2) {
+        let runs: Vec<_> = pair
+            .iter()
+            .map(|&ms| std::thread::spawn(move || (ms, run(f64::from(ms) * 1e-3, true))))
+            .collect();
+        for h in runs {
+            let (ms, s) = h.join().expect("thread");
+            verdicts.push((ms, s.verdict));
+            if s.verdict != Verdict::Converged && margin.is_none() {
+                margin = Some(ms);
+            }
+        }
+        if margin.is_some() {
+            break 'search;
+        }
+    }
+    let margin = margin.expect("some delay up to 200 ms stops convergence");
+    eprintln!("verdicts with the PC, base links delayed, 1 % losses: {verdicts:?}");
+    eprintln!(
+        "DELAY MARGIN: paper_passivity converges with base-link delays up to {} ms; from {margin} ms on it does not",
+        margin - 10
+    );
+    // What README states: at least 50 ms, and 100 ms is beyond it.
+    assert!((60..=100).contains(&margin), "margin {margin} ms");
+    // Beyond the margin the PC still keeps the loop passive: bounded, not diverged.
+    let beyond = run(0.150, true);
+    assert_eq!(beyond.verdict, Verdict::Bounded);
+}
+
+/// Without the PC the same links behave differently from what one may expect: a delay of a
+/// few tens of ms *stabilises* the slow loop, because the base damping sits at the stability
+/// limit of a PD held over `T_b` (`k_D T_b / m = 2`, README "The three regimes"), and a delay
+/// `d = eps T_b` turns the sampled damper `v+ = (1 - a) v` into
+/// `z^2 - (1 - a (1 - eps)) z + a eps = 0`, whose roots lie inside the unit circle for
+/// `a = 2` and small `eps > 0`. At 100 ms the coupling wins again and the loop diverges.
+#[test]
+fn without_the_pc_small_delays_detune_the_marginal_base_loop() {
+    let at = |ms: u32| std::thread::spawn(move || run(f64::from(ms) * 1e-3, false).verdict);
+    let (d0, d10) = (at(0), at(10));
+    assert_eq!(d0.join().expect("0"), Verdict::Diverged);
+    assert_eq!(d10.join().expect("10"), Verdict::Converged);
+    let (d50, d100) = (at(50), at(100));
+    assert_eq!(d50.join().expect("50"), Verdict::Converged);
+    assert_eq!(d100.join().expect("100"), Verdict::Diverged);
+}
