@@ -7,6 +7,8 @@
 //! `F_b(k_b)`; the passivity observer computes `E_obs(k)` and `F_pc(k)`; the plant integrates one
 //! period under the commands it holds. Same scenario, same numbers, bit for bit.
 
+#![cfg_attr(test, allow(clippy::unwrap_used))]
+
 mod pose_errors;
 mod recorder;
 mod run_files;

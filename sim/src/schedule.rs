@@ -138,7 +138,8 @@ pub struct Outcome {
     pub channels: Vec<(&'static str, ChannelCounts)>,
 }
 
-/// The divergence guard on one period; `None` when all is well.
+/// The divergence guard on one period; `None` when all is well. Checks every number of every
+/// message (a NaN or an infinity names its sender and field), then the bounds of `[verdict]`.
 pub fn guard(setup: &Setup, t: &Tick) -> Option<GuardTrip> {
     let rule = &setup.file.verdict;
     let trip = |node: &str, signal: &str, value: f64| GuardTrip {
@@ -152,14 +153,21 @@ pub fn guard(setup: &Setup, t: &Tick) -> Option<GuardTrip> {
         return Some(trip("plant", "state", f64::NAN));
     }
     let nonfinite = |v: &[f64]| v.iter().copied().find(|x| !x.is_finite());
-    if let Some(v) = nonfinite(&t.arm.tau) {
-        return Some(trip("arm_ctrl", "tau", v));
-    }
-    if let Some(v) = nonfinite(&t.base.f_b) {
-        return Some(trip("base_ctrl", "f_b", v));
-    }
-    if let Some(v) = nonfinite(&t.pc.f_pc) {
-        return Some(trip("passivity", "f_pc", v));
+    // Every number of every message, named by its sender and field.
+    let fields: [(&str, &str, &[f64]); 8] = [
+        ("arm_ctrl", "tau", &t.arm.tau),
+        ("arm_ctrl", "f_m", &t.arm.f_m),
+        ("arm_ctrl", "ee_pos", &t.arm.ee_pos),
+        ("base_ctrl", "f_b", &t.base.f_b),
+        ("base_ctrl", "f_pc", &t.base.f_pc),
+        ("passivity", "f_pc", &t.pc.f_pc),
+        ("passivity", "e_obs", &t.pc.e_obs),
+        ("passivity", "beta", &t.pc.beta),
+    ];
+    for (node, signal, v) in fields {
+        if let Some(x) = nonfinite(v) {
+            return Some(trip(node, signal, x));
+        }
     }
     for (signal, e) in [
         ("base position error", &t.base_err),
@@ -337,4 +345,46 @@ pub fn inputs_report<'a>(
         .map(|(n, c)| (n.to_string(), serde_json::json!(c)))
         .collect();
     serde_json::json!({ "safe_state": events, "channels": channels })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::PathBuf;
+
+    #[test]
+    fn a_non_finite_number_in_any_message_names_its_node_and_field() {
+        let path =
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity.toml");
+        let setup = Setup::load(&path).expect("scenario");
+        let plant = setup.plant_unit();
+        let mut maker = TickMaker::new(&setup);
+        let clean = maker.make(
+            &plant,
+            plant.message(),
+            ArmCommand::default(),
+            BaseCommand::default(),
+            PcCommand::default(),
+        );
+        assert_eq!(guard(&setup, &clean), None);
+        let cases: [(&str, &str, fn(&mut Tick)); 9] = [
+            ("arm_ctrl", "tau", |t| t.arm.tau[6] = f64::NAN),
+            ("arm_ctrl", "f_m", |t| t.arm.f_m[0] = f64::INFINITY),
+            ("arm_ctrl", "ee_pos", |t| t.arm.ee_pos[2] = f64::NAN),
+            ("base_ctrl", "f_b", |t| t.base.f_b[5] = f64::NEG_INFINITY),
+            ("base_ctrl", "f_pc", |t| t.base.f_pc[1] = f64::NAN),
+            ("passivity", "f_pc", |t| t.pc.f_pc[3] = f64::NAN),
+            ("passivity", "e_obs", |t| t.pc.e_obs[4] = f64::INFINITY),
+            ("passivity", "beta", |t| t.pc.beta[0] = f64::NAN),
+            ("plant", "state", |t| t.state.dq[2] = f64::NAN),
+        ];
+        for (node, signal, spoil) in cases {
+            let mut t = clean;
+            spoil(&mut t);
+            let trip = guard(&setup, &t).expect("tripped");
+            assert_eq!((trip.node.as_str(), trip.signal.as_str()), (node, signal));
+            let text = trip.to_string();
+            assert!(text.contains(node) && text.contains(signal) && text.contains("t = 0 s"));
+        }
+    }
 }
