@@ -47,6 +47,10 @@ enum Command {
         /// Repeatable; applied on top of the scenario's `[channels]`.
         #[arg(long, value_name = "CHANNEL:KEY=VALUE,...")]
         impair: Vec<String>,
+        /// Real time only: what starts the arm's and the observer's periods, their own
+        /// deadlines (free-running) or the plant's event as it publishes a state.
+        #[arg(long, value_enum, default_value = "deadline")]
+        trigger: launcher::node::Trigger,
     },
     /// Run a scenario in one process on virtual time (same schedule as the nodes).
     Sim {
@@ -109,7 +113,16 @@ fn run(command: Command) -> Result<ExitCode> {
             prefix,
             no_figures,
             impair,
-        } => run_command::run(&scenario, mode, &out, &prefix, !no_figures, &impair),
+            trigger,
+        } => run_command::run(&run_command::RunOptions {
+            scenario: &scenario,
+            mode,
+            out: &out,
+            prefix: &prefix,
+            figures: !no_figures,
+            impair: &impair,
+            trigger,
+        }),
         Command::Sweep(args) => {
             sweep_command::sweep(&args)?;
             Ok(ExitCode::SUCCESS)

@@ -18,6 +18,17 @@ pub enum Mode {
     Realtime,
 }
 
+/// What starts a period of the arm controller and the observer in real time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Trigger {
+    /// Their own absolute deadlines, at fixed phases after the plant's: free-running, only
+    /// time synchronises them.
+    Deadline,
+    /// The plant's event as it publishes a state: they answer as soon as the state is there
+    /// (a period with no event within two `T_m` runs anyway and counts as a miss).
+    State,
+}
+
 #[derive(Parser, Debug)]
 pub struct NodeArgs {
     /// The scenario file (all four nodes read the same one).
@@ -35,6 +46,9 @@ pub struct NodeArgs {
     /// launcher.
     #[arg(long)]
     pub impair: Vec<String>,
+    /// Real time only: what starts the arm's and the observer's periods.
+    #[arg(long, value_enum, default_value = "deadline")]
+    pub trigger: Trigger,
 }
 
 /// A node's start: arguments, logging, the scenario, and the stop flag that SIGINT and SIGTERM

@@ -92,15 +92,16 @@ fn node_binary(bin: &str) -> Result<PathBuf> {
 }
 
 /// Starts one node; it dies with the launcher (PR_SET_PDEATHSIG), whatever kills the launcher.
-fn spawn(
-    name: &'static str,
-    bin: &str,
-    scenario: &Path,
-    mode: Mode,
-    prefix: &str,
-    out: &Path,
-    impair: &[String],
-) -> Result<(Running, ChildStdout)> {
+fn spawn(name: &'static str, bin: &str, o: &RunOptions) -> Result<(Running, ChildStdout)> {
+    let RunOptions {
+        scenario,
+        mode,
+        out,
+        prefix,
+        impair,
+        trigger,
+        ..
+    } = *o;
     let mut cmd = Command::new(node_binary(bin)?);
     cmd.arg("--scenario")
         .arg(scenario)
@@ -116,6 +117,10 @@ fn spawn(
     for i in impair {
         cmd.arg("--impair").arg(i);
     }
+    cmd.arg("--trigger").arg(match trigger {
+        launcher::node::Trigger::Deadline => "deadline",
+        launcher::node::Trigger::State => "state",
+    });
     cmd.stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::inherit());
@@ -184,14 +189,28 @@ fn stop_all(nodes: &mut [Running], grace: Duration) {
     }
 }
 
-pub fn run(
-    scenario: &Path,
-    mode: Mode,
-    out: &Path,
-    prefix: &str,
-    figures: bool,
-    impair: &[String],
-) -> Result<ExitCode> {
+/// What `launcher run` was asked to do.
+#[derive(Clone, Copy)]
+pub struct RunOptions<'a> {
+    pub scenario: &'a Path,
+    pub mode: Mode,
+    pub out: &'a Path,
+    pub prefix: &'a str,
+    pub figures: bool,
+    pub impair: &'a [String],
+    pub trigger: launcher::node::Trigger,
+}
+
+pub fn run(o: &RunOptions) -> Result<ExitCode> {
+    let RunOptions {
+        scenario,
+        mode,
+        out,
+        prefix,
+        figures,
+        impair,
+        ..
+    } = *o;
     let setup = Setup::load_with(scenario, impair)?;
     let config = transport::run_config(prefix)?;
     let removed = transport::cleanup_stale(&config)?;
@@ -247,7 +266,7 @@ pub fn run(
     let failure = &mut failure;
     let result = (|| -> Result<()> {
         for (name, bin) in NODES {
-            let (running, stdout) = spawn(name, bin, scenario, mode, prefix, out, impair)?;
+            let (running, stdout) = spawn(name, bin, o)?;
             nodes.push(running);
             forward(name, stdout, tx.clone());
             // Wait for this node's ready report before the next (the plant last).

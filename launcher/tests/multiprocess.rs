@@ -260,3 +260,26 @@ fn realtime_smoke_run_keeps_time_and_converges() {
     let _ = std::fs::remove_dir_all(&out);
     let _ = std::fs::remove_file(&scenario);
 }
+
+#[test]
+fn realtime_run_with_the_arm_and_observer_woken_by_the_state() {
+    let (out, p) = (temp_dir("rtst"), prefix("rs"));
+    let scenario = short_scenario("paper_continuous", 2.0, &out);
+    let mut c = launcher();
+    run_args(&mut c, &scenario.to_string_lossy(), "realtime", &out, &p);
+    let r = c.args(["--trigger", "state"]).output().expect("run");
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    assert_eq!(summary["ticks"].as_u64(), Some(2000));
+    assert!(summary["stopped"].is_null());
+    // Woken by the plant's event: the arm answered most states (no assert on how fast: the
+    // timing report measures it).
+    let arm = summary["timing"]["arm_ctrl"]["cycles"].as_u64().expect("cycles");
+    assert!(arm > 1000, "{arm} arm cycles");
+    assert!(summary["timing"]["plant"]["state_to_torque_latency"]["p50_us"].is_f64());
+    assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
+    let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_file(&scenario);
+}

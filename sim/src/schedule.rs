@@ -367,7 +367,8 @@ mod tests {
             PcCommand::default(),
         );
         assert_eq!(guard(&setup, &clean), None);
-        let cases: [(&str, &str, fn(&mut Tick)); 9] = [
+        type Spoil = fn(&mut Tick);
+        let cases: [(&str, &str, Spoil); 9] = [
             ("arm_ctrl", "tau", |t| t.arm.tau[6] = f64::NAN),
             ("arm_ctrl", "f_m", |t| t.arm.f_m[0] = f64::INFINITY),
             ("arm_ctrl", "ee_pos", |t| t.arm.ee_pos[2] = f64::NAN),

@@ -1,9 +1,10 @@
 //! The arm controller node: plant state in, joint torques out, every `T_m` (eqs. 2, 7, 15).
 
 use anyhow::Result;
-use launcher::node::{Mode, NodeShell, POLL, Staleness};
+use launcher::node::{Mode, NodeShell, POLL, Staleness, Trigger};
 use messages::{ArmCommand, PlantState};
 use scenario::Channel;
+use std::time::Duration;
 use transport::{Bus, LoopStats, Wake, deadline};
 
 fn main() -> Result<()> {
@@ -48,15 +49,34 @@ fn main() -> Result<()> {
         }
         Mode::Realtime => {
             launcher::node::realtime_setup("arm_ctrl");
-            shell.ready("arm_ctrl");
             let period = (setup.file.t_m_s * 1e9) as u64;
+            let wake = match shell.args.trigger {
+                Trigger::State => Some(bus.listener(Wake::Arm)?),
+                Trigger::Deadline => None,
+            };
+            shell.ready("arm_ctrl");
             let mut next =
                 deadline::aligned_start(period, launcher::node::ARM_PHASE * period / 100);
             while !shell.stopped() {
-                deadline::sleep_until(next);
+                // The reference a wake-up is measured against: the deadline, or the plant's
+                // stamp of the state that woke it (none: a wake-up without news).
+                let mut reference = if wake.is_some() { u64::MAX } else { next };
+                match &wake {
+                    Some(w) => {
+                        if !w.wait(Duration::from_nanos(2 * period))? {
+                            stale.period(false, "arm_ctrl");
+                            stats.miss();
+                            continue;
+                        }
+                    }
+                    None => deadline::sleep_until(next),
+                }
                 let woke = deadline::now_ns();
                 state_in.drain(|s| {
                     tick = s.tick;
+                    if wake.is_some() {
+                        reference = s.stamp_ns;
+                    }
                     state_ch.offer(s);
                 })?;
                 let fresh = state_ch.poll(woke);
@@ -67,7 +87,7 @@ fn main() -> Result<()> {
                     out.send(&cmd)?;
                 }
                 stale.period(fresh.is_some(), "arm_ctrl");
-                stats.cycle(next, woke, deadline::now_ns(), period);
+                stats.cycle(reference.min(woke), woke, deadline::now_ns(), period);
                 next += period;
             }
         }

@@ -1,10 +1,11 @@
 //! The passivity observer and controller node, every `T_m` (eqs. 19-21).
 
 use anyhow::Result;
-use launcher::node::{Mode, NodeShell, POLL, Staleness};
+use launcher::node::{Mode, NodeShell, POLL, Staleness, Trigger};
 use messages::{BaseCommand, PcCommand, PlantState};
 use passivity::PassivityUnit;
 use scenario::Channel;
+use std::time::Duration;
 use transport::{Bus, ImpairedChannel, LoopStats, Publisher, Subscriber, Wake, deadline};
 
 /// The node's ports and channels around the observer unit.
@@ -17,17 +18,19 @@ struct Observer {
     base_ch: ImpairedChannel<BaseCommand>,
     stale: Staleness,
     warned: bool,
-    /// The newest period the plant has published.
+    /// The newest period the plant has published, and its stamp.
     tick: u64,
+    state_stamp: u64,
 }
 
 impl Observer {
     /// One period at wall time `wall_ns` (`None` on virtual time, where now is the newest
     /// tick): take what arrived, and on a fresh state run the observer and publish.
     fn period(&mut self, wall_ns: Option<u64>) -> Result<()> {
-        let (tick, state_ch) = (&mut self.tick, &mut self.state_ch);
+        let (tick, stamp, state_ch) = (&mut self.tick, &mut self.state_stamp, &mut self.state_ch);
         self.state_in.drain(|s| {
             *tick = s.tick;
+            *stamp = s.stamp_ns;
             state_ch.offer(s);
         })?;
         let base_ch = &mut self.base_ch;
@@ -71,6 +74,7 @@ fn main() -> Result<()> {
         stale: Staleness::new("plant/state", setup.file.watchdog.stale_periods.into()),
         warned: false,
         tick: 0,
+        state_stamp: 0,
     };
     let mut stats = LoopStats::new("passivity")?;
     match shell.args.mode {
@@ -90,15 +94,33 @@ fn main() -> Result<()> {
         }
         Mode::Realtime => {
             launcher::node::realtime_setup("passivity");
-            shell.ready("passivity");
             let t_m = (setup.file.t_m_s * 1e9) as u64;
+            let wake = match shell.args.trigger {
+                Trigger::State => Some(bus.listener(Wake::Passivity)?),
+                Trigger::Deadline => None,
+            };
+            shell.ready("passivity");
             let mut next =
                 deadline::aligned_start(t_m, launcher::node::PASSIVITY_PHASE * t_m / 100);
             while !shell.stopped() {
-                deadline::sleep_until(next);
+                match &wake {
+                    Some(w) => {
+                        if !w.wait(Duration::from_nanos(2 * t_m))? {
+                            node.stale.period(false, "passivity");
+                            stats.miss();
+                            continue;
+                        }
+                    }
+                    None => deadline::sleep_until(next),
+                }
                 let woke = deadline::now_ns();
                 node.period(Some(woke))?;
-                stats.cycle(next, woke, deadline::now_ns(), t_m);
+                let reference = if wake.is_some() {
+                    node.state_stamp
+                } else {
+                    next
+                };
+                stats.cycle(reference, woke, deadline::now_ns(), t_m);
                 next += t_m;
             }
         }

@@ -2,7 +2,7 @@
 //! state, watches its inputs, and records the run (the same files as `launcher sim`).
 
 use anyhow::{Context, Result, bail};
-use launcher::node::{Mode, NodeShell, POLL};
+use launcher::node::{Mode, NodeShell, POLL, Trigger};
 use messages::{ArmCommand, BaseCommand, PcCommand, PlantState, Supervision};
 use plant::{Input, InputGuard};
 use scenario::Channel;
@@ -164,6 +164,11 @@ fn main() -> Result<()> {
         }
         Mode::Realtime => {
             launcher::node::realtime_setup("plant");
+            // With `--trigger state` the arm and the observer answer the plant's event.
+            let wake = match shell.args.trigger {
+                Trigger::State => Some((bus.notifier(Wake::Arm)?, bus.notifier(Wake::Passivity)?)),
+                Trigger::Deadline => None,
+            };
             shell.ready("plant");
             let period = (setup.file.t_m_s * 1e9) as u64;
             let mut next = deadline::aligned_start(period, 0) - period;
@@ -172,6 +177,10 @@ fn main() -> Result<()> {
                 let mut state = plant.message();
                 state.stamp_ns = deadline::now_ns();
                 state_out.send(&state)?;
+                if let Some((arm, pc)) = &wake {
+                    arm.notify()?;
+                    pc.notify()?;
+                }
                 next += period;
                 deadline::sleep_until(next);
                 let woke = deadline::now_ns();
