@@ -140,16 +140,15 @@ impl NodeShell {
         }
     }
 
-    /// A subscriber for channel `c` deep enough for every message its impairment may hold back.
+    /// A subscriber for channel `c` deep enough for every message its impairment may hold back,
+    /// for a node that reads it every `periods` periods `T_m` (the base controller: `n`).
     pub fn subscriber<T: transport::Topic>(
         &self,
         bus: &transport::Bus,
         c: scenario::Channel,
+        periods: u64,
     ) -> Result<transport::Subscriber<T>> {
-        // The base controller reads once per T_b in real time: it needs every message of that
-        // span only to delay them, and then only the last `latency` of them.
-        let depth = self.setup.latency_ticks(c) as usize + 2;
-        Ok(bus.subscriber_buffered(depth)?)
+        Ok(bus.subscriber_buffered(self.setup.queue_depth(c, periods))?)
     }
 
     /// Tells the launcher this node's ports are open.

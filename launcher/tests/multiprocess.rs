@@ -276,7 +276,9 @@ fn realtime_run_with_the_arm_and_observer_woken_by_the_state() {
     assert!(summary["stopped"].is_null());
     // Woken by the plant's event: the arm answered most states (no assert on how fast: the
     // timing report measures it).
-    let arm = summary["timing"]["arm_ctrl"]["cycles"].as_u64().expect("cycles");
+    let arm = summary["timing"]["arm_ctrl"]["cycles"]
+        .as_u64()
+        .expect("cycles");
     assert!(arm > 1000, "{arm} arm cycles");
     assert!(summary["timing"]["plant"]["state_to_torque_latency"]["p50_us"].is_f64());
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));

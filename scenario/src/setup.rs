@@ -327,11 +327,34 @@ impl Setup {
         )
     }
 
-    /// The receiving end of channel `c` with its configured impairment, on `clock`.
+    /// The receiving end of channel `c` with its configured impairment, on `clock`, for a
+    /// receiver that polls every period.
     pub fn channel<T: Stamped>(&self, c: Channel, clock: Clock) -> ImpairedChannel<T> {
+        self.channel_polled_every(c, clock, 1)
+    }
+
+    /// As [`Setup::channel`], for a receiver that polls every `periods` periods `T_m` (the base
+    /// controller: `n`): its queue holds every message of that span.
+    pub fn channel_polled_every<T: Stamped>(
+        &self,
+        c: Channel,
+        clock: Clock,
+        periods: u64,
+    ) -> ImpairedChannel<T> {
         let imp = self.file.channels.get(c);
-        let in_flight = (imp.max_latency_s() / self.file.t_m_s).ceil() as usize + 2;
-        ImpairedChannel::new(imp, c as u64, self.file.channels.seed, clock, in_flight)
+        ImpairedChannel::new(
+            imp,
+            c as u64,
+            self.file.channels.seed,
+            clock,
+            self.queue_depth(c, periods),
+        )
+    }
+
+    /// How many messages of `c` a receiver polling every `periods` periods must be able to
+    /// queue: every one sent since its last poll plus every one still in flight.
+    pub fn queue_depth(&self, c: Channel, periods: u64) -> usize {
+        (self.latency_ticks(c) + periods + 2) as usize
     }
 
     /// The longest a message of `c` can be in flight, in periods `T_m` (rounded up).

@@ -269,6 +269,15 @@ impl Notifier {
     pub fn notify(&self) -> Result<(), TransportError> {
         self.port.notify().map(|_| ()).map_err(|e| err("notify", e))
     }
+
+    /// Wakes the listener with event `id` (0 to 63), so that one listener can tell several
+    /// senders apart ([`Listener::wait_ids`]).
+    pub fn notify_id(&self, id: usize) -> Result<(), TransportError> {
+        self.port
+            .notify_with_custom_event_id(EventId::new(id))
+            .map(|_| ())
+            .map_err(|e| err("notify", e))
+    }
 }
 
 impl Listener {
@@ -278,12 +287,22 @@ impl Listener {
     /// The timeout is raised to at least 1 ms (the socket-based wait is coarse below that, and a
     /// timeout that rounds to zero would mean "no timeout").
     pub fn wait(&self, timeout: Duration) -> Result<bool, TransportError> {
+        Ok(self.wait_ids(timeout)? != 0)
+    }
+
+    /// As [`Listener::wait`], returning the set of event ids received as a bit mask (bit `i`
+    /// for id `i`; 0 on timeout). Notifications of the same id coalesce.
+    pub fn wait_ids(&self, timeout: Duration) -> Result<u64, TransportError> {
         let timeout = timeout.max(Duration::from_millis(1));
-        match self.port.timed_wait(|_| {}, timeout) {
-            Ok(n) => Ok(n > 0),
+        let mut ids = 0u64;
+        match self
+            .port
+            .timed_wait(|a| ids |= 1 << (a.id.as_value() & 63), timeout)
+        {
+            Ok(_) => Ok(ids),
             // A signal (SIGTERM, SIGINT) interrupted the wait: not a failure, the caller
             // checks its stop flag next.
-            Err(iceoryx2::port::listener::ListenerWaitError::InterruptSignal) => Ok(false),
+            Err(iceoryx2::port::listener::ListenerWaitError::InterruptSignal) => Ok(0),
             Err(e) => Err(err("wait", e)),
         }
     }

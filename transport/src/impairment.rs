@@ -227,32 +227,30 @@ impl<T: Stamped> ImpairedChannel<T> {
 
     /// The newest message released by `now`, if one was released since the last call; older
     /// released ones are superseded. `None`: nothing new (the receiver holds [`Self::held`]).
+    /// One pass over the queue, no allocation.
     pub fn poll(&mut self, now: u64) -> Option<T> {
-        let mut fresh = None;
-        let mut i = 0;
-        while i < self.queue.len() {
-            let (at, msg) = self.queue[i];
-            if at <= now {
-                self.queue.remove(i);
-                let newer = fresh
-                    .or(self.held)
-                    .is_none_or(|h: T| msg.sent_tick() > h.sent_tick());
-                if newer {
-                    if fresh.is_some() {
-                        self.counts.delivered -= 1;
-                        self.counts.superseded += 1;
-                    }
-                    fresh = Some(msg);
-                    self.counts.delivered += 1;
-                } else {
-                    self.counts.superseded += 1;
-                }
-            } else {
-                i += 1;
+        let mut fresh: Option<T> = None;
+        let mut released = 0u64;
+        let held = self.held;
+        self.queue.retain(|&(at, msg)| {
+            if at > now {
+                return true;
             }
-        }
+            released += 1;
+            let newest = fresh
+                .or(held)
+                .is_none_or(|h| msg.sent_tick() > h.sent_tick());
+            if newest {
+                fresh = Some(msg);
+            }
+            false
+        });
         if fresh.is_some() {
             self.held = fresh;
+            self.counts.delivered += 1;
+            self.counts.superseded += released - 1;
+        } else {
+            self.counts.superseded += released;
         }
         fresh
     }

@@ -5,7 +5,7 @@ use launcher::node::{Mode, NodeShell, POLL, Staleness, Trigger};
 use messages::{ArmCommand, PlantState};
 use scenario::Channel;
 use std::time::Duration;
-use transport::{Bus, LoopStats, Wake, deadline};
+use transport::{Bus, LoopStats, PLANT_FROM_ARM, Wake, deadline};
 
 fn main() -> Result<()> {
     let shell = NodeShell::start("arm_ctrl")?;
@@ -13,7 +13,7 @@ fn main() -> Result<()> {
     let _g = span.enter();
     let setup = &shell.setup;
     let bus = Bus::open("arm_ctrl", &shell.args.prefix)?;
-    let state_in = shell.subscriber::<PlantState>(&bus, Channel::StateToArm)?;
+    let state_in = shell.subscriber::<PlantState>(&bus, Channel::StateToArm, 1)?;
     let out = bus.publisher::<ArmCommand>()?;
     let mut unit = setup.arm_unit();
     let mut state_ch = setup.channel::<PlantState>(Channel::StateToArm, shell.clock());
@@ -24,7 +24,8 @@ fn main() -> Result<()> {
     match shell.args.mode {
         Mode::Lockstep => {
             let wake = bus.listener(Wake::Arm)?;
-            let next = bus.notifier(Wake::Base)?;
+            let (base, plant) = (bus.notifier(Wake::Base)?, bus.notifier(Wake::Plant)?);
+            let ratio = u64::from(setup.ratio);
             shell.ready("arm_ctrl");
             while !shell.stopped() {
                 if !wake.wait(POLL)? {
@@ -44,7 +45,12 @@ fn main() -> Result<()> {
                 }
                 stale.period(fresh.is_some(), "arm_ctrl");
                 stats.work(t0, deadline::now_ns());
-                next.notify()?;
+                // The base controller needs this period's arm command on its update periods.
+                if tick % ratio == 0 {
+                    base.notify()?;
+                } else {
+                    plant.notify_id(PLANT_FROM_ARM)?;
+                }
             }
         }
         Mode::Realtime => {

@@ -44,13 +44,15 @@ fn main() -> Result<()> {
     let setup = &shell.setup;
     let clock = shell.clock();
     let bus = Bus::open("base_ctrl", &shell.args.prefix)?;
+    // Read once per T_b: the queues hold every message of a period T_b.
+    let n = u64::from(setup.ratio);
     let mut inputs = BaseInputs {
-        state_in: shell.subscriber(&bus, Channel::StateToBase)?,
-        arm_in: shell.subscriber(&bus, Channel::ArmToBase)?,
-        pc_in: shell.subscriber(&bus, Channel::PcToBase)?,
-        state: setup.channel(Channel::StateToBase, clock),
-        arm: setup.channel(Channel::ArmToBase, clock),
-        pc: setup.channel(Channel::PcToBase, clock),
+        state_in: shell.subscriber(&bus, Channel::StateToBase, n)?,
+        arm_in: shell.subscriber(&bus, Channel::ArmToBase, n)?,
+        pc_in: shell.subscriber(&bus, Channel::PcToBase, n)?,
+        state: setup.channel_polled_every(Channel::StateToBase, clock, n),
+        arm: setup.channel_polled_every(Channel::ArmToBase, clock, n),
+        pc: setup.channel_polled_every(Channel::PcToBase, clock, n),
         tick: 0,
     };
     let out = bus.publisher::<BaseCommand>()?;
@@ -60,7 +62,7 @@ fn main() -> Result<()> {
     let mut stale;
     match shell.args.mode {
         Mode::Lockstep => {
-            // Woken every period to take its inputs as they come; computes on update ticks.
+            // Woken by the arm on update periods only; takes everything that came since.
             stale = Staleness::new("plant/state", stale_periods);
             let wake = bus.listener(Wake::Base)?;
             let next = bus.notifier(Wake::Passivity)?;

@@ -6,7 +6,9 @@ use messages::{BaseCommand, PcCommand, PlantState};
 use passivity::PassivityUnit;
 use scenario::Channel;
 use std::time::Duration;
-use transport::{Bus, ImpairedChannel, LoopStats, Publisher, Subscriber, Wake, deadline};
+use transport::{
+    Bus, ImpairedChannel, LoopStats, PLANT_FROM_PASSIVITY, Publisher, Subscriber, Wake, deadline,
+};
 
 /// The node's ports and channels around the observer unit.
 struct Observer {
@@ -65,8 +67,8 @@ fn main() -> Result<()> {
     let clock = shell.clock();
     let bus = Bus::open("passivity", &shell.args.prefix)?;
     let mut node = Observer {
-        state_in: shell.subscriber(&bus, Channel::StateToPassivity)?,
-        base_in: shell.subscriber(&bus, Channel::BaseToPassivity)?,
+        state_in: shell.subscriber(&bus, Channel::StateToPassivity, 1)?,
+        base_in: shell.subscriber(&bus, Channel::BaseToPassivity, 1)?,
         out: bus.publisher()?,
         unit: setup.passivity_unit(),
         state_ch: setup.channel(Channel::StateToPassivity, clock),
@@ -89,7 +91,7 @@ fn main() -> Result<()> {
                 let t0 = deadline::now_ns();
                 node.period(None)?;
                 stats.work(t0, deadline::now_ns());
-                next.notify()?;
+                next.notify_id(PLANT_FROM_PASSIVITY)?;
             }
         }
         Mode::Realtime => {

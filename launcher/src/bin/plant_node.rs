@@ -8,7 +8,10 @@ use plant::{Input, InputGuard};
 use scenario::Channel;
 use sim::{RunFiles, TickMaker, guard, plant_inputs};
 use std::time::{Duration, Instant};
-use transport::{Bus, ImpairedChannel, LoopStats, Subscriber, Wake, deadline};
+use transport::{
+    Bus, ImpairedChannel, LoopStats, PLANT_FROM_ARM, PLANT_FROM_PASSIVITY, Subscriber, Wake,
+    deadline,
+};
 
 /// A lock-step period that takes longer than this means a peer is gone.
 const PEER_TIMEOUT: Duration = Duration::from_secs(5);
@@ -112,9 +115,9 @@ fn main() -> Result<()> {
     let bus = Bus::open("plant", &shell.args.prefix)?;
     let state_out = bus.publisher::<PlantState>()?;
     let mut inputs = Inputs {
-        arm_in: shell.subscriber(&bus, Channel::ArmToPlant)?,
-        base_in: shell.subscriber(&bus, Channel::BaseToPlant)?,
-        pc_in: shell.subscriber(&bus, Channel::PcToPlant)?,
+        arm_in: shell.subscriber(&bus, Channel::ArmToPlant, 1)?,
+        base_in: shell.subscriber(&bus, Channel::BaseToPlant, 1)?,
+        pc_in: shell.subscriber(&bus, Channel::PcToPlant, 1)?,
         supervision: bus.subscriber()?,
         arm: setup.channel(Channel::ArmToPlant, clock),
         base: setup.channel(Channel::BaseToPlant, clock),
@@ -131,18 +134,28 @@ fn main() -> Result<()> {
     let mut k = 0;
     match shell.args.mode {
         Mode::Lockstep => {
-            let first = bus.notifier(Wake::Arm)?;
+            let arm_wake = bus.notifier(Wake::Arm)?;
+            let pc_wake = bus.notifier(Wake::Passivity)?;
             let wake = bus.listener(Wake::Plant)?;
+            let (from_arm, from_pc) = (1u64 << PLANT_FROM_ARM, 1u64 << PLANT_FROM_PASSIVITY);
             shell.ready("plant");
             while k < setup.ticks && !shell.stopped() {
                 let state = plant.message();
                 state_out.send(&state)?;
-                first.notify()?;
+                // Update period: the chain arm -> base -> observer ends at the observer.
+                // Otherwise the arm and the observer run side by side and both answer.
+                let expect = if k % u64::from(setup.ratio) == 0 {
+                    arm_wake.notify()?;
+                    from_pc
+                } else {
+                    arm_wake.notify()?;
+                    pc_wake.notify()?;
+                    from_arm | from_pc
+                };
                 let asked = Instant::now();
-                loop {
-                    if wake.wait(POLL)? || shell.stopped() {
-                        break;
-                    }
+                let mut got = 0;
+                while got & expect != expect && !shell.stopped() {
+                    got |= wake.wait_ids(POLL)?;
                     if asked.elapsed() > PEER_TIMEOUT {
                         bail!("no answer from the controllers for {PEER_TIMEOUT:?} at tick {k}");
                     }
