@@ -20,11 +20,14 @@ pub struct SafeState {
 }
 
 impl Default for SafeState {
-    /// Joint damping of the order of the arm's own controller; base damping of the paper
-    /// scenarios' base PD (`k_D`), which at 1 kHz is far from any sampling limit.
+    /// Joint damping well inside the sampling limit of the zero-order hold: a damper `d` held
+    /// over `T_m` on a joint of inertia `I` is stable only for `d T_m / I < 2`, and the LWR's
+    /// wrist joints have `I` of about 3e-3 kg m^2 about their axes (10 N m s/rad diverged to NaN
+    /// at 1 kHz; test `link_watchdog` of the bridge). Base damping of the paper scenarios' base
+    /// PD (`k_D`), which at 1 kHz is far from any sampling limit (150 kg, 20-38 kg m^2).
     fn default() -> Self {
         Self {
-            joint_damping_nmsprad: 10.0,
+            joint_damping_nmsprad: 2.0,
             base_damping: [600.0, 600.0, 600.0, 152.0, 80.0, 92.0],
         }
     }
