@@ -1,0 +1,112 @@
+//! The bridge's settings: the scenario's optional `[bridge]` table.
+
+use serde::{Deserialize, Serialize};
+use std::net::SocketAddr;
+
+/// Addresses, the added link delay, and the two watchdog periods. The defaults keep the link
+/// on loopback: nothing listens beyond this machine unless a scenario says so.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct BridgeConfig {
+    /// Where the bridge listens; the hardware sends its state packets here.
+    pub bridge_addr: SocketAddr,
+    /// Where the hardware listens; the bridge sends its command packets here.
+    pub hardware_addr: SocketAddr,
+    /// Delay added to every datagram in each direction (s), for tests of a slow link; 0 in
+    /// normal use. The launcher's `--link-delay-ms` overrides it.
+    pub link_delay_s: f64,
+    /// Hardware side: periods `T_m` without a valid command after which the robot goes to its
+    /// safe state (plant `[watchdog.safe_state]` damping).
+    pub command_timeout_periods: u32,
+    /// Bridge side: without a valid state for this long (s) the bridge gives up and exits with
+    /// an error, which stops the run.
+    pub hardware_timeout_s: f64,
+}
+
+impl Default for BridgeConfig {
+    fn default() -> Self {
+        Self {
+            bridge_addr: SocketAddr::from(([127, 0, 0, 1], 47210)),
+            hardware_addr: SocketAddr::from(([127, 0, 0, 1], 47211)),
+            link_delay_s: 0.0,
+            command_timeout_periods: 50,
+            hardware_timeout_s: 1.0,
+        }
+    }
+}
+
+/// Environment variable the launcher sets for `--link-delay-ms` (overrides `link_delay_s`).
+pub const LINK_DELAY_ENV: &str = "SATBOT_LINK_DELAY_MS";
+
+impl BridgeConfig {
+    /// Checks the values against the fast period `t_m_s`; the error names the key.
+    pub fn validate(&self, t_m_s: f64) -> Result<(), String> {
+        let d = self.link_delay_s;
+        if !(d.is_finite() && (0.0..=1.0).contains(&d)) {
+            return Err(format!("`link_delay_s` must be within 0 and 1 s, got {d}"));
+        }
+        let h = self.hardware_timeout_s;
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!("`hardware_timeout_s` must be positive, got {h}"));
+        }
+        // A round trip must fit in the timeout, or the robot would never leave its safe state.
+        let round_trip = (2.0 * d / t_m_s).ceil() as u64 + 2;
+        if u64::from(self.command_timeout_periods) <= round_trip {
+            return Err(format!(
+                "`command_timeout_periods` must exceed the round trip of {round_trip} periods, got {}",
+                self.command_timeout_periods
+            ));
+        }
+        if self.bridge_addr == self.hardware_addr {
+            return Err("`hardware_addr` must differ from `bridge_addr`".into());
+        }
+        Ok(())
+    }
+
+    /// `link_delay_s`, or the launcher's override from the environment, in ns.
+    pub fn link_delay_ns(&self) -> u64 {
+        let ms = std::env::var(LINK_DELAY_ENV)
+            .ok()
+            .and_then(|v| v.parse::<f64>().ok())
+            .filter(|v| v.is_finite() && *v >= 0.0);
+        match ms {
+            Some(ms) => (ms * 1e6) as u64,
+            None => (self.link_delay_s * 1e9) as u64,
+        }
+    }
+
+    /// Room for the datagrams in flight in the delay queue at one packet per `T_m`.
+    pub fn in_flight(&self, t_m_s: f64) -> usize {
+        (self.link_delay_ns() as f64 / (t_m_s * 1e9)).ceil() as usize * 4 + 16
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_on_loopback() {
+        let c = BridgeConfig::default();
+        assert!(c.validate(1e-3).is_ok());
+        assert!(c.bridge_addr.ip().is_loopback() && c.hardware_addr.ip().is_loopback());
+    }
+
+    #[test]
+    fn errors_name_the_key() {
+        let c = BridgeConfig {
+            link_delay_s: 0.1,
+            ..BridgeConfig::default()
+        };
+        assert!(
+            c.validate(1e-3)
+                .unwrap_err()
+                .contains("command_timeout_periods")
+        );
+        let c = BridgeConfig {
+            link_delay_s: -1.0,
+            ..BridgeConfig::default()
+        };
+        assert!(c.validate(1e-3).unwrap_err().contains("link_delay_s"));
+    }
+}

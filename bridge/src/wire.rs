@@ -1,0 +1,444 @@
+//! The wire format between the bridge and the hardware, version [`VERSION`].
+//!
+//! One UDP datagram is one packet: a fixed-layout header, one payload, and a CRC-32 of
+//! everything before it. Encoded with bincode 2 (serde) in little-endian fixed-width integers,
+//! so every field sits at a fixed offset and a packet of each kind has one exact length
+//! ([`STATE_LEN`], [`COMMAND_LEN`]); an implementation in any language can follow the table in
+//! `docs/hardware_contract.md` without bincode.
+//!
+//! | offset | size | field |
+//! |---|---|---|
+//! | 0 | 4 | `magic` = [`MAGIC`] |
+//! | 4 | 2 | `version` = [`VERSION`] |
+//! | 6 | 8 | `seq`: the sender's packet counter, +1 per packet sent |
+//! | 14 | 8 | `send_ns`: the sender's clock when it produced the packet (ns) |
+//! | 22 | 8 | `echo_send_ns`: `send_ns` of the newest packet the sender accepted from its peer |
+//! | 30 | 8 | `echo_recv_ns`: the sender's clock when it received that packet (ns) |
+//! | 38 | 4 | payload kind: 0 = [`StateMsg`], 1 = [`CommandMsg`] |
+//! | 42 | n | the payload, its fields in order, `u64`/`u32` and `f64` little endian |
+//! | 42 + n | 4 | CRC-32 (IEEE) of bytes `0 .. 42 + n` |
+//!
+//! The echo stamps give the round trip without synchronised clocks: a receiver at time `t4`
+//! measures `(t4 - echo_send_ns) - (send_ns - echo_recv_ns)`.
+//!
+//! Decoding never panics and never allocates; every rejection is a [`WireError`] variant, so a
+//! link can count each kind. The CRC catches corruption, not an attacker: it is no
+//! authentication (see the contract document).
+
+use serde::{Deserialize, Serialize};
+
+/// "SBRG" read as a little-endian `u32`: the first four bytes of every packet are `S B R G`.
+pub const MAGIC: u32 = u32::from_le_bytes(*b"SBRG");
+/// Bumped on any change of layout or meaning; a peer of another version is rejected.
+pub const VERSION: u16 = 1;
+/// Header plus payload kind: where the payload starts.
+pub const HEADER_LEN: usize = 42;
+const CRC_LEN: usize = 4;
+/// The smallest datagram that can be a packet (an empty payload); anything shorter is `Short`.
+pub const MIN_LEN: usize = HEADER_LEN + CRC_LEN;
+/// Exact length of a state packet.
+pub const STATE_LEN: usize = HEADER_LEN + StateMsg::LEN + CRC_LEN;
+/// Exact length of a command packet.
+pub const COMMAND_LEN: usize = HEADER_LEN + CommandMsg::LEN + CRC_LEN;
+/// The largest packet of this version; a receive buffer one byte longer detects oversized
+/// datagrams (the kernel truncates to the buffer).
+pub const MAX_LEN: usize = if STATE_LEN > COMMAND_LEN {
+    STATE_LEN
+} else {
+    COMMAND_LEN
+};
+
+/// Status bit of [`StateMsg::status`]: the link watchdog has put the robot into its safe state
+/// (commands are being ignored).
+pub const STATUS_SAFE: u32 = 1;
+/// Status bit: no command received yet since power-up; the robot holds still.
+pub const STATUS_WAITING: u32 = 2;
+
+/// The robot's measured state, hardware to bridge, once per `T_m`. World frame, SI units, the
+/// conventions of `messages::PlantState` (which this maps onto one to one).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct StateMsg {
+    /// The hardware's period counter (`T_m`), 0 at the first period it integrates.
+    pub tick: u64,
+    /// `tick * T_m` (s).
+    pub t_s: f64,
+    /// [`STATUS_SAFE`], [`STATUS_WAITING`].
+    pub status: u32,
+    /// Base centre of mass in world (m).
+    pub base_pos: [f64; 3],
+    /// Base orientation, base to world, `[w, x, y, z]`.
+    pub base_quat: [f64; 4],
+    /// Joint angles (rad).
+    pub q: [f64; 7],
+    /// Base centre-of-mass velocity in world (m/s).
+    pub base_vel: [f64; 3],
+    /// Base angular velocity in world (rad/s).
+    pub base_omega: [f64; 3],
+    /// Joint rates (rad/s).
+    pub dq: [f64; 7],
+    /// Passivity-controller wrench that acted on the base over the last period (N, N m).
+    pub pc_applied: [f64; 6],
+}
+
+impl StateMsg {
+    /// Encoded size: `tick`, `t_s`, `status`, 33 `f64`.
+    pub const LEN: usize = 8 + 8 + 4 + 33 * 8;
+
+    pub fn from_plant(s: &messages::PlantState, status: u32) -> Self {
+        Self {
+            tick: s.tick,
+            t_s: s.t_s,
+            status,
+            base_pos: s.base_pos,
+            base_quat: s.base_quat,
+            q: s.q,
+            base_vel: s.base_vel,
+            base_omega: s.base_omega,
+            dq: s.dq,
+            pc_applied: s.pc_applied,
+        }
+    }
+
+    /// The bus message (`stamp_ns` is the publisher's to set).
+    pub fn to_plant(&self) -> messages::PlantState {
+        messages::PlantState {
+            tick: self.tick,
+            stamp_ns: 0,
+            t_s: self.t_s,
+            base_pos: self.base_pos,
+            base_quat: self.base_quat,
+            q: self.q,
+            base_vel: self.base_vel,
+            base_omega: self.base_omega,
+            dq: self.dq,
+            pc_applied: self.pc_applied,
+        }
+    }
+
+    fn is_finite(&self) -> bool {
+        self.t_s.is_finite()
+            && [
+                &self.base_pos[..],
+                &self.base_quat,
+                &self.q,
+                &self.base_vel,
+                &self.base_omega,
+                &self.dq,
+                &self.pc_applied,
+            ]
+            .iter()
+            .all(|s| s.iter().all(|x| x.is_finite()))
+    }
+}
+
+/// What the actuators are to apply, bridge to hardware, once per `T_m`; each value is held
+/// until the next packet (zero-order hold). World frame, SI units.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CommandMsg {
+    /// Tick of the state the joint torques were computed from (their age, for the hardware).
+    pub arm_state_tick: u64,
+    /// Tick of the state the base wrench was computed from.
+    pub base_state_tick: u64,
+    /// Joint torques (N m).
+    pub tau: [f64; 7],
+    /// Base wrench `[f; n]` at the base centre of mass, world (N, N m), without the PC part.
+    pub base_wrench: [f64; 6],
+    /// Passivity-controller wrench, same frame; the hardware applies `base_wrench + pc_wrench`
+    /// and reports this part back as [`StateMsg::pc_applied`].
+    pub pc_wrench: [f64; 6],
+}
+
+impl CommandMsg {
+    /// Encoded size: two ticks, 19 `f64`.
+    pub const LEN: usize = 16 + 19 * 8;
+
+    /// The command the simulated plant would apply for these bus messages: the base wrench
+    /// `F'_b` of eq. (22) and the PC wrench as the plant picks it (`pc_fast`: from the
+    /// observer every period; otherwise the one sampled with the base command).
+    pub fn from_bus(
+        arm: &messages::ArmCommand,
+        base: &messages::BaseCommand,
+        pc: &messages::PcCommand,
+        pc_fast: bool,
+    ) -> Self {
+        Self {
+            arm_state_tick: arm.state_tick,
+            base_state_tick: base.state_tick,
+            tau: arm.tau,
+            base_wrench: base.wrench(),
+            pc_wrench: if pc_fast { pc.f_pc } else { base.f_pc },
+        }
+    }
+
+    fn is_finite(&self) -> bool {
+        [&self.tau[..], &self.base_wrench, &self.pc_wrench]
+            .iter()
+            .all(|s| s.iter().all(|x| x.is_finite()))
+    }
+}
+
+/// The header of every packet (see the module table).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Header {
+    pub magic: u32,
+    pub version: u16,
+    pub seq: u64,
+    pub send_ns: u64,
+    pub echo_send_ns: u64,
+    pub echo_recv_ns: u64,
+}
+
+/// The two payloads; the variant index is the kind field.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Payload {
+    State(StateMsg),
+    Command(CommandMsg),
+}
+
+impl Payload {
+    pub fn kind(&self) -> Kind {
+        match self {
+            Payload::State(_) => Kind::State,
+            Payload::Command(_) => Kind::Command,
+        }
+    }
+}
+
+/// Which payload a packet carries.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    State,
+    Command,
+}
+
+/// One decoded packet.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Packet {
+    pub header: Header,
+    pub payload: Payload,
+}
+
+/// Why a datagram was rejected. The decoder's kinds come first; the link adds the ones that
+/// need history (sequence) or context (source, expected kind).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum WireError {
+    #[error("short packet ({len} bytes)")]
+    Short { len: usize },
+    #[error("oversized packet ({len} bytes)")]
+    Oversized { len: usize },
+    #[error("bad magic {got:#010x}")]
+    BadMagic { got: u32 },
+    #[error("protocol version {got}, expected {VERSION}")]
+    BadVersion { got: u16 },
+    #[error("checksum mismatch")]
+    BadChecksum,
+    #[error("garbled packet (checksum valid, content not decodable)")]
+    Garbled,
+    #[error("non-finite number in the payload")]
+    NonFinite,
+    #[error("unexpected payload kind {got:?}")]
+    WrongKind { got: Kind },
+    #[error("packet from an unexpected address")]
+    WrongSource,
+    #[error("duplicate packet (seq {seq})")]
+    Duplicate { seq: u64 },
+    #[error("out-of-order packet (seq {seq}, newest {newest})")]
+    OutOfOrder { seq: u64, newest: u64 },
+    #[error("replayed or stale packet (seq {seq}, newest {newest})")]
+    Replayed { seq: u64, newest: u64 },
+    #[error("encode buffer too small")]
+    Encode,
+}
+
+fn config() -> impl bincode::config::Config {
+    bincode::config::standard()
+        .with_little_endian()
+        .with_fixed_int_encoding()
+        .with_limit::<MAX_LEN>()
+}
+
+/// Encodes `packet` into `buf`, returns the datagram's length. No allocation.
+pub fn encode(packet: &Packet, buf: &mut [u8; MAX_LEN]) -> Result<usize, WireError> {
+    let n = bincode::serde::encode_into_slice(packet, &mut buf[..MAX_LEN - CRC_LEN], config())
+        .map_err(|_| WireError::Encode)?;
+    let crc = crc32fast::hash(&buf[..n]);
+    buf[n..n + CRC_LEN].copy_from_slice(&crc.to_le_bytes());
+    Ok(n + CRC_LEN)
+}
+
+/// Decodes one datagram, checking in order: length, magic, version, checksum, content, and that
+/// every number is finite. No allocation, no panic, whatever the bytes.
+pub fn decode(bytes: &[u8]) -> Result<Packet, WireError> {
+    let len = bytes.len();
+    if len < MIN_LEN {
+        return Err(WireError::Short { len });
+    }
+    if len > MAX_LEN {
+        return Err(WireError::Oversized { len });
+    }
+    let magic = u32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]]);
+    if magic != MAGIC {
+        return Err(WireError::BadMagic { got: magic });
+    }
+    let version = u16::from_le_bytes([bytes[4], bytes[5]]);
+    if version != VERSION {
+        return Err(WireError::BadVersion { got: version });
+    }
+    let (body, tail) = bytes.split_at(len - CRC_LEN);
+    let crc = u32::from_le_bytes([tail[0], tail[1], tail[2], tail[3]]);
+    if crc32fast::hash(body) != crc {
+        return Err(WireError::BadChecksum);
+    }
+    let (packet, used): (Packet, usize) = bincode::serde::decode_from_slice(body, config())
+        .map_err(|e| match e {
+            bincode::error::DecodeError::UnexpectedEnd { .. } => WireError::Short { len },
+            _ => WireError::Garbled,
+        })?;
+    if used != body.len() {
+        return Err(WireError::Oversized { len });
+    }
+    let finite = match &packet.payload {
+        Payload::State(s) => s.is_finite(),
+        Payload::Command(c) => c.is_finite(),
+    };
+    if !finite {
+        return Err(WireError::NonFinite);
+    }
+    Ok(packet)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    pub(crate) fn state_packet(seq: u64) -> Packet {
+        Packet {
+            header: Header {
+                magic: MAGIC,
+                version: VERSION,
+                seq,
+                send_ns: 1_000 + seq,
+                echo_send_ns: 7,
+                echo_recv_ns: 9,
+            },
+            payload: Payload::State(StateMsg {
+                tick: seq,
+                t_s: seq as f64 * 1e-3,
+                base_quat: [1.0, 0.0, 0.0, 0.0],
+                q: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7],
+                ..StateMsg::default()
+            }),
+        }
+    }
+
+    fn command_packet() -> Packet {
+        Packet {
+            header: Header {
+                magic: MAGIC,
+                version: VERSION,
+                seq: 3,
+                ..Header::default()
+            },
+            payload: Payload::Command(CommandMsg {
+                tau: [1.0, -2.0, 3.0, 0.0, 0.5, 0.25, -1e-9],
+                base_wrench: [10.0; 6],
+                ..CommandMsg::default()
+            }),
+        }
+    }
+
+    fn encoded(p: &Packet) -> Vec<u8> {
+        let mut buf = [0u8; MAX_LEN];
+        let n = encode(p, &mut buf).unwrap();
+        buf[..n].to_vec()
+    }
+
+    /// Re-seals a tampered body with a valid checksum (a sender bug, not line noise).
+    fn reseal(mut body: Vec<u8>) -> Vec<u8> {
+        let crc = crc32fast::hash(&body);
+        body.extend_from_slice(&crc.to_le_bytes());
+        body
+    }
+
+    #[test]
+    fn round_trip_at_the_documented_lengths_and_offsets() {
+        for p in [state_packet(42), command_packet()] {
+            let b = encoded(&p);
+            let expected = match p.payload {
+                Payload::State(_) => STATE_LEN,
+                Payload::Command(_) => COMMAND_LEN,
+            };
+            assert_eq!(b.len(), expected);
+            assert_eq!(&b[..4], b"SBRG");
+            assert_eq!(u16::from_le_bytes([b[4], b[5]]), VERSION);
+            assert_eq!(
+                u64::from_le_bytes(b[6..14].try_into().unwrap()),
+                p.header.seq
+            );
+            let kind = u32::from_le_bytes(b[38..42].try_into().unwrap());
+            assert_eq!(kind, if expected == STATE_LEN { 0 } else { 1 });
+            assert_eq!(decode(&b).unwrap(), p);
+        }
+        assert_eq!(STATE_LEN, 330);
+        assert_eq!(COMMAND_LEN, 214);
+    }
+
+    #[test]
+    fn short_packets_are_rejected() {
+        let b = encoded(&state_packet(1));
+        for n in [0, 1, 5, MIN_LEN - 1] {
+            assert_eq!(decode(&b[..n]), Err(WireError::Short { len: n }));
+        }
+        // Truncated but re-sealed: the payload ends early.
+        let t = reseal(b[..STATE_LEN - 4 - 10].to_vec());
+        assert_eq!(decode(&t), Err(WireError::Short { len: t.len() }));
+        // Truncated as line noise would: the checksum catches it.
+        assert_eq!(decode(&b[..STATE_LEN - 10]), Err(WireError::BadChecksum));
+    }
+
+    #[test]
+    fn oversized_packets_are_rejected() {
+        let mut b = encoded(&state_packet(1));
+        b.resize(MAX_LEN + 1, 0);
+        assert_eq!(decode(&b), Err(WireError::Oversized { len: MAX_LEN + 1 }));
+        // A command packet with trailing bytes, re-sealed: longer than its kind.
+        let mut c = encoded(&command_packet());
+        c.truncate(COMMAND_LEN - 4);
+        c.extend_from_slice(&[0; 8]);
+        let c = reseal(c);
+        assert_eq!(decode(&c), Err(WireError::Oversized { len: c.len() }));
+    }
+
+    #[test]
+    fn bad_magic_and_version_are_rejected() {
+        let mut b = encoded(&state_packet(1));
+        b[0] = b'X';
+        assert!(matches!(decode(&b), Err(WireError::BadMagic { .. })));
+        let mut b = encoded(&state_packet(1));
+        b[4..6].copy_from_slice(&2u16.to_le_bytes());
+        assert_eq!(decode(&b), Err(WireError::BadVersion { got: 2 }));
+    }
+
+    #[test]
+    fn any_flipped_bit_fails_the_checksum_or_an_earlier_check() {
+        let b = encoded(&state_packet(5));
+        for byte in 0..b.len() {
+            for bit in 0..8 {
+                let mut g = b.clone();
+                g[byte] ^= 1 << bit;
+                assert!(decode(&g).is_err(), "byte {byte} bit {bit}");
+            }
+        }
+    }
+
+    #[test]
+    fn garbled_content_with_a_valid_checksum_is_rejected() {
+        let b = encoded(&state_packet(5));
+        let mut body = b[..b.len() - 4].to_vec();
+        body[38..42].copy_from_slice(&7u32.to_le_bytes()); // no such payload kind
+        assert_eq!(decode(&reseal(body)), Err(WireError::Garbled));
+        let mut body = b[..b.len() - 4].to_vec();
+        body[HEADER_LEN + 20..HEADER_LEN + 28].copy_from_slice(&f64::NAN.to_le_bytes());
+        assert_eq!(decode(&reseal(body)), Err(WireError::NonFinite));
+    }
+}

@@ -1,0 +1,78 @@
+//! The emulator's link watchdog, in process: commands stop, and within the configured number of
+//! periods the robot is under its safe state; commands resume, and it obeys them again.
+
+#![allow(clippy::unwrap_used)]
+
+use bridge::wire::{STATUS_SAFE, STATUS_WAITING};
+use bridge::{CommandMsg, Emulator, LinkHealth};
+use model::{Model, ModelOptions};
+use plant::{PlantState, SafeState};
+
+const TIMEOUT: u32 = 5;
+
+/// The plant's default gains: the ones the emulator node uses.
+fn safe() -> SafeState {
+    SafeState::default()
+}
+
+fn emulator() -> Emulator {
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/satellite_lwr.urdf");
+    let options = ModelOptions {
+        ee_link: Some("lwr_ee".into()),
+        ..Default::default()
+    };
+    let model = Model::from_urdf_file(std::path::Path::new(urdf), &options).unwrap();
+    let initial = PlantState::rest(&model);
+    Emulator::new(model, initial, 1e-3, safe(), TIMEOUT)
+}
+
+#[test]
+fn holds_still_until_the_first_command() {
+    let mut e = emulator();
+    for _ in 0..10 {
+        assert_eq!(e.period(None), LinkHealth::Waiting);
+    }
+    assert_eq!(e.state().tick, 0);
+    assert_eq!(e.state().status, STATUS_WAITING);
+}
+
+#[test]
+fn stops_obeying_within_the_timeout_and_resumes_on_commands() {
+    let mut e = emulator();
+    let cmd = CommandMsg {
+        tau: [2.0, -1.0, 0.5, 1.0, 0.0, 0.3, -0.2],
+        base_wrench: [5.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+        ..CommandMsg::default()
+    };
+    for _ in 0..50 {
+        assert_eq!(e.period(Some(&cmd)), LinkHealth::Alive);
+        assert_eq!(e.applied(), &cmd);
+    }
+    assert_eq!(e.state().tick, 50);
+    assert_eq!(e.state().status, 0);
+    // Commands stop: the held one acts for TIMEOUT - 1 periods, then the safe state.
+    for _ in 1..TIMEOUT {
+        assert_eq!(e.period(None), LinkHealth::Alive);
+        assert_eq!(e.applied(), &cmd);
+    }
+    let before = e.plant().message();
+    assert_eq!(e.period(None), LinkHealth::Lost);
+    let safe = safe();
+    assert_eq!(e.applied().tau, safe.arm_command(&before).tau);
+    assert_eq!(e.applied().base_wrench, safe.base_command(&before).wrench());
+    assert_eq!(e.applied().pc_wrench, [0.0; 6]);
+    assert_eq!(e.state().status, STATUS_SAFE);
+    assert_eq!(e.watchdog().trips(), 1);
+    // Under the damping the arm slows down.
+    let speed = |s: &messages::PlantState| s.dq.iter().map(|x| x * x).sum::<f64>();
+    let v0 = speed(&e.plant().message());
+    for _ in 0..2000 {
+        assert_eq!(e.period(None), LinkHealth::Lost);
+    }
+    let v1 = speed(&e.plant().message());
+    assert!(v1 < 0.5 * v0, "joint speed^2 {v0} -> {v1}");
+    // Commands resume.
+    assert_eq!(e.period(Some(&cmd)), LinkHealth::Alive);
+    assert_eq!(e.applied(), &cmd);
+    assert_eq!(e.state().status, 0);
+}
