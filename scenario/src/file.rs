@@ -41,6 +41,10 @@ pub struct ScenarioFile {
     pub verdict: VerdictRule,
     #[serde(default)]
     pub record: Record,
+    /// The hardware bridge and its emulator (`launcher run --plant bridge`): addresses,
+    /// watchdogs, added link delay. Defaults on loopback.
+    #[serde(default)]
+    pub bridge: bridge::BridgeConfig,
 }
 
 /// Initial state and initial errors. The desired poses are the initial poses moved by the

@@ -185,6 +185,10 @@ impl Setup {
         if file.record.every == 0 {
             return Err(invalid(p, "record.every", "must be at least 1"));
         }
+        file.bridge.validate(file.t_m_s).map_err(|e| {
+            let (key, what) = prefixed("bridge", e);
+            invalid(p, &key, what)
+        })?;
 
         let robot = p.parent().unwrap_or(Path::new(".")).join(&file.robot);
         let options = ModelOptions {

@@ -117,6 +117,26 @@ fn table_of_broken_scenarios() {
             &["verdict"],
         ),
         ("q_rad = [0.0, 0.6", "q_rad = [0.0, \"a\"", &["q_rad"]),
+        (
+            "[record]",
+            "[bridge]\nlink_delay_s = 0.005\ncommand_timeout_periods = 5\n[record]",
+            &["bridge.command_timeout_periods", "round trip"],
+        ),
+        (
+            "[record]",
+            "[bridge]\nlink_delay_s = -1.0\n[record]",
+            &["bridge.link_delay_s"],
+        ),
+        (
+            "[record]",
+            "[bridge]\nbridge_addr = \"localhost\"\n[record]",
+            &["bridge_addr"],
+        ),
+        (
+            "[record]",
+            "[bridge]\nhardware_addr = \"127.0.0.1:47210\"\n[record]",
+            &["bridge.hardware_addr"],
+        ),
     ];
     for (from, to, needles) in cases {
         let msg = error_of(from, to);

@@ -2,7 +2,8 @@
 
 use crate::{DelayLine, PoseErrors, pose_errors};
 use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
-use model::{Data, forward_kinematics, kinetic_energy};
+use model::{Configuration, Data, forward_kinematics, kinetic_energy};
+use nalgebra::{DVector, Quaternion, UnitQuaternion};
 use plant::PlantUnit;
 use scenario::Setup;
 
@@ -30,6 +31,9 @@ pub struct Tick {
 pub struct TickMaker<'a> {
     setup: &'a Setup,
     data: Data,
+    /// The configuration and velocity of a state known only by its message (the bridge).
+    cfg: Configuration,
+    nu: DVector<f64>,
 }
 
 impl<'a> TickMaker<'a> {
@@ -37,6 +41,8 @@ impl<'a> TickMaker<'a> {
         Self {
             setup,
             data: Data::new(&setup.model),
+            cfg: setup.initial.cfg.clone(),
+            nu: setup.initial.nu.clone(),
         }
     }
 
@@ -50,31 +56,92 @@ impl<'a> TickMaker<'a> {
         base: BaseCommand,
         pc: PcCommand,
     ) -> Tick {
-        let (setup, model) = (self.setup, &self.setup.model);
         let s = plant.state();
-        forward_kinematics(model, &mut self.data, &s.cfg);
+        let (base_wrench, pc_applied) = (plant.base_wrench(), plant.pc_applied_next());
+        Self::build(
+            self.setup,
+            &mut self.data,
+            (&s.cfg, &s.nu),
+            state,
+            (arm, base, pc),
+            (base_wrench, pc_applied),
+        )
+    }
+
+    /// The same from the state message alone, for a node that has no plant of its own (the
+    /// hardware bridge): the configuration is the message's, and the wrenches are those the
+    /// simulated plant would apply under these commands.
+    pub fn make_from_message(
+        &mut self,
+        state: PlantState,
+        arm: ArmCommand,
+        base: BaseCommand,
+        pc: PcCommand,
+    ) -> Tick {
+        self.cfg.base_pos = state.base_pos.into();
+        let [w, x, y, z] = state.base_quat;
+        let quat = Quaternion::new(w, x, y, z);
+        // Kept bit for bit when it is a unit quaternion (as the plant sends it).
+        self.cfg.base_quat = if (quat.norm_squared() - 1.0).abs() < 1e-12 {
+            UnitQuaternion::new_unchecked(quat)
+        } else {
+            UnitQuaternion::new_normalize(quat)
+        };
+        self.cfg.q.copy_from_slice(&state.q);
+        let twist = state.base_twist();
+        self.nu.fixed_rows_mut::<6>(0).copy_from_slice(&twist);
+        self.nu
+            .rows_mut(6, state.dq.len())
+            .copy_from_slice(&state.dq);
+        let pc_applied = if self.setup.pc_fast() {
+            pc.f_pc
+        } else {
+            base.f_pc
+        };
+        let w = base.wrench();
+        let base_wrench = std::array::from_fn(|i| w[i] + pc_applied[i]);
+        Self::build(
+            self.setup,
+            &mut self.data,
+            (&self.cfg, &self.nu),
+            state,
+            (arm, base, pc),
+            (base_wrench, pc_applied),
+        )
+    }
+
+    fn build(
+        setup: &Setup,
+        data: &mut Data,
+        (cfg, nu): (&Configuration, &DVector<f64>),
+        state: PlantState,
+        (arm, base, pc): (ArmCommand, BaseCommand, PcCommand),
+        (base_wrench, pc_applied): ([f64; 6], [f64; 6]),
+    ) -> Tick {
+        let model = &setup.model;
+        forward_kinematics(model, data, cfg);
         let base_err = pose_errors(
             &setup.base_desired.0,
             &setup.base_desired.1,
-            &s.cfg.base_pos,
-            &self.data.o_m[0].rotation,
+            &cfg.base_pos,
+            &data.o_m[0].rotation,
         );
         let ee_err = pose_errors(
             &setup.ee_desired.0,
             &setup.ee_desired.1,
-            &self.data.ee.translation,
-            &self.data.ee.rotation,
+            &data.ee.translation,
+            &data.ee.rotation,
         );
         Tick {
             state,
             arm,
             base,
             pc,
-            base_wrench: plant.base_wrench(),
-            pc_applied: plant.pc_applied_next(),
+            base_wrench,
+            pc_applied,
             base_err,
             ee_err,
-            kinetic_energy: kinetic_energy(model, &mut self.data, &s.cfg, &s.nu),
+            kinetic_energy: kinetic_energy(model, data, cfg, nu),
         }
     }
 }
