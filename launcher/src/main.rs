@@ -41,6 +41,14 @@ enum Command {
         prefix: String,
         #[arg(long)]
         no_figures: bool,
+        /// What plays the robot: the simulated plant node, or the hardware emulator behind the
+        /// UDP bridge (needs --mode realtime).
+        #[arg(long, value_enum, default_value = "sim")]
+        plant: run_command::PlantSide,
+        /// With --plant bridge: delay added to every datagram on the link, each way (ms);
+        /// overrides the scenario's `bridge.link_delay_s`.
+        #[arg(long)]
+        link_delay_ms: Option<f64>,
     },
     /// Run a scenario in one process on virtual time (same schedule as the nodes).
     Sim {
@@ -98,7 +106,15 @@ fn run(command: Command) -> Result<ExitCode> {
             out,
             prefix,
             no_figures,
-        } => run_command::run(&scenario, mode, &out, &prefix, !no_figures),
+            plant,
+            link_delay_ms,
+        } => {
+            if let Some(ms) = link_delay_ms {
+                // SAFETY: set before the run starts any thread; the nodes inherit it.
+                unsafe { std::env::set_var(bridge::LINK_DELAY_ENV, ms.to_string()) };
+            }
+            run_command::run(&scenario, mode, &out, &prefix, !no_figures, plant)
+        }
         Command::Sweep(args) => {
             sweep_command::sweep(&args)?;
             Ok(ExitCode::SUCCESS)

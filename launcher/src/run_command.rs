@@ -20,6 +20,27 @@ const NODES: [(&str, &str); 4] = [
     ("plant", "plant_node"),
 ];
 
+/// What takes the plant's place in `launcher run`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PlantSide {
+    /// The simulated plant node.
+    Sim,
+    /// The hardware emulator behind the UDP bridge (the path a real robot takes).
+    Bridge,
+}
+
+/// [`NODES`] for `plant`: with the bridge, the emulator (the robot) starts first and the
+/// bridge, which reports ready once the robot answers, stands in as "plant" for the supervisor
+/// (its end ends the run, it is stopped first).
+fn node_list(plant: PlantSide) -> Vec<(&'static str, &'static str)> {
+    let mut v = NODES.to_vec();
+    if plant == PlantSide::Bridge {
+        v.retain(|(name, _)| *name != "plant");
+        v.extend([("emulator", "emulator_node"), ("plant", "bridge_node")]);
+    }
+    v
+}
+
 struct Running {
     name: &'static str,
     child: Child,
@@ -134,8 +155,12 @@ pub fn run(
     out: &Path,
     prefix: &str,
     figures: bool,
+    plant: PlantSide,
 ) -> Result<ExitCode> {
     let setup = Setup::load(scenario)?;
+    if plant == PlantSide::Bridge && mode != Mode::Realtime {
+        bail!("--plant bridge: the hardware runs on its own clock; use --mode realtime");
+    }
     let config = transport::run_config(prefix)?;
     let removed = transport::cleanup_stale(&config)?;
     if removed > 0 {
@@ -185,7 +210,7 @@ pub fn run(
     let mut nodes: Vec<Running> = Vec::new();
     let start = Instant::now();
     let result = (|| -> Result<()> {
-        for (name, bin) in NODES {
+        for (name, bin) in node_list(plant) {
             let (running, stdout) = spawn(name, bin, scenario, mode, prefix, out)?;
             nodes.push(running);
             forward(name, stdout, tx.clone());

@@ -1,0 +1,183 @@
+//! The bridge node: takes the plant's place on the bus and talks to the robot over UDP.
+//!
+//! It publishes every valid state packet from the hardware as `plant/state` the moment it
+//! arrives, and at [`bridge::BRIDGE_PHASE`] of each `T_m` (after the controllers have
+//! published) sends the latest commands to the hardware, which applies them from its next
+//! period on, as the simulated plant does. Nothing that fails the link's checks reaches the
+//! bus. It records the run (the files of `launcher sim`) from what it sees: each state with the
+//! commands sent in the period it arrived in. It ends after the scenario's periods, or with an
+//! error when the hardware has been silent for `hardware_timeout_s`.
+
+use anyhow::{Context, Result, bail};
+use bridge::{CommandMsg, Kind, Payload, wire};
+use launcher::node::{Mode, NodeShell};
+use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
+use sim::{RunFiles, TickMaker, guard};
+use std::time::Instant;
+use transport::{Bus, LoopStats, deadline};
+
+/// How long the bridge waits for the hardware's first state before giving up.
+const STARTUP_TIMEOUT_NS: u64 = 10_000_000_000;
+
+fn main() -> Result<()> {
+    let shell = NodeShell::start("bridge")?;
+    let span = tracing::info_span!("node", node = "bridge");
+    let _g = span.enter();
+    let setup = &shell.setup;
+    if shell.args.mode != Mode::Realtime {
+        bail!("the hardware runs on its own clock: the bridge needs --mode realtime");
+    }
+    let cfg = setup.file.bridge;
+    let t_m = setup.file.t_m_s;
+    let pc_fast = setup.pc_fast();
+    let bus = Bus::open("bridge", &shell.args.prefix)?;
+    let state_out = bus.publisher::<PlantState>()?;
+    let arm_in = bus.subscriber::<ArmCommand>()?;
+    let base_in = bus.subscriber::<BaseCommand>()?;
+    let pc_in = bus.subscriber::<PcCommand>()?;
+    let mut link = bridge::Link::bind(
+        cfg.bridge_addr,
+        cfg.hardware_addr,
+        Kind::State,
+        cfg.link_delay_ns(),
+        cfg.in_flight(t_m),
+    )
+    .with_context(|| format!("binding the bridge address {}", cfg.bridge_addr))?;
+    let mut files = RunFiles::create(&shell.args.out, setup)?;
+    let mut maker = TickMaker::new(setup);
+    let mut stats = LoopStats::new("bridge")?;
+    launcher::node::realtime_setup("bridge");
+
+    // A state published to the bus: the newest from the hardware, stamped on arrival.
+    let publish = |s: &wire::StateMsg| -> Result<PlantState> {
+        let mut m = s.to_plant();
+        m.stamp_ns = deadline::now_ns();
+        state_out.send(&m)?;
+        Ok(m)
+    };
+    let state_of = |p: bridge::Packet| match p.payload {
+        Payload::State(s) => Some(s),
+        Payload::Command(_) => None,
+    };
+
+    // Ready once the hardware answers: the link works both ways before the run counts.
+    let t0 = deadline::now_ns();
+    let mut status;
+    let mut pending = loop {
+        if shell.stopped() {
+            return Ok(());
+        }
+        link.wait_readable(100_000_000);
+        if let Some(s) = link.recv_newest(deadline::now_ns()).and_then(state_of) {
+            status = s.status;
+            break Some(publish(&s)?);
+        }
+        if deadline::now_ns() - t0 > STARTUP_TIMEOUT_NS {
+            bail!(
+                "no valid state from the hardware at {} within {} s ({:?})",
+                cfg.hardware_addr,
+                STARTUP_TIMEOUT_NS / 1_000_000_000,
+                link.counts()
+            );
+        }
+    };
+    shell.ready("bridge");
+    let period = (t_m * 1e9) as u64;
+    let timeout_ns = (cfg.hardware_timeout_s * 1e9) as u64;
+    let mut next = deadline::aligned_start(period, bridge::BRIDGE_PHASE * period / 100);
+    let mut last_state_ns = deadline::now_ns();
+    let (mut arm, mut base, mut pc) = (
+        ArmCommand::default(),
+        BaseCommand::default(),
+        PcCommand::default(),
+    );
+    let mut commanding = false;
+    let mut recorded: Option<u64> = None;
+    let (mut trip, mut silent) = (None, false);
+    let start = Instant::now();
+    while !shell.stopped() {
+        let wake = link.next_due().map_or(next, |d| d.min(next));
+        let now = deadline::now_ns();
+        if now < wake {
+            link.wait_readable(wake - now);
+        }
+        let now = deadline::now_ns();
+        link.flush(now);
+        if let Some(s) = link.recv_newest(now).and_then(state_of) {
+            let m = publish(&s)?;
+            last_state_ns = now;
+            if s.status != status {
+                if s.status & wire::STATUS_SAFE != 0 {
+                    tracing::warn!(tick = s.tick, "the hardware reports its safe state");
+                } else {
+                    tracing::info!(tick = s.tick, status = s.status, "hardware status");
+                }
+                status = s.status;
+            }
+            if recorded.is_none_or(|r| s.tick > r) {
+                pending = Some(m);
+            }
+        }
+        if now < next {
+            continue;
+        }
+        // The send phase of this period.
+        let woke = now;
+        if let Some(a) = arm_in.latest()? {
+            if a.state_stamp_ns > 0 && a.stamp_ns >= a.state_stamp_ns {
+                stats.latency(a.stamp_ns - a.state_stamp_ns);
+            }
+            arm = a;
+            commanding = true;
+        }
+        base = base_in.latest()?.unwrap_or(base);
+        pc = pc_in.latest()?.unwrap_or(pc);
+        if commanding {
+            let c = CommandMsg::from_bus(&arm, &base, &pc, pc_fast);
+            link.send(Payload::Command(c), next);
+        }
+        if let Some(state) = pending.take() {
+            let tick = maker.make_from_message(state, arm, base, pc);
+            files.add(&tick)?;
+            recorded = Some(state.tick);
+            trip = guard(setup, &tick);
+            if trip.is_some() || state.tick + 1 >= setup.ticks {
+                break;
+            }
+        }
+        if woke - last_state_ns > timeout_ns {
+            silent = true;
+            break;
+        }
+        stats.cycle(next, woke, deadline::now_ns(), period);
+        next += period;
+    }
+    if let Some(t) = &trip {
+        tracing::warn!("{t}; recording kept up to that point");
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let k = recorded.map_or(0, |r| r + 1);
+    let mut timing = stats.to_json();
+    if let Some(obj) = timing.as_object_mut() {
+        obj.insert("link".into(), serde_json::to_value(link.counts())?);
+    }
+    files
+        .finish(
+            setup,
+            trip,
+            wall,
+            Some(("link", serde_json::to_value(link.counts())?)),
+        )
+        .with_context(|| format!("{}: writing the run's files", shell.args.out.display()))?;
+    tracing::info!(ticks = k, wall_s = wall, link = ?link.counts(), "done");
+    println!("timing {timing}");
+    println!("done {k}");
+    if silent {
+        bail!(
+            "the hardware at {} sent no valid state for {} s (recording kept up to tick {k})",
+            cfg.hardware_addr,
+            cfg.hardware_timeout_s
+        );
+    }
+    Ok(())
+}

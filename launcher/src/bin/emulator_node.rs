@@ -1,0 +1,89 @@
+//! The hardware emulator: plays the robot on the far side of the bridge's UDP link, with the
+//! plant's dynamics and its own clock (absolute `T_m` deadlines, like a robot's control
+//! cycle). Each period it takes the newest valid command, integrates one `T_m` (or applies the
+//! safe state when the link watchdog says commands stopped) and sends its state. It runs until
+//! stopped: hardware does not end with the run.
+
+use anyhow::{Context, Result, bail};
+use bridge::{Emulator, Kind, LinkHealth, Payload};
+use launcher::node::{Mode, NodeShell};
+use transport::{LoopStats, deadline};
+
+fn main() -> Result<()> {
+    let shell = NodeShell::start("emulator")?;
+    let span = tracing::info_span!("node", node = "emulator");
+    let _g = span.enter();
+    let setup = &shell.setup;
+    if shell.args.mode != Mode::Realtime {
+        bail!("the hardware emulator runs on its own clock: use --mode realtime");
+    }
+    let cfg = setup.file.bridge;
+    let t_m = setup.file.t_m_s;
+    let mut link = bridge::Link::bind(
+        cfg.hardware_addr,
+        cfg.bridge_addr,
+        Kind::Command,
+        cfg.link_delay_ns(),
+        cfg.in_flight(t_m),
+    )
+    .with_context(|| format!("binding the hardware address {}", cfg.hardware_addr))?;
+    let mut emu = Emulator::new(
+        setup.model.clone(),
+        setup.initial.clone(),
+        t_m,
+        plant::SafeState::default(),
+        cfg.command_timeout_periods,
+    );
+    let mut stats = LoopStats::new("emulator")?;
+    launcher::node::realtime_setup("emulator");
+    shell.ready("emulator");
+    let period = (t_m * 1e9) as u64;
+    let mut next = deadline::aligned_start(period, 0);
+    deadline::sleep_until(next);
+    // Stamped with the deadline, so an added delay releases each state on the same grid.
+    link.send(Payload::State(emu.state()), next);
+    let mut health = emu.watchdog().health();
+    let mut safe_periods = 0u64;
+    while !shell.stopped() {
+        next += period;
+        deadline::sleep_until(next);
+        let woke = deadline::now_ns();
+        let newest = match link.recv_newest(woke) {
+            Some(bridge::Packet {
+                payload: Payload::Command(c),
+                ..
+            }) => Some(c),
+            _ => None,
+        };
+        let h = emu.period(newest.as_ref());
+        if h != health {
+            match h {
+                LinkHealth::Lost => tracing::warn!(
+                    tick = emu.plant().tick(),
+                    "no valid command for {} periods: safe state",
+                    cfg.command_timeout_periods
+                ),
+                _ => tracing::info!(
+                    tick = emu.plant().tick(),
+                    "commands received: following them"
+                ),
+            }
+            health = h;
+        }
+        if h == LinkHealth::Lost {
+            safe_periods += 1;
+        }
+        link.send(Payload::State(emu.state()), next);
+        stats.cycle(next, woke, deadline::now_ns(), period);
+    }
+    let mut timing = stats.to_json();
+    if let Some(obj) = timing.as_object_mut() {
+        obj.insert("link".into(), serde_json::to_value(link.counts())?);
+        obj.insert("safe_state_periods".into(), safe_periods.into());
+        obj.insert("watchdog_trips".into(), emu.watchdog().trips().into());
+    }
+    tracing::info!(ticks = emu.plant().tick(), "stopped");
+    println!("timing {timing}");
+    println!("done {}", emu.plant().tick());
+    Ok(())
+}
