@@ -25,7 +25,15 @@ pub use link_watchdog::{LinkHealth, LinkWatchdog};
 pub use sequence::{SeqTracker, WINDOW};
 pub use wire::{CommandMsg, Kind, Packet, Payload, StateMsg, WireError};
 
-/// How far into each period `T_m` (percent) the bridge sends the commands: after the arm (20 %)
-/// and the observer and base controller (40 %) have published, so the hardware applies them
-/// from its next period on, as the simulated plant does.
-pub const BRIDGE_PHASE: u64 = 80;
+/// When in each period `T_m` of the bus's grid (percent) the bridge looks for new commands and
+/// sends them if any came since its last send: first after the arm (20 %) and the observer and
+/// base controller (40 %) have published, then twice more, so that a controller or a bridge
+/// woken late still gets its command to the hardware before the hardware's next period. Normally
+/// only the first finds anything: one command packet per period.
+pub const SEND_PHASES: [u64; 3] = [45, 65, 80];
+
+/// Where the emulator's period starts on the bus's grid (percent): a little before the bus's
+/// period, so that its state, one UDP hop and one wake-up of the bridge later, is on the bus
+/// well before the arm reads it at 20 %, and the commands sent at [`SEND_PHASES`] still arrive
+/// before its next period. Real hardware keeps its own clock; see the contract document.
+pub const EMULATOR_PHASE: u64 = 90;

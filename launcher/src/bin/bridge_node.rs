@@ -1,9 +1,9 @@
 //! The bridge node: takes the plant's place on the bus and talks to the robot over UDP.
 //!
 //! It publishes every valid state packet from the hardware as `plant/state` the moment it
-//! arrives, and at [`bridge::BRIDGE_PHASE`] of each `T_m` (after the controllers have
-//! published) sends the latest commands to the hardware, which applies them from its next
-//! period on, as the simulated plant does. Nothing that fails the link's checks reaches the
+//! arrives, and at the [`bridge::SEND_PHASES`] of each `T_m` (after the controllers have
+//! published) sends the latest commands to the hardware when they are new, which applies them
+//! from its next period on, as the simulated plant does. Nothing that fails the link's checks reaches the
 //! bus. It records the run (the files of `launcher sim`) from what it sees: each state with the
 //! commands sent in the period it arrived in. It ends after the scenario's periods, or with an
 //! error when the hardware has been silent for `hardware_timeout_s`.
@@ -18,6 +18,30 @@ use transport::{Bus, LoopStats, deadline};
 
 /// How long the bridge waits for the hardware's first state before giving up.
 const STARTUP_TIMEOUT_NS: u64 = 10_000_000_000;
+
+/// The run's files as the bridge sees the run.
+struct Recording<'a> {
+    setup: &'a scenario::Setup,
+    files: RunFiles,
+    maker: TickMaker<'a>,
+    /// Tick of the last state recorded.
+    last: Option<u64>,
+    trip: Option<sim::GuardTrip>,
+}
+
+/// Records `state` with the commands sent for it; `true` when the run is over (its last
+/// period, or the divergence guard tripped).
+fn record(
+    rec: &mut Recording,
+    state: PlantState,
+    (arm, base, pc): (ArmCommand, BaseCommand, PcCommand),
+) -> Result<bool> {
+    let tick = rec.maker.make_from_message(state, arm, base, pc);
+    rec.files.add(&tick)?;
+    rec.last = Some(state.tick);
+    rec.trip = guard(rec.setup, &tick);
+    Ok(rec.trip.is_some() || state.tick + 1 >= rec.setup.ticks)
+}
 
 fn main() -> Result<()> {
     let shell = NodeShell::start("bridge")?;
@@ -43,8 +67,13 @@ fn main() -> Result<()> {
         cfg.in_flight(t_m),
     )
     .with_context(|| format!("binding the bridge address {}", cfg.bridge_addr))?;
-    let mut files = RunFiles::create(&shell.args.out, setup)?;
-    let mut maker = TickMaker::new(setup);
+    let mut rec = Recording {
+        setup,
+        files: RunFiles::create(&shell.args.out, setup)?,
+        maker: TickMaker::new(setup),
+        last: None,
+        trip: None,
+    };
     let mut stats = LoopStats::new("bridge")?;
     launcher::node::realtime_setup("bridge");
 
@@ -84,16 +113,18 @@ fn main() -> Result<()> {
     shell.ready("bridge");
     let period = (t_m * 1e9) as u64;
     let timeout_ns = (cfg.hardware_timeout_s * 1e9) as u64;
-    let mut next = deadline::aligned_start(period, bridge::BRIDGE_PHASE * period / 100);
+    let phases = bridge::SEND_PHASES.map(|p| p * period / 100);
+    let mut period_start = deadline::aligned_start(period, 0);
+    let mut phase = 0;
+    let mut next = period_start + phases[0];
     let mut last_state_ns = deadline::now_ns();
     let (mut arm, mut base, mut pc) = (
         ArmCommand::default(),
         BaseCommand::default(),
         PcCommand::default(),
     );
-    let mut commanding = false;
-    let mut recorded: Option<u64> = None;
-    let (mut trip, mut silent) = (None, false);
+    let (mut commanding, mut fresh) = (false, false);
+    let mut silent = false;
     let start = Instant::now();
     while !shell.stopped() {
         let wake = link.next_due().map_or(next, |d| d.min(next));
@@ -103,7 +134,8 @@ fn main() -> Result<()> {
         }
         let now = deadline::now_ns();
         link.flush(now);
-        if let Some(s) = link.recv_newest(now).and_then(state_of) {
+        let mut done = false;
+        while let Some(s) = link.recv(now).and_then(state_of) {
             let m = publish(&s)?;
             last_state_ns = now;
             if s.status != status {
@@ -114,44 +146,68 @@ fn main() -> Result<()> {
                 }
                 status = s.status;
             }
-            if recorded.is_none_or(|r| s.tick > r) {
-                pending = Some(m);
+            let newer = pending.map_or(rec.last, |p| Some(p.tick));
+            if newer.is_none_or(|r| s.tick > r) {
+                // A state the last send point did not record (the bridge woke late): record it
+                // now, with the commands sent for it so far.
+                if let Some(old) = pending.replace(m) {
+                    done = record(&mut rec, old, (arm, base, pc))?;
+                    if done {
+                        break;
+                    }
+                }
             }
+        }
+        if done {
+            break;
         }
         if now < next {
             continue;
         }
-        // The send phase of this period.
+        // A send point: whatever is new goes to the hardware.
         let woke = now;
         if let Some(a) = arm_in.latest()? {
             if a.state_stamp_ns > 0 && a.stamp_ns >= a.state_stamp_ns {
                 stats.latency(a.stamp_ns - a.state_stamp_ns);
             }
             arm = a;
-            commanding = true;
+            (commanding, fresh) = (true, true);
         }
-        base = base_in.latest()?.unwrap_or(base);
-        pc = pc_in.latest()?.unwrap_or(pc);
-        if commanding {
+        if let Some(b) = base_in.latest()? {
+            (base, fresh) = (b, true);
+        }
+        if let Some(p) = pc_in.latest()? {
+            (pc, fresh) = (p, true);
+        }
+        if commanding && fresh {
             let c = CommandMsg::from_bus(&arm, &base, &pc, pc_fast);
             link.send(Payload::Command(c), next);
+            fresh = false;
         }
-        if let Some(state) = pending.take() {
-            let tick = maker.make_from_message(state, arm, base, pc);
-            files.add(&tick)?;
-            recorded = Some(state.tick);
-            trip = guard(setup, &tick);
-            if trip.is_some() || state.tick + 1 >= setup.ticks {
-                break;
-            }
+        phase += 1;
+        if phase < phases.len() {
+            next = period_start + phases[phase];
+            continue;
+        }
+        // The period's last send point: record the state it began with.
+        if let Some(state) = pending.take()
+            && record(&mut rec, state, (arm, base, pc))?
+        {
+            break;
         }
         if woke - last_state_ns > timeout_ns {
             silent = true;
             break;
         }
         stats.cycle(next, woke, deadline::now_ns(), period);
-        next += period;
+        period_start += period;
+        phase = 0;
+        next = period_start + phases[0];
     }
+    let Recording {
+        files, last, trip, ..
+    } = rec;
+    let recorded = last;
     if let Some(t) = &trip {
         tracing::warn!("{t}; recording kept up to that point");
     }

@@ -38,16 +38,26 @@ fn main() -> Result<()> {
     launcher::node::realtime_setup("emulator");
     shell.ready("emulator");
     let period = (t_m * 1e9) as u64;
-    let mut next = deadline::aligned_start(period, 0);
+    let mut next = deadline::aligned_start(period, bridge::EMULATOR_PHASE * period / 100);
     deadline::sleep_until(next);
     // Stamped with the deadline, so an added delay releases each state on the same grid.
     link.send(Payload::State(emu.state()), next);
     let mut health = emu.watchdog().health();
     let mut safe_periods = 0u64;
+    let mut ages = [0u64; 4];
+    let mut skipped = 0u64;
     while !shell.stopped() {
         next += period;
         deadline::sleep_until(next);
         let woke = deadline::now_ns();
+        // Woken more than a period late (the host stalled, not the robot): the emulated robot's
+        // clock pauses with it. Integrating the missed periods back to back would run them all
+        // under a torque the controllers had no chance to update.
+        if woke >= next + period {
+            let missed = (woke - next) / period;
+            next += missed * period;
+            skipped += missed;
+        }
         let newest = match link.recv_newest(woke) {
             Some(bridge::Packet {
                 payload: Payload::Command(c),
@@ -55,6 +65,12 @@ fn main() -> Result<()> {
             }) => Some(c),
             _ => None,
         };
+        // Age of the torque about to act: 0 when computed from the state sent last period.
+        if emu.watchdog().health() != LinkHealth::Waiting || newest.is_some() {
+            let held = newest.map_or(emu.applied().arm_state_tick, |c| c.arm_state_tick);
+            let age = emu.plant().tick().saturating_sub(held) as usize;
+            ages[age.min(ages.len() - 1)] += 1;
+        }
         let h = emu.period(newest.as_ref());
         if h != health {
             match h {
@@ -81,6 +97,9 @@ fn main() -> Result<()> {
         obj.insert("link".into(), serde_json::to_value(link.counts())?);
         obj.insert("safe_state_periods".into(), safe_periods.into());
         obj.insert("watchdog_trips".into(), emu.watchdog().trips().into());
+        // Periods whose torque was computed from the state 0, 1, 2 and 3+ periods old.
+        obj.insert("torque_age_periods".into(), serde_json::json!(ages));
+        obj.insert("skipped_periods".into(), skipped.into());
     }
     tracing::info!(ticks = emu.plant().tick(), "stopped");
     println!("timing {timing}");
