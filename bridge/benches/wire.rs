@@ -1,1 +1,77 @@
-fn main() {}
+//! The bridge's per-cycle cost: encode a packet, decode it, and one full cycle of the bridge
+//! side (encode and send a command, receive and check a state) over loopback UDP.
+
+#![allow(clippy::unwrap_used)]
+
+use bridge::wire::{self, Header, MAX_LEN};
+use bridge::{CommandMsg, Kind, Link, Packet, Payload, StateMsg};
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use std::net::SocketAddr;
+
+fn state() -> Packet {
+    Packet {
+        header: Header {
+            magic: wire::MAGIC,
+            version: wire::VERSION,
+            seq: 12345,
+            send_ns: 1,
+            echo_send_ns: 2,
+            echo_recv_ns: 3,
+        },
+        payload: Payload::State(StateMsg {
+            tick: 12345,
+            t_s: 12.345,
+            base_quat: [1.0, 0.0, 0.0, 0.0],
+            q: [0.1, 0.6, -0.2, -1.1, 0.3, 0.7, -0.4],
+            ..StateMsg::default()
+        }),
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let p = state();
+    let mut buf = [0u8; MAX_LEN];
+    c.bench_function("encode_state", |b| {
+        b.iter(|| wire::encode(black_box(&p), &mut buf).unwrap())
+    });
+    let n = wire::encode(&p, &mut buf).unwrap();
+    c.bench_function("decode_state", |b| {
+        b.iter(|| wire::decode(black_box(&buf[..n])).unwrap())
+    });
+
+    // Both ends on loopback in this thread: one full exchange is what one period costs the
+    // bridge (encode + send a command, receive + check a state) plus the same at the hardware.
+    let port = || {
+        std::net::UdpSocket::bind("127.0.0.1:0")
+            .unwrap()
+            .local_addr()
+            .unwrap()
+    };
+    let (a, h) = (port(), port());
+    let mut bridge = Link::bind(a, h, Kind::State, 0, 1).unwrap();
+    let mut hw = Link::bind(h, a, Kind::Command, 0, 1).unwrap();
+    let mut t = 0u64;
+    c.bench_function("exchange_udp_loopback_both_ends", |b| {
+        b.iter(|| {
+            t += 1;
+            bridge.send(Payload::Command(CommandMsg::default()), t);
+            let c = loop {
+                if let Some(p) = hw.recv(t) {
+                    break p;
+                }
+            };
+            hw.send(Payload::State(StateMsg::default()), t);
+            let s = loop {
+                if let Some(p) = bridge.recv(t) {
+                    break p;
+                }
+            };
+            black_box((c, s))
+        })
+    });
+    assert_eq!(bridge.counts().rejected(), 0);
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -158,9 +158,6 @@ pub fn run(
     plant: PlantSide,
 ) -> Result<ExitCode> {
     let setup = Setup::load(scenario)?;
-    if plant == PlantSide::Bridge && mode != Mode::Realtime {
-        bail!("--plant bridge: the hardware runs on its own clock; use --mode realtime");
-    }
     let config = transport::run_config(prefix)?;
     let removed = transport::cleanup_stale(&config)?;
     if removed > 0 {

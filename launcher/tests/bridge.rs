@@ -49,11 +49,15 @@ fn scenario(duration_s: f64, out: &Path, ports: (u16, u16), extra: &str) -> Path
 }
 
 fn launcher(scenario: &Path, out: &Path, prefix: &str) -> Command {
+    launcher_in("realtime", scenario, out, prefix)
+}
+
+fn launcher_in(mode: &str, scenario: &Path, out: &Path, prefix: &str) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_launcher"));
     c.current_dir(repo())
         .arg("run")
         .arg(scenario)
-        .args(["--mode", "realtime", "--plant", "bridge", "--no-figures"])
+        .args(["--mode", mode, "--plant", "bridge", "--no-figures"])
         .arg("--out")
         .arg(out)
         .arg("--prefix")
@@ -188,4 +192,32 @@ fn a_silent_hardware_stops_the_run_with_a_named_error() {
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     assert!(node_pids("_node", &p).is_empty());
     let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn lockstep_through_the_wire_records_exactly_what_the_simulation_records() {
+    let (sim_out, run_out) = (temp_dir("lsim"), temp_dir("lrun"));
+    let sc = scenario(2.0, &run_out, free_ports(), "");
+    let p = prefix("bl");
+    let s = Command::new(env!("CARGO_BIN_EXE_launcher"))
+        .arg("sim")
+        .arg(&sc)
+        .args(["--no-figures", "--out"])
+        .arg(&sim_out)
+        .output()
+        .unwrap();
+    assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
+    let r = launcher_in("lockstep", &sc, &run_out, &p).output().unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let a = std::fs::read(sim_out.join("recording.csv")).unwrap();
+    let b = std::fs::read(run_out.join("recording.csv")).unwrap();
+    assert_eq!(a.len(), b.len());
+    assert!(
+        a == b,
+        "the recording through the wire differs from the simulation's"
+    );
+    assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
+    assert!(node_pids("_node", &p).is_empty());
+    let _ = std::fs::remove_dir_all(&sim_out);
+    let _ = std::fs::remove_dir_all(&run_out);
 }

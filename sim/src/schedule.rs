@@ -78,6 +78,19 @@ impl<'a> TickMaker<'a> {
         base: BaseCommand,
         pc: PcCommand,
     ) -> Tick {
+        self.make_from_message_applied(state, arm, base, pc, (&base, &pc))
+    }
+
+    /// [`TickMaker::make_from_message`] when the commands that act differ from the ones just
+    /// received (channel delays): the wrenches are those of `applied`, as the plant's are.
+    pub fn make_from_message_applied(
+        &mut self,
+        state: PlantState,
+        arm: ArmCommand,
+        base: BaseCommand,
+        pc: PcCommand,
+        (applied_base, applied_pc): (&BaseCommand, &PcCommand),
+    ) -> Tick {
         self.cfg.base_pos = state.base_pos.into();
         let [w, x, y, z] = state.base_quat;
         let quat = Quaternion::new(w, x, y, z);
@@ -94,11 +107,11 @@ impl<'a> TickMaker<'a> {
             .rows_mut(6, state.dq.len())
             .copy_from_slice(&state.dq);
         let pc_applied = if self.setup.pc_fast() {
-            pc.f_pc
+            applied_pc.f_pc
         } else {
-            base.f_pc
+            applied_base.f_pc
         };
-        let w = base.wrench();
+        let w = applied_base.wrench();
         let base_wrench = std::array::from_fn(|i| w[i] + pc_applied[i]);
         Self::build(
             self.setup,

@@ -7,14 +7,20 @@
 //! bus. It records the run (the files of `launcher sim`) from what it sees: each state with the
 //! commands sent in the period it arrived in. It ends after the scenario's periods, or with an
 //! error when the hardware has been silent for `hardware_timeout_s`.
+//!
+//! In lock-step mode it runs the plant node's lock-step schedule instead, and the hardware (the
+//! emulator) steps once per command: the recording is then `launcher sim`'s, byte for byte.
 
 use anyhow::{Context, Result, bail};
 use bridge::{CommandMsg, Kind, Payload, wire};
-use launcher::node::{Mode, NodeShell};
+use launcher::node::{Mode, NodeShell, POLL};
 use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
-use sim::{RunFiles, TickMaker, guard};
-use std::time::Instant;
-use transport::{Bus, LoopStats, deadline};
+use sim::{DelayLine, RunFiles, TickMaker, guard};
+use std::time::{Duration, Instant};
+use transport::{Bus, LoopStats, Wake, deadline};
+
+/// A lock-step period that takes longer than this means a peer is gone.
+const PEER_TIMEOUT: Duration = Duration::from_secs(5);
 
 /// How long the bridge waits for the hardware's first state before giving up.
 const STARTUP_TIMEOUT_NS: u64 = 10_000_000_000;
@@ -36,7 +42,19 @@ fn record(
     state: PlantState,
     (arm, base, pc): (ArmCommand, BaseCommand, PcCommand),
 ) -> Result<bool> {
-    let tick = rec.maker.make_from_message(state, arm, base, pc);
+    record_applied(rec, state, (arm, base, pc), (&base, &pc))
+}
+
+/// [`record`] when the commands sent (`applied`) are delayed ones (lock-step channel delays).
+fn record_applied(
+    rec: &mut Recording,
+    state: PlantState,
+    (arm, base, pc): (ArmCommand, BaseCommand, PcCommand),
+    applied: (&BaseCommand, &PcCommand),
+) -> Result<bool> {
+    let tick = rec
+        .maker
+        .make_from_message_applied(state, arm, base, pc, applied);
     rec.files.add(&tick)?;
     rec.last = Some(state.tick);
     rec.trip = guard(rec.setup, &tick);
@@ -48,12 +66,10 @@ fn main() -> Result<()> {
     let span = tracing::info_span!("node", node = "bridge");
     let _g = span.enter();
     let setup = &shell.setup;
-    if shell.args.mode != Mode::Realtime {
-        bail!("the hardware runs on its own clock: the bridge needs --mode realtime");
-    }
     let cfg = setup.file.bridge;
     let t_m = setup.file.t_m_s;
     let pc_fast = setup.pc_fast();
+    let lockstep = shell.args.mode == Mode::Lockstep;
     let bus = Bus::open("bridge", &shell.args.prefix)?;
     let state_out = bus.publisher::<PlantState>()?;
     let arm_in = bus.subscriber::<ArmCommand>()?;
@@ -63,7 +79,8 @@ fn main() -> Result<()> {
         cfg.bridge_addr,
         cfg.hardware_addr,
         Kind::State,
-        cfg.link_delay_ns(),
+        // Lock-step has its delays in `[delays]`, counted in periods.
+        if lockstep { 0 } else { cfg.link_delay_ns() },
         cfg.in_flight(t_m),
     )
     .with_context(|| format!("binding the bridge address {}", cfg.bridge_addr))?;
@@ -111,98 +128,177 @@ fn main() -> Result<()> {
         }
     };
     shell.ready("bridge");
-    let period = (t_m * 1e9) as u64;
-    let timeout_ns = (cfg.hardware_timeout_s * 1e9) as u64;
-    let phases = bridge::SEND_PHASES.map(|p| p * period / 100);
-    let mut period_start = deadline::aligned_start(period, 0);
-    let mut phase = 0;
-    let mut next = period_start + phases[0];
-    let mut last_state_ns = deadline::now_ns();
-    let (mut arm, mut base, mut pc) = (
-        ArmCommand::default(),
-        BaseCommand::default(),
-        PcCommand::default(),
-    );
-    let (mut commanding, mut fresh) = (false, false);
-    let mut silent = false;
     let start = Instant::now();
-    while !shell.stopped() {
-        let wake = link.next_due().map_or(next, |d| d.min(next));
-        let now = deadline::now_ns();
-        if now < wake {
-            link.wait_readable(wake - now);
-        }
-        let now = deadline::now_ns();
-        link.flush(now);
-        let mut done = false;
-        while let Some(s) = link.recv(now).and_then(state_of) {
-            let m = publish(&s)?;
-            last_state_ns = now;
-            if s.status != status {
-                if s.status & wire::STATUS_SAFE != 0 {
-                    tracing::warn!(tick = s.tick, "the hardware reports its safe state");
-                } else {
-                    tracing::info!(tick = s.tick, status = s.status, "hardware status");
+    let mut silent = false;
+    if lockstep {
+        // The schedule of `launcher sim`, the hardware stepping once per command: the plant
+        // node's lock-step loop with the plant on the far side of the wire.
+        let d = setup.file.delays;
+        let first = bus.notifier(Wake::Arm)?;
+        let wake = bus.listener(Wake::Plant)?;
+        let (mut arm_line, mut base_line, mut pc_line) = (
+            DelayLine::new(d.arm_to_plant),
+            DelayLine::new(d.base_to_plant),
+            DelayLine::new(d.pc_to_plant),
+        );
+        let (mut arm, mut base, mut pc) = (
+            ArmCommand::default(),
+            BaseCommand::default(),
+            PcCommand::default(),
+        );
+        let Some(mut state) = pending.take() else {
+            bail!("no first state");
+        };
+        'run: while !shell.stopped() {
+            state.stamp_ns = deadline::now_ns();
+            state_out.send(&state)?;
+            first.notify()?;
+            let asked = Instant::now();
+            loop {
+                if wake.wait(POLL)? {
+                    break;
                 }
-                status = s.status;
+                if shell.stopped() {
+                    break 'run;
+                }
+                if asked.elapsed() > PEER_TIMEOUT {
+                    bail!(
+                        "no answer from the controllers for {PEER_TIMEOUT:?} at tick {}",
+                        state.tick
+                    );
+                }
             }
-            let newer = pending.map_or(rec.last, |p| Some(p.tick));
-            if newer.is_none_or(|r| s.tick > r) {
-                // A state the last send point did not record (the bridge woke late): record it
-                // now, with the commands sent for it so far.
-                if let Some(old) = pending.replace(m) {
-                    done = record(&mut rec, old, (arm, base, pc))?;
-                    if done {
-                        break;
+            let t0 = deadline::now_ns();
+            arm = arm_in.latest()?.unwrap_or(arm);
+            base = base_in.latest()?.unwrap_or(base);
+            pc = pc_in.latest()?.unwrap_or(pc);
+            arm_line.push(arm);
+            base_line.push(base);
+            pc_line.push(pc);
+            let (a, b, p) = (
+                arm_line.get().unwrap_or_default(),
+                base_line.get().unwrap_or_default(),
+                pc_line.get().unwrap_or_default(),
+            );
+            let done = record_applied(&mut rec, state, (arm, base, pc), (&b, &p))?;
+            link.send(
+                Payload::Command(CommandMsg::from_bus(&a, &b, &p, pc_fast)),
+                deadline::now_ns(),
+            );
+            stats.work(t0, deadline::now_ns());
+            if done {
+                break;
+            }
+            // The hardware's answer: the next state (a repeat of this one is ignored).
+            let asked = Instant::now();
+            state = loop {
+                link.wait_readable(POLL.as_nanos() as u64);
+                if let Some(s) = link.recv_newest(deadline::now_ns()).and_then(state_of)
+                    && s.tick == state.tick + 1
+                {
+                    break s.to_plant();
+                }
+                if shell.stopped() {
+                    break 'run;
+                }
+                if asked.elapsed() > PEER_TIMEOUT {
+                    silent = true;
+                    break 'run;
+                }
+            };
+        }
+    } else {
+        let period = (t_m * 1e9) as u64;
+        let timeout_ns = (cfg.hardware_timeout_s * 1e9) as u64;
+        let phases = bridge::SEND_PHASES.map(|p| p * period / 100);
+        let mut period_start = deadline::aligned_start(period, 0);
+        let mut phase = 0;
+        let mut next = period_start + phases[0];
+        let mut last_state_ns = deadline::now_ns();
+        let (mut arm, mut base, mut pc) = (
+            ArmCommand::default(),
+            BaseCommand::default(),
+            PcCommand::default(),
+        );
+        let (mut commanding, mut fresh) = (false, false);
+        while !shell.stopped() {
+            let wake = link.next_due().map_or(next, |d| d.min(next));
+            let now = deadline::now_ns();
+            if now < wake {
+                link.wait_readable(wake - now);
+            }
+            let now = deadline::now_ns();
+            link.flush(now);
+            let mut done = false;
+            while let Some(s) = link.recv(now).and_then(state_of) {
+                let m = publish(&s)?;
+                last_state_ns = now;
+                if s.status != status {
+                    if s.status & wire::STATUS_SAFE != 0 {
+                        tracing::warn!(tick = s.tick, "the hardware reports its safe state");
+                    } else {
+                        tracing::info!(tick = s.tick, status = s.status, "hardware status");
+                    }
+                    status = s.status;
+                }
+                let newer = pending.map_or(rec.last, |p| Some(p.tick));
+                if newer.is_none_or(|r| s.tick > r) {
+                    // A state the last send point did not record (the bridge woke late): record it
+                    // now, with the commands sent for it so far.
+                    if let Some(old) = pending.replace(m) {
+                        done = record(&mut rec, old, (arm, base, pc))?;
+                        if done {
+                            break;
+                        }
                     }
                 }
             }
-        }
-        if done {
-            break;
-        }
-        if now < next {
-            continue;
-        }
-        // A send point: whatever is new goes to the hardware.
-        let woke = now;
-        if let Some(a) = arm_in.latest()? {
-            if a.state_stamp_ns > 0 && a.stamp_ns >= a.state_stamp_ns {
-                stats.latency(a.stamp_ns - a.state_stamp_ns);
+            if done {
+                break;
             }
-            arm = a;
-            (commanding, fresh) = (true, true);
+            if now < next {
+                continue;
+            }
+            // A send point: whatever is new goes to the hardware.
+            let woke = now;
+            if let Some(a) = arm_in.latest()? {
+                if a.state_stamp_ns > 0 && a.stamp_ns >= a.state_stamp_ns {
+                    stats.latency(a.stamp_ns - a.state_stamp_ns);
+                }
+                arm = a;
+                (commanding, fresh) = (true, true);
+            }
+            if let Some(b) = base_in.latest()? {
+                (base, fresh) = (b, true);
+            }
+            if let Some(p) = pc_in.latest()? {
+                (pc, fresh) = (p, true);
+            }
+            if commanding && fresh {
+                let c = CommandMsg::from_bus(&arm, &base, &pc, pc_fast);
+                link.send(Payload::Command(c), next);
+                fresh = false;
+            }
+            phase += 1;
+            if phase < phases.len() {
+                next = period_start + phases[phase];
+                continue;
+            }
+            // The period's last send point: record the state it began with.
+            if let Some(state) = pending.take()
+                && record(&mut rec, state, (arm, base, pc))?
+            {
+                break;
+            }
+            if woke - last_state_ns > timeout_ns {
+                silent = true;
+                break;
+            }
+            stats.cycle(next, woke, deadline::now_ns(), period);
+            period_start += period;
+            phase = 0;
+            next = period_start + phases[0];
         }
-        if let Some(b) = base_in.latest()? {
-            (base, fresh) = (b, true);
-        }
-        if let Some(p) = pc_in.latest()? {
-            (pc, fresh) = (p, true);
-        }
-        if commanding && fresh {
-            let c = CommandMsg::from_bus(&arm, &base, &pc, pc_fast);
-            link.send(Payload::Command(c), next);
-            fresh = false;
-        }
-        phase += 1;
-        if phase < phases.len() {
-            next = period_start + phases[phase];
-            continue;
-        }
-        // The period's last send point: record the state it began with.
-        if let Some(state) = pending.take()
-            && record(&mut rec, state, (arm, base, pc))?
-        {
-            break;
-        }
-        if woke - last_state_ns > timeout_ns {
-            silent = true;
-            break;
-        }
-        stats.cycle(next, woke, deadline::now_ns(), period);
-        period_start += period;
-        phase = 0;
-        next = period_start + phases[0];
     }
     let Recording {
         files, last, trip, ..

@@ -4,7 +4,7 @@
 //! safe state when the link watchdog says commands stopped) and sends its state. It runs until
 //! stopped: hardware does not end with the run.
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use bridge::{Emulator, Kind, LinkHealth, Payload};
 use launcher::node::{Mode, NodeShell};
 use transport::{LoopStats, deadline};
@@ -14,16 +14,14 @@ fn main() -> Result<()> {
     let span = tracing::info_span!("node", node = "emulator");
     let _g = span.enter();
     let setup = &shell.setup;
-    if shell.args.mode != Mode::Realtime {
-        bail!("the hardware emulator runs on its own clock: use --mode realtime");
-    }
+    let lockstep = shell.args.mode == Mode::Lockstep;
     let cfg = setup.file.bridge;
     let t_m = setup.file.t_m_s;
     let mut link = bridge::Link::bind(
         cfg.hardware_addr,
         cfg.bridge_addr,
         Kind::Command,
-        cfg.link_delay_ns(),
+        if lockstep { 0 } else { cfg.link_delay_ns() },
         cfg.in_flight(t_m),
     )
     .with_context(|| format!("binding the hardware address {}", cfg.hardware_addr))?;
@@ -37,6 +35,9 @@ fn main() -> Result<()> {
     let mut stats = LoopStats::new("emulator")?;
     launcher::node::realtime_setup("emulator");
     shell.ready("emulator");
+    if lockstep {
+        return lockstep_loop(&shell, &mut link, &mut emu);
+    }
     let period = (t_m * 1e9) as u64;
     let mut next = deadline::aligned_start(period, bridge::EMULATOR_PHASE * period / 100);
     deadline::sleep_until(next);
@@ -106,3 +107,40 @@ fn main() -> Result<()> {
     println!("done {}", emu.plant().tick());
     Ok(())
 }
+
+/// Lock-step: no clock, one step per command that answers the current state (its echo stamp
+/// is that state's, or a repeat's); the state is repeated every [`REPEAT_NS`] until then, so a
+/// bridge that starts later still gets it.
+fn lockstep_loop(shell: &NodeShell, link: &mut bridge::Link, emu: &mut Emulator) -> Result<()> {
+    let mut sent_at = deadline::now_ns();
+    link.send(Payload::State(emu.state()), sent_at);
+    let mut last_send = sent_at;
+    while !shell.stopped() {
+        link.wait_readable(REPEAT_NS);
+        let now = deadline::now_ns();
+        let mut answer = None;
+        while let Some(p) = link.recv(now) {
+            if let Payload::Command(c) = p.payload
+                && p.header.echo_send_ns >= sent_at
+            {
+                answer = Some(c);
+            }
+        }
+        if let Some(c) = answer {
+            emu.period(Some(&c));
+            sent_at = deadline::now_ns();
+            link.send(Payload::State(emu.state()), sent_at);
+            last_send = sent_at;
+        } else if now - last_send >= REPEAT_NS {
+            link.send(Payload::State(emu.state()), now);
+            last_send = now;
+        }
+    }
+    let timing = serde_json::json!({ "link": link.counts() });
+    println!("timing {timing}");
+    println!("done {}", emu.plant().tick());
+    Ok(())
+}
+
+/// How often a lock-step emulator repeats a state nobody answered.
+const REPEAT_NS: u64 = 100_000_000;
