@@ -7,7 +7,6 @@ use bridge::wire::{self, Header, MAX_LEN};
 use bridge::{CommandMsg, Kind, Link, Packet, Payload, StateMsg};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use std::net::SocketAddr;
 
 fn state() -> Packet {
     Packet {

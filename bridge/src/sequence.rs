@@ -81,7 +81,7 @@ mod tests {
                 newest: 200
             })
         );
-        assert_eq!(t.check(200 - WINDOW + 1).is_err(), true);
+        assert!(t.check(200 - WINDOW + 1).is_err());
         assert_eq!(t.check(u64::MAX), Ok(()));
         assert_eq!(t.newest(), Some(u64::MAX));
     }
