@@ -206,10 +206,9 @@ impl Link {
     }
 
     fn send_raw_buf(&mut self, n: usize) {
-        match self.socket.send_to(&self.tx_buf[..n], self.peer) {
-            Ok(_) => {}
-            Err(e) if e.kind() == ErrorKind::WouldBlock => self.gate.counts.io_errors += 1,
-            Err(_) => self.gate.counts.io_errors += 1,
+        // A full socket buffer (would block) drops the datagram like any other failure.
+        if self.socket.send_to(&self.tx_buf[..n], self.peer).is_err() {
+            self.gate.counts.io_errors += 1;
         }
     }
 

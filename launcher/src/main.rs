@@ -110,6 +110,9 @@ fn run(command: Command) -> Result<ExitCode> {
             link_delay_ms,
         } => {
             if let Some(ms) = link_delay_ms {
+                if !(ms.is_finite() && (0.0..=1000.0).contains(&ms)) {
+                    anyhow::bail!("--link-delay-ms must be within 0 and 1000, got {ms}");
+                }
                 // SAFETY: set before the run starts any thread; the nodes inherit it.
                 unsafe { std::env::set_var(bridge::LINK_DELAY_ENV, ms.to_string()) };
             }

@@ -326,9 +326,13 @@ fn main() -> Result<()> {
     println!("done {k}");
     if silent {
         bail!(
-            "the hardware at {} sent no valid state for {} s (recording kept up to tick {k})",
+            "the hardware at {} sent no valid state for {} (recording kept up to tick {k})",
             cfg.hardware_addr,
-            cfg.hardware_timeout_s
+            if lockstep {
+                format!("{PEER_TIMEOUT:?}")
+            } else {
+                format!("{} s", cfg.hardware_timeout_s)
+            }
         );
     }
     Ok(())
