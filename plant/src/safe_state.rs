@@ -104,6 +104,10 @@ mod tests {
     fn negative_gain_names_the_key() {
         let mut s = SafeState::default();
         s.base_damping[4] = -1.0;
-        assert!(s.validate().unwrap_err().contains("base_damping[4]"));
+        assert!(
+            s.validate()
+                .expect_err("rejected")
+                .contains("base_damping[4]")
+        );
     }
 }
