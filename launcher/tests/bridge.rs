@@ -221,3 +221,49 @@ fn lockstep_through_the_wire_records_exactly_what_the_simulation_records() {
     let _ = std::fs::remove_dir_all(&sim_out);
     let _ = std::fs::remove_dir_all(&run_out);
 }
+
+#[test]
+fn a_frozen_bridge_puts_the_robot_into_its_safe_state_until_commands_resume() {
+    let out = temp_dir("frozen");
+    let sc = scenario(3.0, &out, free_ports(), "command_timeout_periods = 20");
+    let p = prefix("bf");
+    let child = launcher(&sc, &out, &p)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    let bridge = loop {
+        assert!(t0.elapsed() < Duration::from_secs(20), "no bridge");
+        if let Some(&pid) = node_pids("bridge_node", &p).first() {
+            break pid;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    std::thread::sleep(Duration::from_millis(700));
+    // SAFETY: kill(2) on a process of our own run.
+    unsafe { libc::kill(bridge, libc::SIGSTOP) };
+    std::thread::sleep(Duration::from_millis(300));
+    // SAFETY: as above.
+    unsafe { libc::kill(bridge, libc::SIGCONT) };
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let emu = &summary["timing"]["emulator"];
+    assert!(emu["watchdog_trips"].as_u64().unwrap() >= 1, "{emu}");
+    // 300 ms frozen, less the 20 periods of the timeout: about 280 periods of safe state.
+    let safe = emu["safe_state_periods"].as_u64().unwrap();
+    assert!(
+        (150..=600).contains(&safe),
+        "{safe} periods in the safe state"
+    );
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("safe state"), "{stderr}");
+    assert!(
+        stderr.contains("commands received: following them"),
+        "{stderr}"
+    );
+    assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
+    let _ = std::fs::remove_dir_all(&out);
+}
