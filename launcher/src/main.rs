@@ -42,7 +42,7 @@ enum Command {
         #[arg(long)]
         no_figures: bool,
         /// What plays the robot: the simulated plant node, or the hardware emulator behind the
-        /// UDP bridge (needs --mode realtime).
+        /// UDP bridge (in lock-step the emulator steps once per command).
         #[arg(long, value_enum, default_value = "sim")]
         plant: run_command::PlantSide,
         /// With --plant bridge: delay added to every datagram on the link, each way (ms);
