@@ -51,6 +51,14 @@ enum Command {
         /// deadlines (free-running) or the plant's event as it publishes a state.
         #[arg(long, value_enum, default_value = "deadline")]
         trigger: launcher::node::Trigger,
+        /// What plays the robot: the simulated plant node, or the hardware emulator behind the
+        /// UDP bridge (in lock-step the emulator steps once per command).
+        #[arg(long, value_enum, default_value = "sim")]
+        plant: run_command::PlantSide,
+        /// With --plant bridge: delay added to every datagram on the link, each way (ms);
+        /// overrides the scenario's `bridge.link_delay_s`.
+        #[arg(long)]
+        link_delay_ms: Option<f64>,
     },
     /// Run a scenario in one process on virtual time (same schedule as the nodes).
     Sim {
@@ -114,15 +122,27 @@ fn run(command: Command) -> Result<ExitCode> {
             no_figures,
             impair,
             trigger,
-        } => run_command::run(&run_command::RunOptions {
-            scenario: &scenario,
-            mode,
-            out: &out,
-            prefix: &prefix,
-            figures: !no_figures,
-            impair: &impair,
-            trigger,
-        }),
+            plant,
+            link_delay_ms,
+        } => {
+            if let Some(ms) = link_delay_ms {
+                if !(ms.is_finite() && (0.0..=1000.0).contains(&ms)) {
+                    anyhow::bail!("--link-delay-ms must be within 0 and 1000, got {ms}");
+                }
+                // SAFETY: set before the run starts any thread; the nodes inherit it.
+                unsafe { std::env::set_var(bridge::LINK_DELAY_ENV, ms.to_string()) };
+            }
+            run_command::run(&run_command::RunOptions {
+                scenario: &scenario,
+                mode,
+                out: &out,
+                prefix: &prefix,
+                figures: !no_figures,
+                impair: &impair,
+                trigger,
+                plant,
+            })
+        }
         Command::Sweep(args) => {
             sweep_command::sweep(&args)?;
             Ok(ExitCode::SUCCESS)

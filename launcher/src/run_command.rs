@@ -24,6 +24,27 @@ const NODES: [(&str, &str); 4] = [
     ("plant", "plant_node"),
 ];
 
+/// What takes the plant's place in `launcher run`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PlantSide {
+    /// The simulated plant node.
+    Sim,
+    /// The hardware emulator behind the UDP bridge (the path a real robot takes).
+    Bridge,
+}
+
+/// [`NODES`] for `plant`: with the bridge, the emulator (the robot) starts first and the
+/// bridge, which reports ready once the robot answers, stands in as "plant" for the supervisor
+/// (its end ends the run, it is stopped first).
+fn node_list(plant: PlantSide) -> Vec<(&'static str, &'static str)> {
+    let mut v = NODES.to_vec();
+    if plant == PlantSide::Bridge {
+        v.retain(|(name, _)| *name != "plant");
+        v.extend([("emulator", "emulator_node"), ("plant", "bridge_node")]);
+    }
+    v
+}
+
 struct Running {
     name: &'static str,
     child: Child,
@@ -199,6 +220,7 @@ pub struct RunOptions<'a> {
     pub figures: bool,
     pub impair: &'a [String],
     pub trigger: launcher::node::Trigger,
+    pub plant: PlantSide,
 }
 
 pub fn run(o: &RunOptions) -> Result<ExitCode> {
@@ -265,7 +287,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
     let mut failure = None;
     let failure = &mut failure;
     let result = (|| -> Result<()> {
-        for (name, bin) in NODES {
+        for (name, bin) in node_list(o.plant) {
             let (running, stdout) = spawn(name, bin, o)?;
             nodes.push(running);
             forward(name, stdout, tx.clone());

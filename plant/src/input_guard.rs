@@ -116,28 +116,38 @@ impl InputGuard {
         self.events.iter().flatten()
     }
 
-    /// Gives the plant the commands for the period of `s`: the held ones, or the safe state
-    /// for latched inputs. A stale or dead observer takes the base with it: without the PC the
-    /// slow base loop is not passive, so the base goes to the damping hold too.
+    /// The commands for the period of `s`: the held ones, or the safe state for latched
+    /// inputs. A stale or dead observer takes the base with it: without the PC the slow base
+    /// loop is not passive, so the base goes to the damping hold too.
+    pub fn commands(
+        &self,
+        s: &PlantState,
+        held: (Option<ArmCommand>, Option<BaseCommand>, Option<PcCommand>),
+    ) -> (ArmCommand, BaseCommand, PcCommand) {
+        let (arm, base, pc) = held;
+        let arm = if self.is_safe(Input::Arm) {
+            self.safe.arm_command(s)
+        } else {
+            arm.unwrap_or_default()
+        };
+        if self.is_safe(Input::Base) || self.is_safe(Input::Passivity) {
+            (arm, self.safe.base_command(s), PcCommand::default())
+        } else {
+            (arm, base.unwrap_or_default(), pc.unwrap_or_default())
+        }
+    }
+
+    /// Gives the plant [`InputGuard::commands`].
     pub fn apply(
         &self,
         plant: &mut PlantUnit,
         s: &PlantState,
         held: (Option<ArmCommand>, Option<BaseCommand>, Option<PcCommand>),
     ) {
-        let (arm, base, pc) = held;
-        if self.is_safe(Input::Arm) {
-            plant.set_arm(&self.safe.arm_command(s));
-        } else {
-            plant.set_arm(&arm.unwrap_or_default());
-        }
-        if self.is_safe(Input::Base) || self.is_safe(Input::Passivity) {
-            plant.set_base(&self.safe.base_command(s));
-            plant.set_pc(&PcCommand::default());
-        } else {
-            plant.set_base(&base.unwrap_or_default());
-            plant.set_pc(&pc.unwrap_or_default());
-        }
+        let (arm, base, pc) = self.commands(s, held);
+        plant.set_arm(&arm);
+        plant.set_base(&base);
+        plant.set_pc(&pc);
     }
 }
 

@@ -3,85 +3,14 @@
 
 use anyhow::{Context, Result, bail};
 use launcher::node::{Mode, NodeShell, POLL, Trigger};
-use messages::{ArmCommand, BaseCommand, PcCommand, PlantState, Supervision};
-use plant::{Input, InputGuard};
-use scenario::Channel;
-use sim::{RunFiles, TickMaker, guard, plant_inputs};
+use launcher::plant_inputs::{PlantInputs, Taken};
+use messages::PlantState;
+use sim::{RunFiles, TickMaker, guard};
 use std::time::{Duration, Instant};
-use transport::{
-    Bus, ImpairedChannel, LoopStats, PLANT_FROM_ARM, PLANT_FROM_PASSIVITY, Subscriber, Wake,
-    deadline,
-};
+use transport::{Bus, LoopStats, PLANT_FROM_ARM, PLANT_FROM_PASSIVITY, Wake, deadline};
 
 /// A lock-step period that takes longer than this means a peer is gone.
 const PEER_TIMEOUT: Duration = Duration::from_secs(5);
-
-/// The plant's input side: the three command channels, the supervisor's word and the watchdog.
-struct Inputs {
-    arm_in: Subscriber<ArmCommand>,
-    base_in: Subscriber<BaseCommand>,
-    pc_in: Subscriber<PcCommand>,
-    supervision: Subscriber<Supervision>,
-    arm: ImpairedChannel<ArmCommand>,
-    base: ImpairedChannel<BaseCommand>,
-    pc: ImpairedChannel<PcCommand>,
-    guard: InputGuard,
-    /// The controllers' latest outputs as published (what the recording shows).
-    raw: (ArmCommand, BaseCommand, PcCommand),
-}
-
-impl Inputs {
-    /// Everything that arrived for the period of `state`, at channel time `now`; gives the plant
-    /// its commands (held or safe) and returns the controllers' outputs for the recording.
-    fn take(
-        &mut self,
-        plant: &mut plant::PlantUnit,
-        state: &PlantState,
-        now: u64,
-        stats: &mut LoopStats,
-    ) -> Result<sim::HeldInputs> {
-        let (arm, base, pc) = (&mut self.arm, &mut self.base, &mut self.pc);
-        let raw = &mut self.raw;
-        self.arm_in.drain(|a| {
-            if a.state_stamp_ns > 0 && a.stamp_ns >= a.state_stamp_ns {
-                stats.latency(a.stamp_ns - a.state_stamp_ns);
-            }
-            raw.0 = a;
-            arm.offer(a);
-        })?;
-        self.base_in.drain(|b| {
-            raw.1 = b;
-            base.offer(b);
-        })?;
-        self.pc_in.drain(|p| {
-            raw.2 = p;
-            pc.offer(p);
-        })?;
-        let stamp = deadline::now_ns();
-        if let Some(s) = self.supervision.latest()? {
-            for (bit, input) in [
-                (Supervision::ARM, Input::Arm),
-                (Supervision::BASE, Input::Base),
-                (Supervision::PASSIVITY, Input::Passivity),
-            ] {
-                if s.dead & bit != 0 {
-                    self.guard.dead(input, state, stamp);
-                }
-            }
-        }
-        let held = plant_inputs(
-            now,
-            state.tick,
-            &mut self.guard,
-            &mut self.arm,
-            &mut self.base,
-            &mut self.pc,
-        );
-        self.guard.check(state, stamp);
-        self.guard.apply(plant, state, held);
-        Ok(held)
-    }
-}
 
 /// The end of a period, the same for both clocks: record it, judge it, and integrate unless
 /// the divergence guard tripped (then the recording ends with the offending period).
@@ -91,10 +20,15 @@ fn close_period(
     maker: &mut TickMaker,
     files: &mut RunFiles,
     state: PlantState,
-    inputs: &Inputs,
-    held: sim::HeldInputs,
+    inputs: &PlantInputs,
+    taken: &Taken,
 ) -> Result<Option<sim::GuardTrip>> {
     let (arm, base, pc) = inputs.raw;
+    let (a, b, p) = taken.commands;
+    plant.set_arm(&a);
+    plant.set_base(&b);
+    plant.set_pc(&p);
+    let held = taken.held;
     let tick = maker
         .make(plant, state, arm, base, pc)
         .with_inputs(&inputs.guard, held);
@@ -111,20 +45,9 @@ fn main() -> Result<()> {
     let span = tracing::info_span!("node", node = "plant");
     let _g = span.enter();
     let setup = &shell.setup;
-    let clock = shell.clock();
     let bus = Bus::open("plant", &shell.args.prefix)?;
     let state_out = bus.publisher::<PlantState>()?;
-    let mut inputs = Inputs {
-        arm_in: shell.subscriber(&bus, Channel::ArmToPlant, 1)?,
-        base_in: shell.subscriber(&bus, Channel::BaseToPlant, 1)?,
-        pc_in: shell.subscriber(&bus, Channel::PcToPlant, 1)?,
-        supervision: bus.subscriber()?,
-        arm: setup.channel(Channel::ArmToPlant, clock),
-        base: setup.channel(Channel::BaseToPlant, clock),
-        pc: setup.channel(Channel::PcToPlant, clock),
-        guard: setup.input_guard(),
-        raw: Default::default(),
-    };
+    let mut inputs = PlantInputs::open(&shell, &bus)?;
     let mut files = RunFiles::create(&shell.args.out, setup)?;
     let mut plant = setup.plant_unit();
     let mut maker = TickMaker::new(setup);
@@ -164,10 +87,10 @@ fn main() -> Result<()> {
                     break;
                 }
                 let t0 = deadline::now_ns();
-                let held = inputs.take(&mut plant, &state, k, &mut stats)?;
+                let taken = inputs.take(&state, k, &mut stats)?;
                 k += 1;
                 trip = close_period(
-                    setup, &mut plant, &mut maker, &mut files, state, &inputs, held,
+                    setup, &mut plant, &mut maker, &mut files, state, &inputs, &taken,
                 )?;
                 if trip.is_some() {
                     break;
@@ -198,10 +121,10 @@ fn main() -> Result<()> {
                 deadline::sleep_until(next);
                 let woke = deadline::now_ns();
                 // Whatever arrived during the period, through the channel impairments.
-                let held = inputs.take(&mut plant, &state, woke, &mut stats)?;
+                let taken = inputs.take(&state, woke, &mut stats)?;
                 k += 1;
                 trip = close_period(
-                    setup, &mut plant, &mut maker, &mut files, state, &inputs, held,
+                    setup, &mut plant, &mut maker, &mut files, state, &inputs, &taken,
                 )?;
                 if trip.is_some() {
                     break;
@@ -213,25 +136,10 @@ fn main() -> Result<()> {
     if let Some(t) = &trip {
         tracing::warn!("{t}; recording kept up to that point");
     }
-    for e in inputs.guard.events() {
-        tracing::warn!(input = ?e.input, reason = ?e.reason, t_s = e.t_s, "input in the safe state");
-    }
+    inputs.log_safe_events();
     let wall = start.elapsed().as_secs_f64();
-    let channels = [
-        (Channel::ArmToPlant.name(), inputs.arm.counts),
-        (Channel::BaseToPlant.name(), inputs.base.counts),
-        (Channel::PcToPlant.name(), inputs.pc.counts),
-    ];
     files
-        .finish(
-            setup,
-            trip,
-            wall,
-            Some((
-                "inputs",
-                sim::inputs_report(inputs.guard.events(), &channels),
-            )),
-        )
+        .finish(setup, trip, wall, Some(("inputs", inputs.report())))
         .with_context(|| format!("{}: writing the run's files", shell.args.out.display()))?;
     tracing::info!(ticks = k, wall_s = wall, "done");
     println!("timing {}", stats.to_json());
