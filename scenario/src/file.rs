@@ -129,12 +129,18 @@ impl Default for VerdictRule {
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Record {
-    /// Write every `every`-th period to the CSV (1 = every period).
+    /// Write every `every`-th period to the CSV and the MCAP file (1 = every period).
     pub every: u32,
+    /// Also write `recording.mcap` (Foxglove). It costs about as much as the CSV; speed-critical
+    /// runs (sweeps, benchmarks) can turn it off.
+    pub mcap: bool,
 }
 
 impl Default for Record {
     fn default() -> Self {
-        Self { every: 1 }
+        Self {
+            every: 1,
+            mcap: true,
+        }
     }
 }

@@ -8,6 +8,7 @@
 //! period under the commands it holds. Same scenario, same numbers, bit for bit.
 
 mod delay_line;
+mod mcap_recorder;
 mod pose_errors;
 mod recorder;
 mod run_files;
@@ -15,6 +16,7 @@ mod schedule;
 mod summary;
 
 pub use delay_line::DelayLine;
+pub use mcap_recorder::{McapRecordError, McapRecorder, mcap_topics};
 pub use pose_errors::{PoseErrors, pose_errors};
 pub use recorder::{CSV_HEADER, CsvRecorder};
 pub use run_files::RunFiles;

@@ -1,7 +1,7 @@
-//! The files of a run: `recording.csv` and `summary.json` in one folder, the same whichever
-//! clock ran it.
+//! The files of a run: `recording.csv`, `recording.mcap` (unless the scenario turns it off) and
+//! `summary.json` in one folder, the same whichever clock ran it.
 
-use crate::{CsvRecorder, GuardTrip, Summary, SummaryBuilder, Tick};
+use crate::{CsvRecorder, GuardTrip, McapRecorder, Summary, SummaryBuilder, Tick};
 use scenario::Setup;
 use std::fs::File;
 use std::io::BufWriter;
@@ -11,6 +11,8 @@ use std::path::{Path, PathBuf};
 pub struct RunFiles {
     dir: PathBuf,
     recorder: CsvRecorder<BufWriter<File>>,
+    /// Dropped without `finish` (an error path), it still writes its summary and index.
+    mcap: Option<McapRecorder<BufWriter<File>>>,
     summary: SummaryBuilder,
 }
 
@@ -18,8 +20,12 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> std::io::Error + '_ {
     move |e| std::io::Error::new(e.kind(), format!("{}: {e}", path.display()))
 }
 
+fn mcap_io(path: &Path) -> impl Fn(crate::McapRecordError) -> std::io::Error + '_ {
+    move |e| std::io::Error::other(format!("{}: {e}", path.display()))
+}
+
 impl RunFiles {
-    /// Creates `dir` and its `recording.csv`.
+    /// Creates `dir`, its `recording.csv` and, when the scenario records it, `recording.mcap`.
     pub fn create(dir: &Path, setup: &Setup) -> std::io::Result<Self> {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
         let csv = dir.join("recording.csv");
@@ -29,15 +35,28 @@ impl RunFiles {
             setup.file.record.every,
         )
         .map_err(io(&csv))?;
+        let mcap = if setup.file.record.mcap {
+            let path = dir.join("recording.mcap");
+            let file = File::create(&path).map_err(io(&path))?;
+            let w = BufWriter::with_capacity(1 << 20, file);
+            Some(McapRecorder::new(w, setup.file.record.every).map_err(mcap_io(&path))?)
+        } else {
+            None
+        };
         Ok(Self {
             dir: dir.to_path_buf(),
             recorder,
+            mcap,
             summary: SummaryBuilder::new(setup.file.duration_s, setup.file.verdict.settle_window_s),
         })
     }
 
     pub fn add(&mut self, tick: &Tick) -> std::io::Result<()> {
         self.summary.add(tick);
+        if let Some(m) = &mut self.mcap {
+            m.record(tick)
+                .map_err(mcap_io(&self.dir.join("recording.mcap")))?;
+        }
         self.recorder.record(tick)
     }
 
@@ -51,6 +70,10 @@ impl RunFiles {
     ) -> std::io::Result<(Summary, String)> {
         let csv = self.dir.join("recording.csv");
         self.recorder.finish().map_err(io(&csv))?;
+        if let Some(m) = self.mcap {
+            m.finish()
+                .map_err(mcap_io(&self.dir.join("recording.mcap")))?;
+        }
         let summary = self
             .summary
             .finish(&setup.file.name, &setup.file.verdict, trip, wall_s);
