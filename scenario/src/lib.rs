@@ -12,4 +12,4 @@ mod setup;
 
 pub use error::ScenarioError;
 pub use file::{Delays, Initial, Record, ScenarioFile, VerdictRule};
-pub use setup::Setup;
+pub use setup::{MAX_DELAY_PERIODS, MIN_T_M_S, Setup};

@@ -30,6 +30,13 @@ pub struct Setup {
     port: PortPassivity,
 }
 
+/// The shortest fast period accepted (s).
+pub const MIN_T_M_S: f64 = 1e-6;
+
+/// The longest channel delay accepted, in periods: each channel keeps a ring of that many
+/// messages, allocated up front (a delay of 4e9 periods would ask for terabytes).
+pub const MAX_DELAY_PERIODS: u32 = 100_000;
+
 fn finite(path: &Path, key: &str, v: &[f64]) -> Result<(), ScenarioError> {
     match v.iter().position(|x| !x.is_finite()) {
         None => Ok(()),
@@ -100,6 +107,15 @@ impl Setup {
                 ));
             }
         }
+        // The nodes keep time in whole nanoseconds (a period of 0 ns would divide by zero) and
+        // no clock of this kind of machine ticks faster than a microsecond.
+        if file.t_m_s < MIN_T_M_S {
+            return Err(invalid(
+                p,
+                "t_m_s",
+                format!("must be at least {MIN_T_M_S} s (1 us), got {}", file.t_m_s),
+            ));
+        }
         let ratio = rate_ratio(file.t_m_s, file.t_b_s).map_err(|e| {
             invalid(
                 p,
@@ -114,6 +130,26 @@ impl Setup {
                 "duration_s",
                 format!("gives {ticks} periods of t_m_s; need 1 to 1e10"),
             ));
+        }
+        let d = &file.delays;
+        for (key, v) in [
+            ("delays.state_to_arm", d.state_to_arm),
+            ("delays.state_to_base", d.state_to_base),
+            ("delays.state_to_passivity", d.state_to_passivity),
+            ("delays.arm_to_plant", d.arm_to_plant),
+            ("delays.arm_to_base", d.arm_to_base),
+            ("delays.base_to_plant", d.base_to_plant),
+            ("delays.base_to_passivity", d.base_to_passivity),
+            ("delays.pc_to_plant", d.pc_to_plant),
+            ("delays.pc_to_base", d.pc_to_base),
+        ] {
+            if v > MAX_DELAY_PERIODS {
+                return Err(invalid(
+                    p,
+                    key,
+                    format!("must be at most {MAX_DELAY_PERIODS} periods of t_m_s, got {v}"),
+                ));
+            }
         }
         let gains = |table: &str, g: &arm_ctrl::PdGainsConfig| {
             g.to_gains().map_err(|e| {

@@ -112,6 +112,16 @@ fn table_of_broken_scenarios() {
         ),
         ("state_to_arm = 0", "state_to_arm = -1", &["state_to_arm"]),
         (
+            "pc_to_base = 0",
+            "pc_to_base = 4000000000",
+            &["delays.pc_to_base", "at most 100000 periods"],
+        ),
+        (
+            "t_m_s = 0.001",
+            "t_m_s = 1e-12",
+            &["t_m_s", "at least 0.000001 s"],
+        ),
+        (
             "converged_ratio = 0.01",
             "converged_ratio = 2.0",
             &["verdict"],
