@@ -180,8 +180,7 @@ impl<'a> Json<'a> {
 
     fn int(&mut self, k: &str, v: u64) {
         self.key(k);
-        let mut b = itoa_buf(v);
-        self.out.extend_from_slice(b.as_bytes());
+        self.out.extend_from_slice(itoa_buf(v).as_bytes());
     }
 
     fn num(&mut self, k: &str, v: f64) {
@@ -229,7 +228,7 @@ struct StackStr {
 }
 
 impl StackStr {
-    fn as_bytes(&mut self) -> &[u8] {
+    fn as_bytes(&self) -> &[u8] {
         &self.buf[self.start..]
     }
 }
@@ -249,7 +248,6 @@ impl<W: Write + Seek> McapRecorder<W> {
     /// period.
     pub fn new(out: W, every: u32) -> Result<Self, McapRecordError> {
         let options = mcap::WriteOptions::new()
-            .profile("")
             .library(concat!("satbot-sim/", env!("CARGO_PKG_VERSION")))
             .compression(Some(mcap::Compression::Zstd))
             .compression_threads(0)
