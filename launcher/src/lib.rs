@@ -2,3 +2,4 @@
 //! clocks. Each node binary (`src/bin/*_node.rs`) is a thin loop around its unit.
 
 pub mod node;
+pub mod progress;

@@ -79,11 +79,20 @@ fn spawn(
     Ok((Running { name, child }, stdout))
 }
 
-/// Reads a node's stdout lines into a channel (ready and done reports).
-fn forward(name: &'static str, stdout: ChildStdout, tx: mpsc::Sender<(&'static str, String)>) {
+/// Reads a node's stdout lines into a channel (ready and done reports); the plant's progress
+/// reports move `bar` instead.
+fn forward(
+    name: &'static str,
+    stdout: ChildStdout,
+    tx: mpsc::Sender<(&'static str, String)>,
+    (bar, t_m_s): (indicatif::ProgressBar, f64),
+) {
     std::thread::spawn(move || {
         for line in BufReader::new(stdout).lines() {
             let Ok(line) = line else { break };
+            if launcher::progress::update(&bar, t_m_s, &line) {
+                continue;
+            }
             if tx.send((name, line)).is_err() {
                 break;
             }
@@ -128,6 +137,22 @@ fn stop_all(nodes: &mut [Running], grace: Duration) {
     }
 }
 
+/// Creates `out` and checks that a file can be written in it (the plant writes the recording
+/// there, long after the nodes have started).
+fn check_output_folder(out: &Path) -> Result<()> {
+    let what = || {
+        format!(
+            "--out {}: cannot create the output folder or write in it",
+            out.display()
+        )
+    };
+    std::fs::create_dir_all(out).with_context(what)?;
+    let probe = out.join(".launcher-write-check");
+    std::fs::write(&probe, b"").with_context(what)?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
 pub fn run(
     scenario: &Path,
     mode: Mode,
@@ -136,6 +161,8 @@ pub fn run(
     figures: bool,
 ) -> Result<ExitCode> {
     let setup = Setup::load(scenario)?;
+    // Before any shared memory or process: a run that cannot write its recording is refused.
+    check_output_folder(out)?;
     let config = transport::run_config(prefix)?;
     let removed = transport::cleanup_stale(&config)?;
     if removed > 0 {
@@ -154,8 +181,6 @@ pub fn run(
     if transport::remove_run_files(&config, prefix) > 0 {
         tracing::debug!(node = "launcher", "removed files left by an earlier run");
     }
-    std::fs::create_dir_all(out)
-        .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
 
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
@@ -182,13 +207,14 @@ pub fn run(
         })
     });
     let (tx, rx) = mpsc::channel();
+    let bar = launcher::progress::run_bar(setup.ticks, setup.file.t_m_s);
     let mut nodes: Vec<Running> = Vec::new();
     let start = Instant::now();
     let result = (|| -> Result<()> {
         for (name, bin) in NODES {
             let (running, stdout) = spawn(name, bin, scenario, mode, prefix, out)?;
             nodes.push(running);
-            forward(name, stdout, tx.clone());
+            forward(name, stdout, tx.clone(), (bar.clone(), setup.file.t_m_s));
             // Wait for this node's ready report before the next (the plant last).
             let t0 = Instant::now();
             loop {
@@ -235,6 +261,7 @@ pub fn run(
     })();
     // The plant stops itself on an interrupt and finishes the recording; give it a moment.
     stop_all(&mut nodes, Duration::from_millis(900));
+    bar.finish_and_clear();
     let _ = transport::cleanup_stale(&config);
     transport::remove_run_files(&config, prefix);
     baseline_stop.store(true, Ordering::Relaxed);

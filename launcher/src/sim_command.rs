@@ -12,7 +12,12 @@ use std::time::Instant;
 /// a successful run.
 pub fn sim(scenario: &Path, out: &Path, figures: bool) -> Result<ExitCode> {
     let setup = Setup::load(scenario)?;
-    let mut files = RunFiles::create(out, &setup)?;
+    let mut files = RunFiles::create(out, &setup).with_context(|| {
+        format!(
+            "--out {}: cannot create the output folder or write in it",
+            out.display()
+        )
+    })?;
     let span = tracing::info_span!("sim", node = "launcher", scenario = %setup.file.name);
     let _guard = span.enter();
     tracing::info!(ticks = setup.ticks, ratio = setup.ratio, "running");

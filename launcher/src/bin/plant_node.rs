@@ -30,6 +30,14 @@ fn close_period(
     Ok(trip)
 }
 
+/// Tells the launcher (its progress bar) how far the run is, every
+/// [`launcher::progress::PROGRESS_EVERY`] periods: one short line, no per-period I/O.
+fn report_progress(k: u64) {
+    if let Some(line) = launcher::progress::progress_line(k) {
+        println!("{line}");
+    }
+}
+
 fn main() -> Result<()> {
     let shell = NodeShell::start("plant")?;
     let span = tracing::info_span!("node", node = "plant");
@@ -107,6 +115,7 @@ fn main() -> Result<()> {
                     break;
                 }
                 stats.work(t0, deadline::now_ns());
+                report_progress(k);
             }
         }
         Mode::Realtime => {
@@ -147,6 +156,7 @@ fn main() -> Result<()> {
                     break;
                 }
                 stats.cycle(next, woke, deadline::now_ns(), period);
+                report_progress(k);
             }
         }
     }

@@ -1,0 +1,64 @@
+//! The progress bar of `launcher run`: simulated time, fed by the plant's `progress K` lines
+//! (one every [`PROGRESS_EVERY`] periods, so the loops do no per-period I/O for it).
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+
+/// The plant reports every this many periods (1 s of simulated time at `T_m` = 1 ms).
+pub const PROGRESS_EVERY: u64 = 1000;
+
+/// The line the plant prints after period `k`, or `None` between reports.
+pub fn progress_line(k: u64) -> Option<String> {
+    (k % PROGRESS_EVERY == 0).then(|| format!("progress {k}"))
+}
+
+/// A bar over the run's periods, labelled in simulated seconds; hidden unless stderr is a
+/// terminal (logs and CI output stay clean).
+pub fn run_bar(ticks: u64, t_m_s: f64) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(ticks), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:40} {msg} simulated, {elapsed} elapsed, about {eta} left",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_message(label(0, ticks, t_m_s));
+    bar
+}
+
+fn label(k: u64, ticks: u64, t_m_s: f64) -> String {
+    format!("{:.1}/{:.1} s", k as f64 * t_m_s, ticks as f64 * t_m_s)
+}
+
+/// Moves the bar if `line` is a progress report; `false` for any other line.
+pub fn update(bar: &ProgressBar, t_m_s: f64, line: &str) -> bool {
+    let Some(k) = line
+        .strip_prefix("progress ")
+        .and_then(|k| k.trim().parse::<u64>().ok())
+    else {
+        return false;
+    };
+    bar.set_position(k);
+    bar.set_message(label(k, bar.length().unwrap_or(k), t_m_s));
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn progress_lines_move_the_bar_and_others_pass() {
+        let bar = ProgressBar::hidden();
+        bar.set_length(5000);
+        assert!(update(&bar, 1e-3, "progress 2000"));
+        assert_eq!(bar.position(), 2000);
+        assert!(!update(&bar, 1e-3, "timing {}"));
+        assert!(!update(&bar, 1e-3, "progress x"));
+        assert_eq!(progress_line(3000).as_deref(), Some("progress 3000"));
+        assert_eq!(progress_line(3001), None);
+    }
+}
