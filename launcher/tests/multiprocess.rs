@@ -157,6 +157,12 @@ fn lockstep_run_records_exactly_what_the_simulation_records() {
         a == b,
         "the lock-step recording differs from the simulation's"
     );
+    let a = std::fs::read(sim_out.join("recording.mcap")).expect("sim mcap");
+    let b = std::fs::read(run_out.join("recording.mcap")).expect("run mcap");
+    assert!(
+        a == b,
+        "the lock-step MCAP file differs from the simulation's"
+    );
     let sa: serde_json::Value =
         serde_json::from_slice(&std::fs::read(sim_out.join("summary.json")).expect("s"))
             .expect("json");
@@ -177,7 +183,7 @@ fn sigterm_stops_every_node_within_a_second_and_keeps_the_recording() {
     let (out, p) = (temp_dir("term"), prefix("tm"));
     let mut child = start_lockstep_run(&out, &p);
     // Let it run a little, so there is something to record.
-    std::thread::sleep(Duration::from_millis(500));
+    std::thread::sleep(Duration::from_millis(1000));
     let t0 = Instant::now();
     kill(&child, 15);
     assert!(
@@ -204,6 +210,27 @@ fn sigterm_stops_every_node_within_a_second_and_keeps_the_recording() {
         ticks > 0 && rows == ticks + 1,
         "{ticks} ticks, {rows} lines"
     );
+    // The MCAP file was finished on the way out: summary, statistics and chunk index
+    // present, one message per channel per recorded period.
+    let mcap = std::fs::read(out.join("recording.mcap")).expect("mcap");
+    let s = mcap::read::Summary::read(&mcap)
+        .expect("readable")
+        .expect("a summary section: the file was finished");
+    let stats = s.stats.as_ref().expect("statistics");
+    assert!(!s.chunk_indexes.is_empty(), "chunk index");
+    assert_eq!(s.channels.len(), 5);
+    assert_eq!(stats.message_count, 5 * (rows - 1));
+    assert!(
+        stats
+            .channel_message_counts
+            .values()
+            .all(|&n| n == rows - 1)
+    );
+    let streamed = mcap::MessageStream::new(&mcap)
+        .expect("stream")
+        .map(|m| m.expect("message"))
+        .count() as u64;
+    assert_eq!(streamed, stats.message_count);
     eprintln!("stopped in {stopped_in:?} after {ticks} periods");
     let _ = std::fs::remove_dir_all(&out);
 }

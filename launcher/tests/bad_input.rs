@@ -1,0 +1,443 @@
+//! Broken input through the real launcher, as a user meets it: `launcher sim` and
+//! `launcher run --mode lockstep` on broken scenarios, robots, files, folders and arguments.
+//! Each must exit non-zero with a message that names the file and the key (or the argument)
+//! and what was expected, and leave no node process and no shared-memory file behind.
+#![allow(clippy::unwrap_used)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn launcher() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_launcher"));
+    c.current_dir(repo()).stdin(Stdio::null());
+    c
+}
+
+/// Files of the run's prefix left in /dev/shm or under /tmp/iceoryx2.
+fn leftovers(prefix: &str) -> Vec<PathBuf> {
+    let mut found = Vec::new();
+    let mut dirs = vec![PathBuf::from("/dev/shm"), PathBuf::from("/tmp/iceoryx2")];
+    while let Some(d) = dirs.pop() {
+        let Ok(rd) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in rd.flatten() {
+            let p = e.path();
+            if e.file_name().to_string_lossy().starts_with(prefix) {
+                found.push(p.clone());
+            }
+            if p.is_dir() {
+                dirs.push(p);
+            }
+        }
+    }
+    found
+}
+
+/// Node processes whose command line names `prefix`.
+fn live_nodes(prefix: &str) -> Vec<u32> {
+    let mut pids = Vec::new();
+    for e in std::fs::read_dir("/proc").into_iter().flatten().flatten() {
+        let Ok(pid) = e.file_name().to_string_lossy().parse::<u32>() else {
+            continue;
+        };
+        let Ok(cmd) = std::fs::read(e.path().join("cmdline")) else {
+            continue;
+        };
+        let cmd = String::from_utf8_lossy(&cmd);
+        if cmd.contains("_node") && cmd.contains(prefix) {
+            pids.push(pid);
+        }
+    }
+    pids
+}
+
+fn wait_for(mut f: impl FnMut() -> bool, limit: Duration) -> bool {
+    let t0 = Instant::now();
+    while t0.elapsed() < limit {
+        if f() {
+            return true;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    f()
+}
+
+/// What the scenario argument is.
+enum Input {
+    /// The paper scenario with one text replaced (`from` must occur).
+    Edit(&'static str, &'static str),
+    /// A file with this text.
+    Text(&'static str),
+    /// The paper scenario pointing at a robot file with this text.
+    Robot(&'static str),
+    /// No file at all.
+    Missing,
+}
+
+struct Case {
+    name: &'static str,
+    input: Input,
+    /// Besides the scenario's path, the message must contain these.
+    expect: &'static [&'static str],
+}
+
+const CASES: &[Case] = &[
+    Case {
+        name: "negative gain",
+        input: Input::Edit("kp = [500.0", "kp = [-500.0"),
+        expect: &["`base.kp[0]`", "non-negative", "-500"],
+    },
+    Case {
+        name: "NaN gain",
+        input: Input::Edit(
+            "kd = [300.0, 300.0, 300.0, 30.0, 30.0, 30.0]",
+            "kd = [300.0, nan, 300.0, 30.0, 30.0, 30.0]",
+        ),
+        expect: &["`arm.kd[1]`", "finite", "NaN"],
+    },
+    Case {
+        name: "infinite gain",
+        input: Input::Edit("kp = [500.0", "kp = [inf"),
+        expect: &["`base.kp[0]`", "finite", "inf"],
+    },
+    Case {
+        name: "T_b not a multiple of T_m",
+        input: Input::Edit("t_b_s = 0.5", "t_b_s = 0.5005"),
+        expect: &["`t_b_s`", "integer multiple", "t_m_s = 0.001"],
+    },
+    Case {
+        name: "zero T_m",
+        input: Input::Edit("t_m_s = 0.001", "t_m_s = 0.0"),
+        expect: &["`t_m_s`", "positive number of seconds", "got 0"],
+    },
+    Case {
+        name: "zero T_b",
+        input: Input::Edit("t_b_s = 0.5", "t_b_s = 0"),
+        expect: &["`t_b_s`", "positive number of seconds"],
+    },
+    Case {
+        name: "negative duration",
+        input: Input::Edit("duration_s = 60.0", "duration_s = -1.0"),
+        expect: &["`duration_s`", "positive number of seconds", "-1"],
+    },
+    Case {
+        name: "too long a run",
+        input: Input::Edit("duration_s = 60.0", "duration_s = 1e12"),
+        expect: &["`duration_s`", "need 1 to 1e10"],
+    },
+    Case {
+        name: "unknown top-level key",
+        input: Input::Edit("t_b_s = 0.5", "t_b_s = 0.5\nspeed = 3"),
+        expect: &["speed", "unknown field", "expected one of", "line 17"],
+    },
+    Case {
+        name: "unknown key in a table",
+        input: Input::Edit("[record]", "[record]\ncolour = 1"),
+        expect: &["colour", "unknown field", "`every`", "`mcap`"],
+    },
+    Case {
+        name: "missing key",
+        input: Input::Edit("t_m_s = 0.001\n", ""),
+        expect: &["missing field `t_m_s`"],
+    },
+    Case {
+        name: "wrong type",
+        input: Input::Edit("q_rad = [0.0, 0.6", "q_rad = [0.0, \"a\""),
+        expect: &["q_rad", "invalid type", "expected f64"],
+    },
+    Case {
+        name: "record.every zero",
+        input: Input::Edit("every = 1", "every = 0"),
+        expect: &["`record.every`", "at least 1"],
+    },
+    Case {
+        name: "rotation error of pi or more",
+        input: Input::Edit(
+            "base_rot_error_rad = [0.1, -0.05, 0.05]",
+            "base_rot_error_rad = [3.2, 0.0, 0.0]",
+        ),
+        expect: &["`initial.base_rot_error_rad`", "below pi"],
+    },
+    Case {
+        name: "negative delay",
+        input: Input::Edit("state_to_arm = 0", "state_to_arm = -1"),
+        expect: &["state_to_arm", "expected u32"],
+    },
+    Case {
+        name: "huge delay",
+        input: Input::Edit("pc_to_base = 0", "pc_to_base = 4000000000"),
+        expect: &[
+            "`delays.pc_to_base`",
+            "at most 100000 periods",
+            "4000000000",
+        ],
+    },
+    Case {
+        name: "period below a microsecond",
+        input: Input::Edit("t_m_s = 0.001", "t_m_s = 1e-12"),
+        expect: &["`t_m_s`", "at least"],
+    },
+    Case {
+        name: "missing URDF",
+        input: Input::Edit(
+            "robot = \"../robots/satellite_lwr.urdf\"",
+            "robot = \"missing.urdf\"",
+        ),
+        expect: &["`robot`", "missing.urdf"],
+    },
+    Case {
+        name: "broken URDF",
+        input: Input::Robot("<robot name=\"x\"><link name=\"a\"></robot"),
+        expect: &["`robot`", "broken.urdf"],
+    },
+    Case {
+        name: "URDF with the wrong number of joints",
+        input: Input::Robot("<robot name=\"x\"><link name=\"a\"/></robot>"),
+        expect: &["`robot`", "broken.urdf"],
+    },
+    Case {
+        name: "not a TOML file",
+        input: Input::Text("\u{7f}ELF this is { not toml ]]\n"),
+        expect: &["TOML parse error", "line 1"],
+    },
+    Case {
+        name: "empty file",
+        input: Input::Text(""),
+        expect: &["missing field `name`"],
+    },
+    Case {
+        name: "missing scenario file",
+        input: Input::Missing,
+        expect: &["cannot read", "No such file"],
+    },
+];
+
+/// Writes the case's scenario (and robot) under `dir` and returns the scenario's path.
+fn materialize(input: &Input, dir: &Path) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let path = dir.join("scenario.toml");
+    let paper = std::fs::read_to_string(repo().join("scenarios/paper_passivity.toml")).unwrap();
+    let robots = format!("{}/robots/", repo().display());
+    let text = match input {
+        Input::Edit(from, to) => {
+            assert!(paper.contains(from), "stale case: `{from}`");
+            paper.replacen(from, to, 1).replace("../robots/", &robots)
+        }
+        Input::Text(t) => t.to_string(),
+        Input::Robot(urdf) => {
+            std::fs::write(dir.join("broken.urdf"), urdf).unwrap();
+            paper.replace("../robots/satellite_lwr.urdf", "broken.urdf")
+        }
+        Input::Missing => return dir.join("no-such-scenario.toml"),
+    };
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("launcher-bad-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The common promise: failed, said why, left nothing behind.
+fn assert_refused(what: &str, o: &Output, needles: &[&str], prefix: Option<&str>) {
+    let err = stderr(o);
+    assert!(!o.status.success(), "{what}: accepted\n{err}");
+    for n in needles {
+        assert!(err.contains(n), "{what}: message lacks `{n}`:\n{err}");
+    }
+    assert!(
+        !err.contains("panicked"),
+        "{what}: a panic is not an error message:\n{err}"
+    );
+    if let Some(p) = prefix {
+        assert!(
+            wait_for(|| live_nodes(p).is_empty(), Duration::from_secs(2)),
+            "{what}: node processes left: {:?}",
+            live_nodes(p)
+        );
+        assert!(leftovers(p).is_empty(), "{what}: {:?}", leftovers(p));
+    }
+}
+
+#[test]
+fn broken_scenarios_are_refused_by_file_key_and_expectation() {
+    let base = temp_dir("scn");
+    for (i, case) in CASES.iter().enumerate() {
+        let dir = base.join(format!("case{i}"));
+        let scenario = materialize(&case.input, &dir);
+        let mut needles = case.expect.to_vec();
+        let shown = scenario.display().to_string();
+        needles.push(&shown);
+        let out = dir.join("out");
+
+        let o = launcher()
+            .args(["sim", "--no-figures", "--out"])
+            .arg(&out)
+            .arg(&scenario)
+            .output()
+            .unwrap();
+        assert_refused(&format!("sim: {}", case.name), &o, &needles, None);
+        assert!(!out.exists(), "sim: {}: wrote output", case.name);
+
+        let prefix = format!("b{}c{i}_", std::process::id());
+        let o = launcher()
+            .args([
+                "run",
+                "--mode",
+                "lockstep",
+                "--no-figures",
+                "--prefix",
+                &prefix,
+            ])
+            .arg("--out")
+            .arg(&out)
+            .arg(&scenario)
+            .output()
+            .unwrap();
+        assert_refused(&format!("run: {}", case.name), &o, &needles, Some(&prefix));
+        assert!(!out.exists(), "run: {}: wrote output", case.name);
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn an_output_folder_that_cannot_be_written_fails_before_any_node_starts() {
+    let dir = temp_dir("out");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let out = file.join("out");
+    let scenario = "scenarios/paper_continuous.toml";
+    let needles = [
+        "--out",
+        &*out.to_string_lossy(),
+        "cannot create the output folder",
+    ];
+
+    let o = launcher()
+        .args(["sim", scenario, "--no-figures", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_refused("sim: unwritable --out", &o, &needles, None);
+
+    let prefix = format!("b{}out_", std::process::id());
+    // -v: the launcher logs each node's ready report at debug level; none may appear.
+    let o = launcher()
+        .args([
+            "-v",
+            "run",
+            scenario,
+            "--no-figures",
+            "--prefix",
+            &prefix,
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_refused("run: unwritable --out", &o, &needles, Some(&prefix));
+    let err = stderr(&o);
+    assert!(!err.contains("ready"), "a node was started:\n{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_arguments_name_the_argument_and_the_choices() {
+    let cases: &[(&[&str], &[&str])] = &[
+        (
+            &["run", "scenarios/paper_passivity.toml", "--frobnicate"],
+            &["--frobnicate", "unexpected argument"],
+        ),
+        (
+            &["run", "scenarios/paper_passivity.toml", "--mode", "fast"],
+            &["--mode", "fast", "lockstep", "realtime"],
+        ),
+        (
+            &["sim", "scenarios/paper_passivity.toml", "--speed", "2"],
+            &["--speed", "unexpected argument"],
+        ),
+        (&["run"], &["SCENARIO", "required"]),
+        (&["jump"], &["jump", "unrecognized subcommand"]),
+    ];
+    for (i, (args, needles)) in cases.iter().enumerate() {
+        let prefix = format!("b{}arg{i}_", std::process::id());
+        let o = launcher()
+            .args(*args)
+            .args(["--prefix", &prefix])
+            .output()
+            .unwrap();
+        assert_refused(&args.join(" "), &o, needles, Some(&prefix));
+        assert_eq!(o.status.code(), Some(2), "clap's usage error status");
+    }
+}
+
+#[test]
+fn a_second_launcher_on_a_busy_prefix_is_refused_and_leaves_the_first_alone() {
+    let (out1, out2) = (temp_dir("busy1"), temp_dir("busy2"));
+    let prefix = format!("b{}busy_", std::process::id());
+    let args = |out: &Path| {
+        let mut c = launcher();
+        c.args([
+            "run",
+            "scenarios/paper_passivity.toml",
+            "--mode",
+            "lockstep",
+            "--no-figures",
+            "--prefix",
+            &prefix,
+            "--out",
+        ])
+        .arg(out);
+        c
+    };
+    let first = args(&out1)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    assert!(
+        wait_for(|| live_nodes(&prefix).len() == 4, Duration::from_secs(20)),
+        "the first run did not start"
+    );
+    // Past the ready handshake (the plant is the last to start).
+    std::thread::sleep(Duration::from_millis(500));
+    let o = args(&out2).output().unwrap();
+    let err = stderr(&o);
+    assert!(!o.status.success(), "second run accepted:\n{err}");
+    for n in ["another run is active", &*prefix, "--prefix"] {
+        assert!(err.contains(n), "message lacks `{n}`:\n{err}");
+    }
+    // The first run is untouched: its four nodes still run, and it stops cleanly.
+    assert_eq!(live_nodes(&prefix).len(), 4);
+    // SAFETY: kill(2) on our own child.
+    unsafe { libc_kill(first.id() as i32, 15) };
+    let o = first.wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        wait_for(|| live_nodes(&prefix).is_empty(), Duration::from_secs(2)),
+        "{:?}",
+        live_nodes(&prefix)
+    );
+    assert!(leftovers(&prefix).is_empty(), "{:?}", leftovers(&prefix));
+    assert!(out1.join("summary.json").exists());
+    let _ = std::fs::remove_dir_all(&out1);
+    let _ = std::fs::remove_dir_all(&out2);
+}
+
+unsafe extern "C" {
+    #[link_name = "kill"]
+    fn libc_kill(pid: i32, sig: i32) -> i32;
+}
