@@ -55,9 +55,18 @@ fn number() -> impl Strategy<Value = String> {
 #[derive(Clone, Debug)]
 enum Edit {
     /// Replace the value of the `line`-th `key = value` line (element `elem` if an array).
-    Value { line: usize, elem: usize, to: String },
-    Delete { line: usize },
-    Insert { line: usize, junk: String },
+    Value {
+        line: usize,
+        elem: usize,
+        to: String,
+    },
+    Delete {
+        line: usize,
+    },
+    Insert {
+        line: usize,
+        junk: String,
+    },
 }
 
 fn edit() -> impl Strategy<Value = Edit> {
@@ -81,8 +90,11 @@ fn apply(text: &str, edits: &[Edit]) -> String {
                 let i = values[line % values.len()];
                 let (key, value) = lines[i].split_once(" = ").unwrap();
                 let value = value.trim();
-                let new = if let Some(inner) = value.strip_prefix('[').and_then(|v| v.strip_suffix(']')) {
-                    let mut parts: Vec<String> = inner.split(',').map(|s| s.trim().to_string()).collect();
+                let new = if let Some(inner) =
+                    value.strip_prefix('[').and_then(|v| v.strip_suffix(']'))
+                {
+                    let mut parts: Vec<String> =
+                        inner.split(',').map(|s| s.trim().to_string()).collect();
                     let j = elem % parts.len();
                     parts[j] = to.clone();
                     format!("[{}]", parts.join(", "))
@@ -193,9 +205,20 @@ fn run_a_few_periods(setup: &Setup) {
 #[test]
 fn a_replaced_value_reaches_the_parser() {
     let (path, text) = paper();
-    let t = apply(&text, &[Edit::Value { line: 0, elem: 0, to: "nan".into() }]);
+    let t = apply(
+        &text,
+        &[Edit::Value {
+            line: 0,
+            elem: 0,
+            to: "nan".into(),
+        }],
+    );
     assert_ne!(t, text);
-    let e = Edit::Value { line: 4, elem: 0, to: "-1.0".into() };
+    let e = Edit::Value {
+        line: 4,
+        elem: 0,
+        to: "-1.0".into(),
+    };
     let broken = apply(&text, &[e]);
     let file = ScenarioFile::parse(&broken, &path).unwrap();
     assert!(Setup::new(file, &path).is_err(), "{broken}");

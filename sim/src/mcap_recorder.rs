@@ -41,7 +41,11 @@ const TOPICS: [Topic; 5] = [
             ("tick", Int, "fast period k"),
             ("t_s", Num, "simulated time (s)"),
             ("base_pos", Arr(3), "base centre of mass in world (m)"),
-            ("base_quat", Arr(4), "base orientation [w, x, y, z], base to world"),
+            (
+                "base_quat",
+                Arr(4),
+                "base orientation [w, x, y, z], base to world",
+            ),
             ("q", Arr(7), "joint angles (rad)"),
             ("base_vel", Arr(3), "base linear velocity, world (m/s)"),
             ("base_omega", Arr(3), "base angular velocity, world (rad/s)"),
@@ -71,7 +75,11 @@ const TOPICS: [Topic; 5] = [
         fields: &[
             ("tick", Int, "period of the command"),
             ("state_tick", Int, "period of the state it answers"),
-            ("f_b", Arr(6), "base controller wrench F_b (N, N m), eq. 16, held"),
+            (
+                "f_b",
+                Arr(6),
+                "base controller wrench F_b (N, N m), eq. 16, held",
+            ),
             ("f_pc", Arr(6), "PC wrench added at the slow rate (N, N m)"),
         ],
     },
@@ -83,7 +91,11 @@ const TOPICS: [Topic; 5] = [
             ("state_tick", Int, "period of the state it answers"),
             ("f_pc", Arr(6), "PC wrench F_pc (N, N m), eq. 21"),
             ("e_obs", Arr(6), "observed energy per dof (J), eq. 19"),
-            ("beta", Arr(6), "variable damping (N s/m x3, N m s/rad x3), eq. 20"),
+            (
+                "beta",
+                Arr(6),
+                "variable damping (N s/m x3, N m s/rad x3), eq. 20",
+            ),
         ],
     },
     Topic {
@@ -91,10 +103,22 @@ const TOPICS: [Topic; 5] = [
         schema: "satbot.Errors",
         fields: &[
             ("t_s", Num, "simulated time (s)"),
-            ("base_pos", Arr(3), "desired minus actual base position, world (m)"),
-            ("base_ypr", Arr(3), "base orientation error, yaw/pitch/roll of R_d R^T (rad)"),
+            (
+                "base_pos",
+                Arr(3),
+                "desired minus actual base position, world (m)",
+            ),
+            (
+                "base_ypr",
+                Arr(3),
+                "base orientation error, yaw/pitch/roll of R_d R^T (rad)",
+            ),
             ("base_pos_norm", Num, "norm of base_pos (m)"),
-            ("ee_pos", Arr(3), "desired minus actual end-effector position, world (m)"),
+            (
+                "ee_pos",
+                Arr(3),
+                "desired minus actual end-effector position, world (m)",
+            ),
             ("ee_ypr", Arr(3), "end-effector orientation error (rad)"),
             ("ee_pos_norm", Num, "norm of ee_pos (m)"),
             ("kinetic_energy", Num, "kinetic energy of the robot (J)"),
@@ -172,7 +196,8 @@ impl<'a> Json<'a> {
 
     fn value(&mut self, v: f64) {
         if v.is_finite() {
-            self.out.extend_from_slice(self.ryu.format_finite(v).as_bytes());
+            self.out
+                .extend_from_slice(self.ryu.format_finite(v).as_bytes());
         } else {
             self.out.extend_from_slice(b"null");
         }

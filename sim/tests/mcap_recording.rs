@@ -71,7 +71,11 @@ fn the_mcap_file_has_every_channel_schema_and_period() {
     assert!(!summary.chunk_indexes.is_empty(), "chunk index");
     assert_eq!(stats.message_start_time, 0);
     assert_eq!(stats.message_end_time, 299_000_000);
-    let mut topics: Vec<&str> = summary.channels.values().map(|c| c.topic.as_str()).collect();
+    let mut topics: Vec<&str> = summary
+        .channels
+        .values()
+        .map(|c| c.topic.as_str())
+        .collect();
     topics.sort();
     let mut want = mcap_topics().to_vec();
     want.sort();
