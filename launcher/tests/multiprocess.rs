@@ -226,10 +226,11 @@ fn sigterm_stops_every_node_within_a_second_and_keeps_the_recording() {
             .values()
             .all(|&n| n == rows - 1)
     );
-    let streamed = mcap::MessageStream::new(&mcap)
-        .expect("stream")
-        .map(|m| m.expect("message"))
-        .count() as u64;
+    let mut streamed = 0u64;
+    for m in mcap::MessageStream::new(&mcap).expect("stream") {
+        m.expect("a readable message");
+        streamed += 1;
+    }
     assert_eq!(streamed, stats.message_count);
     eprintln!("stopped in {stopped_in:?} after {ticks} periods");
     let _ = std::fs::remove_dir_all(&out);

@@ -4,6 +4,8 @@
 //! [`model::conventions`]; [`Rk4`] advances it by one fixed step with the generalized force held
 //! constant over the step (the zero-order hold of every command the plant receives).
 
+#![cfg_attr(test, allow(clippy::unwrap_used))]
+
 mod dynamics_tool;
 mod plant_unit;
 mod rk4;

@@ -7,8 +7,11 @@
 //! `F_b(k_b)`; the passivity observer computes `E_obs(k)` and `F_pc(k)`; the plant integrates one
 //! period under the commands it holds. Same scenario, same numbers, bit for bit.
 
+#![cfg_attr(test, allow(clippy::unwrap_used))]
+
 mod delay_line;
 mod mcap_recorder;
+mod mcap_thread;
 mod pose_errors;
 mod recorder;
 mod run_files;
@@ -17,6 +20,7 @@ mod summary;
 
 pub use delay_line::DelayLine;
 pub use mcap_recorder::{McapRecordError, McapRecorder, mcap_topics};
+pub use mcap_thread::McapThread;
 pub use pose_errors::{PoseErrors, pose_errors};
 pub use recorder::{CSV_HEADER, CsvRecorder};
 pub use run_files::RunFiles;

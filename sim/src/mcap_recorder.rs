@@ -164,6 +164,8 @@ pub enum McapRecordError {
     Mcap(#[from] mcap::McapError),
     #[error("schema: {0}")]
     Schema(#[from] serde_json::Error),
+    #[error("{0}")]
+    Thread(String),
 }
 
 /// Writes one JSON object into a reused buffer.

@@ -1,7 +1,7 @@
 //! The files of a run: `recording.csv`, `recording.mcap` (unless the scenario turns it off) and
 //! `summary.json` in one folder, the same whichever clock ran it.
 
-use crate::{CsvRecorder, GuardTrip, McapRecorder, Summary, SummaryBuilder, Tick};
+use crate::{CsvRecorder, GuardTrip, McapThread, Summary, SummaryBuilder, Tick};
 use scenario::Setup;
 use std::fs::File;
 use std::io::BufWriter;
@@ -11,8 +11,9 @@ use std::path::{Path, PathBuf};
 pub struct RunFiles {
     dir: PathBuf,
     recorder: CsvRecorder<BufWriter<File>>,
-    /// Dropped without `finish` (an error path), it still writes its summary and index.
-    mcap: Option<McapRecorder<BufWriter<File>>>,
+    /// On its own thread; dropped without `finish` (an error path), it still writes its
+    /// summary and index.
+    mcap: Option<McapThread>,
     summary: SummaryBuilder,
 }
 
@@ -39,7 +40,7 @@ impl RunFiles {
             let path = dir.join("recording.mcap");
             let file = File::create(&path).map_err(io(&path))?;
             let w = BufWriter::with_capacity(1 << 20, file);
-            Some(McapRecorder::new(w, setup.file.record.every).map_err(mcap_io(&path))?)
+            Some(McapThread::start(w, setup.file.record.every).map_err(mcap_io(&path))?)
         } else {
             None
         };

@@ -1,0 +1,121 @@
+//! The MCAP recorder on a thread of its own. A zstd chunk costs close to a millisecond, a whole
+//! period of the real-time plant, and formatting the JSON about as much as the CSV: on the
+//! writer thread neither delays a period, and `launcher sim` gets the work done on the second
+//! core. The control thread copies each recorded [`Tick`] into a batch; full batches go to the
+//! writer and come back empty, so nothing is allocated after the start and there is one
+//! hand-over per [`BATCH`] periods, not one per period.
+
+use crate::{McapRecordError, McapRecorder, Tick};
+use std::io::{Seek, Write};
+use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
+use std::thread::JoinHandle;
+
+/// Periods per hand-over.
+const BATCH: usize = 128;
+/// Batches in circulation: how far the writer may fall behind (about 1.5 MB of ticks) before
+/// the control thread waits for it.
+const BATCHES: usize = 16;
+
+/// Handle of the writer thread. Dropped without [`McapThread::finish`] (an error path), it
+/// still lets the thread write what it was given and finish the file: summary and indexes.
+pub struct McapThread {
+    full: Option<SyncSender<Vec<Tick>>>,
+    empty: Receiver<Vec<Tick>>,
+    batch: Vec<Tick>,
+    every: u64,
+    writer: Option<JoinHandle<Result<(), McapRecordError>>>,
+}
+
+impl McapThread {
+    /// Starts the file (header, schemas, channels) on this thread, so that an error there is
+    /// reported at once, then hands it to the writer thread.
+    pub fn start<W: Write + Seek + Send + 'static>(
+        out: W,
+        every: u32,
+    ) -> Result<Self, McapRecordError> {
+        let mut recorder = McapRecorder::new(out, every)?;
+        let (full, full_rx) = sync_channel::<Vec<Tick>>(BATCHES);
+        let (empty_tx, empty) = sync_channel::<Vec<Tick>>(BATCHES);
+        for _ in 1..BATCHES {
+            let _ = empty_tx.send(Vec::with_capacity(BATCH));
+        }
+        let writer = std::thread::Builder::new()
+            .name("mcap-writer".into())
+            .spawn(move || {
+                for mut batch in full_rx {
+                    for tick in &batch {
+                        recorder.record(tick)?;
+                    }
+                    batch.clear();
+                    let _ = empty_tx.send(batch);
+                }
+                recorder.finish().map(|_| ())
+            })
+            .map_err(|e| McapRecordError::Thread(format!("cannot start the writer thread: {e}")))?;
+        Ok(Self {
+            full: Some(full),
+            empty,
+            batch: Vec::with_capacity(BATCH),
+            every: u64::from(every.max(1)),
+            writer: Some(writer),
+        })
+    }
+
+    /// Queues one period (only every `every`-th is kept). Fails only when the writer thread has
+    /// stopped on an error, which this returns.
+    pub fn record(&mut self, tick: &Tick) -> Result<(), McapRecordError> {
+        if tick.state.tick % self.every != 0 {
+            return Ok(());
+        }
+        self.batch.push(*tick);
+        if self.batch.len() < BATCH {
+            return Ok(());
+        }
+        let Ok(next) = self.empty.recv() else {
+            return self.join();
+        };
+        let batch = std::mem::replace(&mut self.batch, next);
+        self.send(batch)
+    }
+
+    fn send(&mut self, batch: Vec<Tick>) -> Result<(), McapRecordError> {
+        match &self.full {
+            Some(tx) if tx.send(batch).is_ok() => Ok(()),
+            _ => self.join(),
+        }
+    }
+
+    /// Waits until every queued period is written and the file is finished.
+    pub fn finish(mut self) -> Result<(), McapRecordError> {
+        self.close()
+    }
+
+    /// Hands over the last, partial batch and waits for the writer.
+    fn close(&mut self) -> Result<(), McapRecordError> {
+        if !self.batch.is_empty() {
+            let batch = std::mem::take(&mut self.batch);
+            self.send(batch)?;
+        }
+        self.join()
+    }
+
+    fn join(&mut self) -> Result<(), McapRecordError> {
+        self.full = None;
+        match self.writer.take() {
+            Some(h) => h.join().unwrap_or_else(|_| {
+                Err(McapRecordError::Thread("the writer thread panicked".into()))
+            }),
+            None => Err(McapRecordError::Thread(
+                "the writer thread has stopped".into(),
+            )),
+        }
+    }
+}
+
+impl Drop for McapThread {
+    fn drop(&mut self) {
+        if self.writer.is_some() {
+            let _ = self.close();
+        }
+    }
+}
