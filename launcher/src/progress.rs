@@ -41,8 +41,9 @@ pub fn update(bar: &ProgressBar, t_m_s: f64, line: &str) -> bool {
     else {
         return false;
     };
-    bar.set_position(k);
+    // Label first: each call may redraw, and the bar should never show a stale label.
     bar.set_message(label(k, bar.length().unwrap_or(k), t_m_s));
+    bar.set_position(k);
     true
 }
 

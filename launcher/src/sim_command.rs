@@ -5,6 +5,8 @@ use scenario::Setup;
 use sim::RunFiles;
 use std::path::Path;
 use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// Runs the scenario, writes `recording.csv`, `summary.json` and the figures into `out`, and
@@ -21,13 +23,32 @@ pub fn sim(scenario: &Path, out: &Path, figures: bool) -> Result<ExitCode> {
     let span = tracing::info_span!("sim", node = "launcher", scenario = %setup.file.name);
     let _guard = span.enter();
     tracing::info!(ticks = setup.ticks, ratio = setup.ratio, "running");
+    // Ctrl-C ends the run at the next period with its files finished (CSV flushed, MCAP
+    // indexed, summary of the periods run), as `launcher run` does.
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))
+        .context("installing the SIGINT/SIGTERM handler")?;
     let start = Instant::now();
-    let outcome = sim::run(&setup, |tick| files.add(tick))?;
+    let outcome = sim::run(&setup, |tick| {
+        if stop.load(Ordering::Relaxed) {
+            return Err(std::io::Error::from(std::io::ErrorKind::Interrupted));
+        }
+        files.add(tick)
+    });
+    let trip = match outcome {
+        Ok(outcome) => outcome.trip,
+        Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {
+            tracing::warn!("interrupted: recording kept up to that point");
+            None
+        }
+        Err(e) => return Err(e.into()),
+    };
     let wall = start.elapsed().as_secs_f64();
-    if let Some(trip) = &outcome.trip {
+    if let Some(trip) = &trip {
         tracing::warn!("{trip}; recording kept up to that point");
     }
-    let (_, json) = files.finish(&setup, outcome.trip, wall, None)?;
+    let (_, json) = files.finish(&setup, trip, wall, None)?;
     if figures {
         report::render_run(out)
             .with_context(|| format!("{}: drawing the figures", out.display()))?;

@@ -162,3 +162,50 @@ fn sweep_draws_both_maps_and_writes_the_grid() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--tb-min"));
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn sim_interrupted_with_sigint_finishes_its_files() {
+    let out = temp_dir("sigint");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_launcher"))
+        .args([
+            "sim",
+            "scenarios/paper_passivity.toml",
+            "--no-figures",
+            "--out",
+        ])
+        .arg(&out)
+        .current_dir(repo())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("spawn");
+    // Long enough to be inside the loop, short of the 60 s run's end (several seconds here).
+    std::thread::sleep(std::time::Duration::from_millis(400));
+    // SAFETY: kill(2) on our own child.
+    unsafe { libc_kill(child.id() as i32, 2) };
+    assert!(child.wait().expect("wait").success());
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    let ticks = summary["ticks"].as_u64().expect("ticks");
+    assert!(
+        ticks > 0 && ticks < 60_000,
+        "{ticks} periods: not interrupted?"
+    );
+    let rows = std::fs::read_to_string(out.join("recording.csv"))
+        .expect("csv")
+        .lines()
+        .count() as u64;
+    assert_eq!(rows, ticks + 1);
+    let mcap = std::fs::read(out.join("recording.mcap")).expect("mcap");
+    let s = mcap::read::Summary::read(&mcap)
+        .expect("readable")
+        .expect("a summary section");
+    assert_eq!(s.stats.expect("statistics").message_count, 5 * ticks);
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+unsafe extern "C" {
+    #[link_name = "kill"]
+    fn libc_kill(pid: i32, sig: i32) -> i32;
+}
