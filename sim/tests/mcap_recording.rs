@@ -8,12 +8,14 @@ use sim::{RunFiles, mcap_topics};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-fn short_setup(duration_s: f64, record: &str) -> Setup {
+fn short_setup(duration_s: f64, every: u32, mcap: bool) -> Setup {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity.toml");
-    let text = std::fs::read_to_string(&path)
-        .unwrap()
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("\nevery = 1\n") && text.contains("\nmcap = true\n"));
+    let text = text
         .replace("duration_s = 60.0", &format!("duration_s = {duration_s:?}"))
-        .replace("[record]\nevery = 1", record);
+        .replace("\nevery = 1\n", &format!("\nevery = {every}\n"))
+        .replace("\nmcap = true\n", &format!("\nmcap = {mcap}\n"));
     Setup::new(ScenarioFile::parse(&text, &path).unwrap(), &path).unwrap()
 }
 
@@ -56,7 +58,7 @@ fn check_against_schema(schema: &serde_json::Value, msg: &serde_json::Value) {
 
 #[test]
 fn the_mcap_file_has_every_channel_schema_and_period() {
-    let setup = short_setup(0.3, "[record]\nevery = 1");
+    let setup = short_setup(0.3, 1, true);
     let dir = temp_dir("full");
     let ticks = record(&setup, &dir);
     assert_eq!(ticks, 300);
@@ -113,7 +115,7 @@ fn the_mcap_file_has_every_channel_schema_and_period() {
 
 #[test]
 fn record_every_and_the_off_switch_apply_to_the_mcap_file() {
-    let setup = short_setup(0.3, "[record]\nevery = 10");
+    let setup = short_setup(0.3, 10, true);
     let dir = temp_dir("every");
     record(&setup, &dir);
     let bytes = std::fs::read(dir.join("recording.mcap")).unwrap();
@@ -121,7 +123,7 @@ fn record_every_and_the_off_switch_apply_to_the_mcap_file() {
     assert_eq!(summary.stats.unwrap().message_count, 5 * 30);
     let _ = std::fs::remove_dir_all(&dir);
 
-    let setup = short_setup(0.3, "[record]\nevery = 1\nmcap = false");
+    let setup = short_setup(0.3, 1, false);
     assert!(!setup.file.record.mcap);
     let dir = temp_dir("off");
     record(&setup, &dir);
@@ -134,7 +136,7 @@ fn record_every_and_the_off_switch_apply_to_the_mcap_file() {
 /// with its summary: the writer completes it when dropped.
 #[test]
 fn a_dropped_recorder_still_leaves_an_indexed_file() {
-    let setup = short_setup(0.05, "[record]\nevery = 1");
+    let setup = short_setup(0.05, 1, true);
     let dir = temp_dir("drop");
     {
         let mut files = RunFiles::create(&dir, &setup).unwrap();
