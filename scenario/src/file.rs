@@ -131,8 +131,8 @@ impl Default for VerdictRule {
 pub struct Record {
     /// Write every `every`-th period to the CSV and the MCAP file (1 = every period).
     pub every: u32,
-    /// Also write `recording.mcap` (Foxglove). It costs about as much as the CSV; speed-critical
-    /// runs (sweeps, benchmarks) can turn it off.
+    /// Also write `recording.mcap` (Foxglove). It costs about 0.8 s of CPU (on a writer thread)
+    /// per 60 s paper scenario; speed-critical runs can turn it off.
     pub mcap: bool,
 }
 

@@ -270,13 +270,15 @@ pub struct McapRecorder<W: Write + Seek> {
 }
 
 impl<W: Write + Seek> McapRecorder<W> {
-    /// Starts the file: header, schemas and channels. zstd chunks of 256 KiB compressed on the
-    /// writing thread: no helper threads beside the 1 kHz loops, and a chunk costs well under a
-    /// period.
+    /// Starts the file: header, schemas and channels. zstd level 1 chunks of 256 KiB,
+    /// compressed on the writing thread (no zstd worker threads beside the 1 kHz loops). Level 1
+    /// against the default 3, measured on the 60 s paper scenario: 44 MB instead of 49 MB, and
+    /// about 0.3 s less CPU; lz4 was no faster and made 83 MB; no compression, 150 MB.
     pub fn new(out: W, every: u32) -> Result<Self, McapRecordError> {
         let options = mcap::WriteOptions::new()
             .library(concat!("satbot-sim/", env!("CARGO_PKG_VERSION")))
             .compression(Some(mcap::Compression::Zstd))
+            .compression_level(1)
             .compression_threads(0)
             .chunk_size(Some(256 * 1024));
         let mut writer = options.create(out)?;
