@@ -189,12 +189,17 @@ const CASES: &[Case] = &[
             "robot = \"../robots/satellite_lwr.urdf\"",
             "robot = \"missing.urdf\"",
         ),
-        expect: &["`robot`", "missing.urdf"],
+        expect: &[
+            "`robot`",
+            "missing.urdf",
+            "cannot read URDF",
+            "No such file",
+        ],
     },
     Case {
         name: "broken URDF",
         input: Input::Robot("<robot name=\"x\"><link name=\"a\"></robot"),
-        expect: &["`robot`", "broken.urdf"],
+        expect: &["`robot`", "broken.urdf", "cannot read URDF"],
     },
     Case {
         name: "URDF with the wrong number of joints",
@@ -257,6 +262,10 @@ fn assert_refused(what: &str, o: &Output, needles: &[&str], prefix: Option<&str>
     for n in needles {
         assert!(err.contains(n), "{what}: message lacks `{n}`:\n{err}");
     }
+    assert!(
+        err.matches("cannot read URDF").count() <= 1,
+        "{what}: the cause is repeated:\n{err}"
+    );
     assert!(
         !err.contains("panicked"),
         "{what}: a panic is not an error message:\n{err}"

@@ -14,10 +14,11 @@ pub enum ScenarioError {
         key: String,
         message: String,
     },
-    #[error("{path}: `robot`: {source}")]
+    /// The model's error is part of the message, not a `source`: a reporter that prints the
+    /// chain (anyhow's `{:#}`) would print it twice.
+    #[error("{path}: `robot`: {error}")]
     Robot {
         path: PathBuf,
-        #[source]
-        source: model::ModelError,
+        error: model::ModelError,
     },
 }

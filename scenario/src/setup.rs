@@ -228,9 +228,9 @@ impl Setup {
             ..Default::default()
         };
         let model =
-            Model::from_urdf_file(&robot, &options).map_err(|source| ScenarioError::Robot {
+            Model::from_urdf_file(&robot, &options).map_err(|error| ScenarioError::Robot {
                 path: p.to_path_buf(),
-                source,
+                error,
             })?;
         if model.nj() != ARM_DOF {
             return Err(invalid(
