@@ -3,3 +3,4 @@
 
 pub mod node;
 pub mod plant_inputs;
+pub mod progress;

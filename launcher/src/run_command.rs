@@ -161,11 +161,20 @@ fn spawn(name: &'static str, bin: &str, o: &RunOptions) -> Result<(Running, Chil
     Ok((Running { name, child, pidfd }, stdout))
 }
 
-/// Reads a node's stdout lines into a channel (ready and done reports).
-fn forward(name: &'static str, stdout: ChildStdout, tx: mpsc::Sender<(&'static str, String)>) {
+/// Reads a node's stdout lines into a channel (ready and done reports); the plant's progress
+/// reports move `bar` instead.
+fn forward(
+    name: &'static str,
+    stdout: ChildStdout,
+    tx: mpsc::Sender<(&'static str, String)>,
+    (bar, t_m_s): (indicatif::ProgressBar, f64),
+) {
     std::thread::spawn(move || {
         for line in BufReader::new(stdout).lines() {
             let Ok(line) = line else { break };
+            if launcher::progress::update(&bar, t_m_s, &line) {
+                continue;
+            }
             if tx.send((name, line)).is_err() {
                 break;
             }
@@ -210,6 +219,22 @@ fn stop_all(nodes: &mut [Running], grace: Duration) {
     }
 }
 
+/// Creates `out` and checks that a file can be written in it (the plant writes the recording
+/// there, long after the nodes have started).
+fn check_output_folder(out: &Path) -> Result<()> {
+    let what = || {
+        format!(
+            "--out {}: cannot create the output folder or write in it",
+            out.display()
+        )
+    };
+    std::fs::create_dir_all(out).with_context(what)?;
+    let probe = out.join(".launcher-write-check");
+    std::fs::write(&probe, b"").with_context(what)?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
 /// What `launcher run` was asked to do.
 #[derive(Clone, Copy)]
 pub struct RunOptions<'a> {
@@ -234,6 +259,8 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
         ..
     } = *o;
     let setup = Setup::load_with(scenario, impair)?;
+    // Before any shared memory or process: a run that cannot write its recording is refused.
+    check_output_folder(out)?;
     let config = transport::run_config(prefix)?;
     let removed = transport::cleanup_stale(&config)?;
     if removed > 0 {
@@ -252,8 +279,6 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
     if transport::remove_run_files(&config, prefix) > 0 {
         tracing::debug!(node = "launcher", "removed files left by an earlier run");
     }
-    std::fs::create_dir_all(out)
-        .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
 
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
@@ -280,6 +305,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
         })
     });
     let (tx, rx) = mpsc::channel();
+    let bar = launcher::progress::run_bar(setup.ticks, setup.file.t_m_s);
     let mut nodes: Vec<Running> = Vec::new();
     let start = Instant::now();
     let bus = transport::Bus::open("launcher", prefix)?;
@@ -290,7 +316,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
         for (name, bin) in node_list(o.plant) {
             let (running, stdout) = spawn(name, bin, o)?;
             nodes.push(running);
-            forward(name, stdout, tx.clone());
+            forward(name, stdout, tx.clone(), (bar.clone(), setup.file.t_m_s));
             // Wait for this node's ready report before the next (the plant last).
             let t0 = Instant::now();
             loop {
@@ -351,6 +377,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
     })();
     // The plant stops itself on an interrupt and finishes the recording; give it a moment.
     stop_all(&mut nodes, Duration::from_millis(900));
+    bar.finish_and_clear();
     drop(supervision);
     drop(bus);
     let _ = transport::cleanup_stale(&config);

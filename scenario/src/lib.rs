@@ -16,4 +16,4 @@ mod setup;
 pub use channels::{BASE_LINKS, CHANNEL_NAMES, Channel, Channels};
 pub use error::ScenarioError;
 pub use file::{Initial, Record, ScenarioFile, VerdictRule, Watchdog};
-pub use setup::Setup;
+pub use setup::{MIN_T_M_S, Setup};

@@ -33,6 +33,9 @@ pub struct Setup {
     port: PortPassivity,
 }
 
+/// The shortest fast period accepted (s).
+pub const MIN_T_M_S: f64 = 1e-6;
+
 fn finite(path: &Path, key: &str, v: &[f64]) -> Result<(), ScenarioError> {
     match v.iter().position(|x| !x.is_finite()) {
         None => Ok(()),
@@ -126,6 +129,15 @@ impl Setup {
                 ));
             }
         }
+        // The nodes keep time in whole nanoseconds (a period of 0 ns would divide by zero) and
+        // no clock of this kind of machine ticks faster than a microsecond.
+        if file.t_m_s < MIN_T_M_S {
+            return Err(invalid(
+                p,
+                "t_m_s",
+                format!("must be at least {MIN_T_M_S} s (1 us), got {}", file.t_m_s),
+            ));
+        }
         let ratio = rate_ratio(file.t_m_s, file.t_b_s).map_err(|e| {
             invalid(
                 p,
@@ -215,6 +227,19 @@ impl Setup {
                     let (key, what) = prefixed(&format!("channels.{name}"), e);
                     invalid(p, &key, what)
                 })?;
+                // Each receiver queues what a channel holds back, allocated up front.
+                let periods = (imp.max_latency_s() / file.t_m_s).ceil();
+                let most = (transport::MAX_BUFFER - 2) as f64;
+                if periods > most {
+                    return Err(invalid(
+                        p,
+                        &format!("channels.{name}.delay_s"),
+                        format!(
+                            "delay_s + jitter_s = {} s is {periods} periods of t_m_s; at most {most}",
+                            imp.max_latency_s()
+                        ),
+                    ));
+                }
             }
         }
         if file.watchdog.stale_periods == 0 {
@@ -238,9 +263,9 @@ impl Setup {
             ..Default::default()
         };
         let model =
-            Model::from_urdf_file(&robot, &options).map_err(|source| ScenarioError::Robot {
+            Model::from_urdf_file(&robot, &options).map_err(|error| ScenarioError::Robot {
                 path: p.to_path_buf(),
-                source,
+                error,
             })?;
         if model.nj() != ARM_DOF {
             return Err(invalid(
@@ -357,8 +382,10 @@ impl Setup {
 
     /// How many messages of `c` a receiver polling every `periods` periods must be able to
     /// queue: every one sent since its last poll plus every one still in flight.
+    /// At most `transport::MAX_BUFFER`: a slower receiver needs only the newest `latency + 2`
+    /// of them, which validation keeps within that.
     pub fn queue_depth(&self, c: Channel, periods: u64) -> usize {
-        (self.latency_ticks(c) + periods + 2) as usize
+        ((self.latency_ticks(c) + periods + 2) as usize).min(transport::MAX_BUFFER)
     }
 
     /// The longest a message of `c` can be in flight, in periods `T_m` (rounded up).

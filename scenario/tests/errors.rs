@@ -136,6 +136,11 @@ fn table_of_broken_scenarios() {
             &["watchdog.stale_periods", "at least 1"],
         ),
         (
+            "t_m_s = 0.001",
+            "t_m_s = 1e-12",
+            &["t_m_s", "at least 0.000001 s"],
+        ),
+        (
             "converged_ratio = 0.01",
             "converged_ratio = 2.0",
             &["verdict"],

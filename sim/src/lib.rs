@@ -9,12 +9,16 @@
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+mod mcap_recorder;
+mod mcap_thread;
 mod pose_errors;
 mod recorder;
 mod run_files;
 mod schedule;
 mod summary;
 
+pub use mcap_recorder::{McapRecordError, McapRecorder, mcap_topics};
+pub use mcap_thread::McapThread;
 pub use pose_errors::{PoseErrors, pose_errors};
 pub use recorder::{CSV_HEADER, CsvRecorder};
 pub use run_files::RunFiles;

@@ -72,7 +72,7 @@ fn main() -> Result<()> {
         cfg.bridge_addr,
         cfg.hardware_addr,
         Kind::State,
-        // Lock-step has its delays in `[delays]`, counted in periods.
+        // Lock-step has its delays in `[channels]`, on virtual time.
         if lockstep { 0 } else { cfg.link_delay_ns() },
         cfg.in_flight(t_m),
     )
