@@ -73,6 +73,8 @@ fn tick_of(state: PlantState, arm: ArmCommand, base: BaseCommand, pc: PcCommand)
         base_err: err,
         ee_err: err,
         kinetic_energy: 0.0,
+        safe_mask: 0,
+        cmd_age: [-1; 3],
     }
 }
 
