@@ -166,17 +166,37 @@ const CASES: &[Case] = &[
     },
     Case {
         name: "negative delay",
-        input: Input::Edit("state_to_arm = 0", "state_to_arm = -1"),
-        expect: &["state_to_arm", "expected u32"],
+        input: Input::Edit(
+            "seed = 1\n",
+            "seed = 1\nstate_to_arm = { delay_s = -0.001 }\n",
+        ),
+        expect: &["`channels.state_to_arm.delay_s`", ">= 0", "-0.001"],
     },
     Case {
         name: "huge delay",
-        input: Input::Edit("pc_to_base = 0", "pc_to_base = 4000000000"),
+        input: Input::Edit("seed = 1\n", "seed = 1\npc_to_base = { delay_s = 4e9 }\n"),
+        expect: &["`channels.pc_to_base.delay_s`", "buffer", "4000000000"],
+    },
+    Case {
+        name: "drop probability above one",
+        input: Input::Edit(
+            "seed = 1\n",
+            "seed = 1\nbase_to_plant = { drop_probability = 1.01 }\n",
+        ),
         expect: &[
-            "`delays.pc_to_base`",
-            "at most 100000 periods",
-            "4000000000",
+            "`channels.base_to_plant.drop_probability`",
+            "between 0 and 1",
         ],
+    },
+    Case {
+        name: "unknown channel",
+        input: Input::Edit("seed = 1\n", "seed = 1\nbase_to_moon = { delay_s = 0.1 }\n"),
+        expect: &["base_to_moon", "unknown field"],
+    },
+    Case {
+        name: "zero stale periods",
+        input: Input::Edit("stale_periods = 20", "stale_periods = 0"),
+        expect: &["`watchdog.stale_periods`", "at least 1"],
     },
     Case {
         name: "period below a microsecond",
@@ -380,6 +400,15 @@ fn bad_arguments_name_the_argument_and_the_choices() {
         ),
         (&["run"], &["SCENARIO", "required"]),
         (&["jump"], &["jump", "unrecognized subcommand"]),
+        (
+            &[
+                "run",
+                "scenarios/paper_passivity.toml",
+                "--trigger",
+                "sometimes",
+            ],
+            &["--trigger", "sometimes", "deadline", "state"],
+        ),
     ];
     for (i, (args, needles)) in cases.iter().enumerate() {
         let prefix = format!("b{}arg{i}_", std::process::id());
@@ -390,6 +419,35 @@ fn bad_arguments_name_the_argument_and_the_choices() {
             .unwrap();
         assert_refused(&args.join(" "), &o, needles, Some(&prefix));
         assert_eq!(o.status.code(), Some(2), "clap's usage error status");
+    }
+    // Impairments are parsed by the launcher itself: a failure exit, the argument named.
+    let impair: &[(&str, &[&str])] = &[
+        (
+            "nowhere:delay_s=1",
+            &["--impair", "`nowhere` is not a channel"],
+        ),
+        ("base:delay_s=soon", &["--impair", "`soon` is not a number"]),
+        ("base:lag_s=1", &["--impair", "`lag_s`", "delay_s"]),
+        (
+            "base:delay_s=-1",
+            &["`channels.state_to_base.delay_s`", ">= 0"],
+        ),
+    ];
+    for (i, (arg, needles)) in impair.iter().enumerate() {
+        let prefix = format!("b{}imp{i}_", std::process::id());
+        for cmd in ["sim", "run"] {
+            let o = launcher()
+                .args([cmd, "scenarios/paper_passivity.toml", "--impair", arg])
+                .args(if cmd == "run" {
+                    vec!["--prefix", &prefix]
+                } else {
+                    vec![]
+                })
+                .output()
+                .unwrap();
+            assert_refused(&format!("{cmd} --impair {arg}"), &o, needles, Some(&prefix));
+            assert_eq!(o.status.code(), Some(1), "{cmd} --impair {arg}");
+        }
     }
 }
 
