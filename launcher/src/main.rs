@@ -51,6 +51,10 @@ enum Command {
         /// deadlines (free-running) or the plant's event as it publishes a state.
         #[arg(long, value_enum, default_value = "deadline")]
         trigger: launcher::node::Trigger,
+        /// Lock-step: the CPU all nodes run on (default: the last one this process may use;
+        /// their periods hand over one to the next, and same-CPU wake-ups are the cheap ones).
+        #[arg(long)]
+        cpu: Option<usize>,
         /// What plays the robot: the simulated plant node, or the hardware emulator behind the
         /// UDP bridge (in lock-step the emulator steps once per command).
         #[arg(long, value_enum, default_value = "sim")]
@@ -124,6 +128,7 @@ fn run(command: Command) -> Result<ExitCode> {
             trigger,
             plant,
             link_delay_ms,
+            cpu,
         } => {
             if let Some(ms) = link_delay_ms {
                 if !(ms.is_finite() && (0.0..=1000.0).contains(&ms)) {
@@ -141,6 +146,10 @@ fn run(command: Command) -> Result<ExitCode> {
                 impair: &impair,
                 trigger,
                 plant,
+                cpu: match mode {
+                    launcher::node::Mode::Lockstep => cpu.or_else(launcher::node::last_allowed_cpu),
+                    launcher::node::Mode::Realtime => None,
+                },
             })
         }
         Command::Sweep(args) => {

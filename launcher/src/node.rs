@@ -49,6 +49,9 @@ pub struct NodeArgs {
     /// Real time only: what starts the arm's and the observer's periods.
     #[arg(long, value_enum, default_value = "deadline")]
     pub trigger: Trigger,
+    /// Lock-step only: the CPU every node's loop runs on (the launcher picks one).
+    #[arg(long)]
+    pub cpu: Option<usize>,
 }
 
 /// A node's start: arguments, logging, the scenario, and the stop flag that SIGINT and SIGTERM
@@ -151,9 +154,53 @@ impl NodeShell {
         Ok(bus.subscriber_buffered(self.setup.queue_depth(c, periods))?)
     }
 
+    /// Lock-step: runs this thread (the node's loop) on the run's one CPU, where given. The
+    /// periods hand over from node to node, nearly never in parallel, and a wake-up on the
+    /// same CPU is a plain context switch, where a wake-up across CPUs on a VM first brings an
+    /// idle virtual CPU back (three times slower end to end, measured). Threads started before
+    /// (the MCAP writer) stay free.
+    pub fn pin_lockstep(&self, node: &str) {
+        if let (Mode::Lockstep, Some(cpu)) = (self.args.mode, self.args.cpu) {
+            pin_to_cpu(cpu, node);
+        }
+    }
+
     /// Tells the launcher this node's ports are open.
     pub fn ready(&self, name: &str) {
         println!("ready {name}");
+    }
+}
+
+/// Pins the calling thread to `cpu`; a warning where the system does not permit it.
+pub fn pin_to_cpu(cpu: usize, node: &str) {
+    // SAFETY: a zeroed cpu_set_t is valid; CPU_SET and sched_setaffinity get valid pointers
+    // and the set's true size.
+    unsafe {
+        let mut set: libc::cpu_set_t = std::mem::zeroed();
+        libc::CPU_SET(cpu, &mut set);
+        if libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set) != 0 {
+            tracing::warn!(
+                node,
+                cpu,
+                "CPU affinity not permitted here ({})",
+                std::io::Error::last_os_error()
+            );
+        }
+    }
+}
+
+/// The highest CPU this process may run on (where the lock-step run goes: CPU 0 takes most
+/// interrupts), or `None` if it cannot be told.
+pub fn last_allowed_cpu() -> Option<usize> {
+    // SAFETY: as in `pin_to_cpu`; CPU_ISSET reads the set filled in by the kernel.
+    unsafe {
+        let mut set: libc::cpu_set_t = std::mem::zeroed();
+        if libc::sched_getaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &mut set) != 0 {
+            return None;
+        }
+        (0..libc::CPU_SETSIZE as usize)
+            .rev()
+            .find(|&c| libc::CPU_ISSET(c, &set))
     }
 }
 

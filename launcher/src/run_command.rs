@@ -138,6 +138,9 @@ fn spawn(name: &'static str, bin: &str, o: &RunOptions) -> Result<(Running, Chil
     for i in impair {
         cmd.arg("--impair").arg(i);
     }
+    if let Some(cpu) = o.cpu {
+        cmd.arg("--cpu").arg(cpu.to_string());
+    }
     cmd.arg("--trigger").arg(match trigger {
         launcher::node::Trigger::Deadline => "deadline",
         launcher::node::Trigger::State => "state",
@@ -246,6 +249,8 @@ pub struct RunOptions<'a> {
     pub impair: &'a [String],
     pub trigger: launcher::node::Trigger,
     pub plant: PlantSide,
+    /// Lock-step: the CPU every node runs on.
+    pub cpu: Option<usize>,
 }
 
 pub fn run(o: &RunOptions) -> Result<ExitCode> {

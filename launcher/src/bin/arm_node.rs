@@ -23,6 +23,7 @@ fn main() -> Result<()> {
     let mut tick = 0;
     match shell.args.mode {
         Mode::Lockstep => {
+            shell.pin_lockstep("arm_ctrl");
             let wake = bus.listener(Wake::Arm)?;
             let (base, plant) = (bus.notifier(Wake::Base)?, bus.notifier(Wake::Plant)?);
             let ratio = u64::from(setup.ratio);

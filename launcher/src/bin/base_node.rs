@@ -62,6 +62,7 @@ fn main() -> Result<()> {
     let mut stale;
     match shell.args.mode {
         Mode::Lockstep => {
+            shell.pin_lockstep("base_ctrl");
             // Woken by the arm on update periods only; takes everything that came since.
             stale = Staleness::new("plant/state", stale_periods);
             let wake = bus.listener(Wake::Base)?;

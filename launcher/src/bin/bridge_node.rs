@@ -124,6 +124,7 @@ fn main() -> Result<()> {
     let start = Instant::now();
     let mut silent = false;
     if lockstep {
+        shell.pin_lockstep("bridge");
         // The schedule of `launcher sim`, the hardware stepping once per command: the plant
         // node's lock-step loop with the plant on the far side of the wire.
         let arm_wake = bus.notifier(Wake::Arm)?;

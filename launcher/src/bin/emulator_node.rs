@@ -36,6 +36,7 @@ fn main() -> Result<()> {
     launcher::node::realtime_setup("emulator");
     shell.ready("emulator");
     if lockstep {
+        shell.pin_lockstep("emulator");
         return lockstep_loop(&shell, &mut link, &mut emu);
     }
     let period = (t_m * 1e9) as u64;

@@ -81,6 +81,7 @@ fn main() -> Result<()> {
     let mut stats = LoopStats::new("passivity")?;
     match shell.args.mode {
         Mode::Lockstep => {
+            shell.pin_lockstep("passivity");
             let wake = bus.listener(Wake::Passivity)?;
             let next = bus.notifier(Wake::Plant)?;
             shell.ready("passivity");

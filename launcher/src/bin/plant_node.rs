@@ -65,6 +65,7 @@ fn main() -> Result<()> {
     let mut k = 0;
     match shell.args.mode {
         Mode::Lockstep => {
+            shell.pin_lockstep("plant");
             let arm_wake = bus.notifier(Wake::Arm)?;
             let pc_wake = bus.notifier(Wake::Passivity)?;
             let wake = bus.listener(Wake::Plant)?;
