@@ -4,69 +4,11 @@
 //! and what was expected, and leave no node process and no shared-memory file behind.
 #![allow(clippy::unwrap_used)]
 
+mod support;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn launcher() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_launcher"));
-    c.current_dir(repo()).stdin(Stdio::null());
-    c
-}
-
-/// Files of the run's prefix left in /dev/shm or under /tmp/iceoryx2.
-fn leftovers(prefix: &str) -> Vec<PathBuf> {
-    let mut found = Vec::new();
-    let mut dirs = vec![PathBuf::from("/dev/shm"), PathBuf::from("/tmp/iceoryx2")];
-    while let Some(d) = dirs.pop() {
-        let Ok(rd) = std::fs::read_dir(&d) else {
-            continue;
-        };
-        for e in rd.flatten() {
-            let p = e.path();
-            if e.file_name().to_string_lossy().starts_with(prefix) {
-                found.push(p.clone());
-            }
-            if p.is_dir() {
-                dirs.push(p);
-            }
-        }
-    }
-    found
-}
-
-/// Node processes whose command line names `prefix`.
-fn live_nodes(prefix: &str) -> Vec<u32> {
-    let mut pids = Vec::new();
-    for e in std::fs::read_dir("/proc").into_iter().flatten().flatten() {
-        let Ok(pid) = e.file_name().to_string_lossy().parse::<u32>() else {
-            continue;
-        };
-        let Ok(cmd) = std::fs::read(e.path().join("cmdline")) else {
-            continue;
-        };
-        let cmd = String::from_utf8_lossy(&cmd);
-        if cmd.contains("_node") && cmd.contains(prefix) {
-            pids.push(pid);
-        }
-    }
-    pids
-}
-
-fn wait_for(mut f: impl FnMut() -> bool, limit: Duration) -> bool {
-    let t0 = Instant::now();
-    while t0.elapsed() < limit {
-        if f() {
-            return true;
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    f()
-}
+use std::process::{Output, Stdio};
+use std::time::Duration;
+use support::*;
 
 /// What the scenario argument is.
 enum Input {
@@ -263,12 +205,6 @@ fn materialize(input: &Input, dir: &Path) -> PathBuf {
     };
     std::fs::write(&path, text).unwrap();
     path
-}
-
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("launcher-bad-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
 }
 
 fn stderr(o: &Output) -> String {

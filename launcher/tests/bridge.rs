@@ -4,24 +4,12 @@
 
 #![allow(clippy::unwrap_used)]
 
+mod support;
 use std::net::UdpSocket;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn prefix(tag: &str) -> String {
-    format!("t{}{tag}_", std::process::id())
-}
-
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("launcher-br-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
+use support::{leftovers, prefix, repo, temp_dir};
 
 /// Two loopback ports free right now.
 fn free_ports() -> (u16, u16) {
@@ -63,26 +51,6 @@ fn launcher_in(mode: &str, scenario: &Path, out: &Path, prefix: &str) -> Command
         .arg("--prefix")
         .arg(prefix);
     c
-}
-
-/// Files of the run's prefix left in /dev/shm or under /tmp/iceoryx2.
-fn leftovers(prefix: &str) -> Vec<PathBuf> {
-    let mut found = Vec::new();
-    let mut dirs = vec![PathBuf::from("/dev/shm"), PathBuf::from("/tmp/iceoryx2")];
-    while let Some(d) = dirs.pop() {
-        let Ok(rd) = std::fs::read_dir(&d) else {
-            continue;
-        };
-        for e in rd.flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                dirs.push(p);
-            } else if e.file_name().to_string_lossy().starts_with(prefix) {
-                found.push(p);
-            }
-        }
-    }
-    found
 }
 
 /// Pids of node processes named `bin` whose command line names `prefix`.

@@ -162,11 +162,14 @@ fn realtime_run_with_impaired_base_links_delays_and_drops_on_wall_time() {
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let s = summary(&out);
     assert!(s["stopped"].is_null(), "{s}");
-    // The plant takes every PC command off the transport; 2 % of them are lost.
+    // The plant takes every PC command off the transport; 2 % of them are lost. (How many
+    // the observer publishes depends on how often it found a fresh state in time: wall time,
+    // so only the loss ratio is asserted.)
     let ch = &s["inputs"]["channels"]["pc_to_plant"];
     let (sent, lost) = (ch["sent"].as_u64().unwrap(), ch["lost"].as_u64().unwrap());
-    assert!(sent > 2500 && lost > 0 && lost < sent / 20, "{ch}");
-    // The plant holds base commands at least 50 ms old once they flow.
+    let ratio = lost as f64 / sent as f64;
+    assert!(sent > 1000 && (0.005..0.05).contains(&ratio), "{ch}");
+    // The plant holds base commands 50 ms old once they flow.
     let csv = std::fs::read_to_string(out.join("recording.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let age = header
@@ -180,10 +183,13 @@ fn realtime_run_with_impaired_base_links_delays_and_drops_on_wall_time() {
         .filter(|&a| a >= 0)
         .collect();
     assert!(!ages.is_empty());
+    // Ages count the plant's periods; a plant that fell behind the wall clock and catches up
+    // counts fewer than 50 in 50 ms, so most, not all, are asserted.
+    let old_enough = ages.iter().filter(|&&a| a >= 50).count();
     assert!(
-        ages.iter().all(|&a| a >= 50),
-        "min age {:?}",
-        ages.iter().min()
+        old_enough * 10 >= ages.len() * 9,
+        "{old_enough} of {}",
+        ages.len()
     );
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     let _ = std::fs::remove_dir_all(&out);

@@ -15,14 +15,14 @@ pub fn prefix(tag: &str) -> String {
 }
 
 pub fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("launcher-mp-{tag}-{}", std::process::id()));
+    let d = std::env::temp_dir().join(format!("launcher-test-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     d
 }
 
 pub fn launcher() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_launcher"));
-    c.current_dir(repo());
+    c.current_dir(repo()).stdin(Stdio::null());
     c
 }
 
