@@ -122,6 +122,18 @@ const TOPICS: [Topic; 5] = [
             ("ee_ypr", Arr(3), "end-effector orientation error (rad)"),
             ("ee_pos_norm", Num, "norm of ee_pos (m)"),
             ("kinetic_energy", Num, "kinetic energy of the robot (J)"),
+            (
+                "arm_cmd_age_ticks",
+                Num,
+                "periods since the arm command the plant holds was sent (-1: none yet)",
+            ),
+            ("base_cmd_age_ticks", Num, "the same for the base command"),
+            ("pc_cmd_age_ticks", Num, "the same for the PC command"),
+            (
+                "safe_state_mask",
+                Int,
+                "inputs in the safe state: bit 0 arm, 1 base, 2 passivity",
+            ),
         ],
     },
 ];
@@ -376,6 +388,10 @@ fn write_message(i: usize, t: &Tick, buf: &mut Vec<u8>) {
             j.arr("ee_ypr", &t.ee_err.ypr);
             j.num("ee_pos_norm", t.ee_err.pos.norm());
             j.num("kinetic_energy", t.kinetic_energy);
+            j.num("arm_cmd_age_ticks", t.cmd_age[0] as f64);
+            j.num("base_cmd_age_ticks", t.cmd_age[1] as f64);
+            j.num("pc_cmd_age_ticks", t.cmd_age[2] as f64);
+            j.int("safe_state_mask", u64::from(t.safe_mask));
         }
     }
     j.end();
