@@ -1,5 +1,6 @@
-//! The bridge's per-cycle cost: encode a packet, decode it, and one full cycle of the bridge
-//! side (encode and send a command, receive and check a state) over loopback UDP.
+//! The bridge's per-cycle cost: encode a packet, decode it, one full cycle of the bridge side
+//! (encode and send a command, receive and check a state) over loopback UDP, and the delay
+//! compensation's roll-out over a 10-period round trip (5 ms each way at 1 kHz).
 
 #![allow(clippy::unwrap_used)]
 
@@ -70,6 +71,33 @@ fn bench(c: &mut Criterion) {
         })
     });
     assert_eq!(bridge.counts().rejected(), 0);
+
+    // One prediction per period: ten RK4 steps of the paper robot under the commands in flight.
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/satellite_lwr.urdf");
+    let model = model::Model::from_urdf_file(urdf, &model::ModelOptions::default()).unwrap();
+    let mut measured =
+        plant::PlantUnit::new(model.clone(), plant::PlantState::rest(&model), 1e-3, true).message();
+    measured.q = [0.0, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0];
+    let mut pred = bridge::Predictor::new(model, 1e-3, 50);
+    let tau = CommandMsg {
+        tau: [1.0, -2.0, 0.5, 1.5, -0.3, 0.2, 0.1],
+        ..CommandMsg::default()
+    };
+    let mut n = 100u64;
+    for p in 0..n {
+        pred.sent(1000 + p, p, tau);
+    }
+    c.bench_function("predict_10_periods", |b| {
+        b.iter(|| {
+            // Each call a new tick, the echo ten periods back: a 10-step roll-out.
+            measured.tick = n;
+            pred.sent(1000 + n, n, tau);
+            let out = pred.predict(&measured, 1000 + n - 10, 0, n + 1).unwrap();
+            n += 1;
+            black_box(out)
+        })
+    });
+    assert_eq!(pred.stats().horizon_max_periods, 10);
 }
 
 criterion_group!(benches, bench);

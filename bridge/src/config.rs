@@ -21,6 +21,27 @@ pub struct BridgeConfig {
     /// Bridge side: without a valid state for this long (s) the bridge gives up and exits with
     /// an error, which stops the run.
     pub hardware_timeout_s: f64,
+    /// What the bridge publishes as `plant/state` in real time: the measurement rolled forward
+    /// over the commands in flight (`"model"`, [`crate::Predictor`]), or the raw measurement
+    /// (`"off"`). Without delay on the link the two are the same message.
+    pub prediction: Prediction,
+    /// The longest round trip (periods `T_m`) the predictor rolls over; a longer one stops the
+    /// run with an error. Each period costs one RK4 step (about 6-8 us here) per cycle.
+    pub max_prediction_periods: u32,
+    /// Emulator only: its robot's arm links are this many times as heavy (mass and inertia)
+    /// as the scenario's model, which the controllers and the predictor use: a model error to
+    /// test the prediction against. 1 in normal use.
+    pub emulator_mass_scale: f64,
+}
+
+/// The bridge's delay compensation ([`BridgeConfig::prediction`]).
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Prediction {
+    /// Publish the state predicted for the moment the next command acts.
+    Model,
+    /// Publish each measurement as it arrives.
+    Off,
 }
 
 impl Default for BridgeConfig {
@@ -31,6 +52,9 @@ impl Default for BridgeConfig {
             link_delay_s: 0.0,
             command_timeout_periods: 50,
             hardware_timeout_s: 1.0,
+            prediction: Prediction::Model,
+            max_prediction_periods: 50,
+            emulator_mass_scale: 1.0,
         }
     }
 }
@@ -56,6 +80,21 @@ impl BridgeConfig {
                 "`command_timeout_periods` must exceed the round trip of {round_trip} periods, got {}",
                 self.command_timeout_periods
             ));
+        }
+        let m = self.max_prediction_periods;
+        if !(1..=1000).contains(&m) {
+            return Err(format!(
+                "`max_prediction_periods` must be within 1 and 1000, got {m}"
+            ));
+        }
+        if self.prediction == Prediction::Model && round_trip > u64::from(m) {
+            return Err(format!(
+                "`max_prediction_periods` must cover the round trip of {round_trip} periods that `link_delay_s` makes, got {m}"
+            ));
+        }
+        let k = self.emulator_mass_scale;
+        if !(k.is_finite() && k > 0.0) {
+            return Err(format!("`emulator_mass_scale` must be positive, got {k}"));
         }
         if self.bridge_addr == self.hardware_addr {
             return Err("`hardware_addr` must differ from `bridge_addr`".into());

@@ -70,18 +70,7 @@ impl Emulator {
                 }
             }
         };
-        self.plant.set_arm(&ArmCommand {
-            tau: cmd.tau,
-            ..ArmCommand::default()
-        });
-        self.plant.set_base(&BaseCommand {
-            f_b: cmd.base_wrench,
-            ..BaseCommand::default()
-        });
-        self.plant.set_pc(&PcCommand {
-            f_pc: cmd.pc_wrench,
-            ..PcCommand::default()
-        });
+        actuate(&mut self.plant, &cmd);
         self.applied = cmd;
         self.plant.step();
         health
@@ -99,4 +88,21 @@ impl Emulator {
     pub fn plant(&self) -> &PlantUnit {
         &self.plant
     }
+}
+
+/// Hands command `c` to the actuators of `plant` for the coming period: joint torques, base
+/// wrench, and the PC wrench added to it (the hardware contract's reading of a command).
+pub(crate) fn actuate(plant: &mut PlantUnit, c: &CommandMsg) {
+    plant.set_arm(&ArmCommand {
+        tau: c.tau,
+        ..ArmCommand::default()
+    });
+    plant.set_base(&BaseCommand {
+        f_b: c.base_wrench,
+        ..BaseCommand::default()
+    });
+    plant.set_pc(&PcCommand {
+        f_pc: c.pc_wrench,
+        ..PcCommand::default()
+    });
 }

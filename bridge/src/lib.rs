@@ -14,14 +14,16 @@ mod delay_queue;
 mod emulator;
 mod link;
 mod link_watchdog;
+mod predictor;
 mod sequence;
 pub mod wire;
 
-pub use config::{BridgeConfig, LINK_DELAY_ENV};
+pub use config::{BridgeConfig, LINK_DELAY_ENV, Prediction};
 pub use delay_queue::DelayQueue;
 pub use emulator::Emulator;
 pub use link::{Gate, Link, LinkCounts};
 pub use link_watchdog::{LinkHealth, LinkWatchdog};
+pub use predictor::{PredictError, PredictionStats, Predictor};
 pub use sequence::{SeqTracker, WINDOW};
 pub use wire::{CommandMsg, Kind, Packet, Payload, StateMsg, WireError};
 

@@ -188,6 +188,22 @@ pub struct Header {
     pub echo_recv_ns: u64,
 }
 
+impl Header {
+    /// Whole periods of `period_ns` from the sender's receipt of the echoed packet to this
+    /// packet's `send_ns`, rounded (both on the sender's clock): for a state, how many periods
+    /// the echoed command had already acted before the step that produced it (0: it acted for
+    /// the first time). The bridge's predictor needs it when commands do not arrive every
+    /// period.
+    pub fn echo_age_periods(&self, period_ns: u64) -> u64 {
+        let d = i128::from(self.send_ns) - i128::from(self.echo_recv_ns);
+        if d <= 0 || period_ns == 0 || self.echo_recv_ns == 0 {
+            return 0;
+        }
+        let p = i128::from(period_ns);
+        u64::try_from((d + p / 2) / p).unwrap_or(u64::MAX)
+    }
+}
+
 /// The two payloads; the variant index is the kind field.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Payload {
@@ -358,6 +374,22 @@ mod tests {
         let crc = crc32fast::hash(&body);
         body.extend_from_slice(&crc.to_le_bytes());
         body
+    }
+
+    #[test]
+    fn echo_age_counts_whole_periods_on_the_senders_clock() {
+        let h = |send_ns, echo_recv_ns| Header {
+            send_ns,
+            echo_recv_ns,
+            ..Header::default()
+        };
+        // Received just after the deadline the state is stamped with: acted for the first time.
+        assert_eq!(h(5_000_000, 5_000_040).echo_age_periods(1_000_000), 0);
+        assert_eq!(h(8_000_000, 5_000_040).echo_age_periods(1_000_000), 3);
+        assert_eq!(h(8_600_000, 5_000_000).echo_age_periods(1_000_000), 4);
+        // Nothing received yet, or no period: 0.
+        assert_eq!(h(8_000_000, 0).echo_age_periods(1_000_000), 0);
+        assert_eq!(h(8_000_000, 1).echo_age_periods(0), 0);
     }
 
     #[test]

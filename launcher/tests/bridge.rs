@@ -11,6 +11,15 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 use support::{leftovers, prefix, repo, temp_dir};
 
+/// One run of this file at a time: each is a set of real-time processes, and on two cores a
+/// second set starting beside it (or the 60 s test's simulation) stalls its loops by several
+/// periods, which the paper's arm gains do not survive. What these tests check is the bridge,
+/// not how the stack shares a crowded machine.
+fn machine() -> std::sync::MutexGuard<'static, ()> {
+    static MACHINE: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    MACHINE.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 /// Two loopback ports free right now.
 fn free_ports() -> (u16, u16) {
     let a = UdpSocket::bind("127.0.0.1:0").unwrap();
@@ -53,6 +62,18 @@ fn launcher_in(mode: &str, scenario: &Path, out: &Path, prefix: &str) -> Command
     c
 }
 
+/// `launcher sim` of `scenario` into `out`, to completion.
+fn sim(scenario: &Path, out: &Path) {
+    let s = Command::new(env!("CARGO_BIN_EXE_launcher"))
+        .arg("sim")
+        .arg(scenario)
+        .args(["--no-figures", "--out"])
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
+}
+
 /// Pids of node processes named `bin` whose command line names `prefix`.
 fn node_pids(bin: &str, prefix: &str) -> Vec<i32> {
     let mut pids = Vec::new();
@@ -72,7 +93,8 @@ fn node_pids(bin: &str, prefix: &str) -> Vec<i32> {
 }
 
 #[test]
-fn bridge_and_emulator_run_the_paper_scenario_and_garbage_never_gets_in() {
+fn bridge_and_emulator_run_the_paper_scenario_on_its_events_and_garbage_never_gets_in() {
+    let _machine = machine();
     let out = temp_dir("run");
     let ports = free_ports();
     let sc = scenario(3.0, &out, ports, "");
@@ -90,7 +112,9 @@ fn bridge_and_emulator_run_the_paper_scenario_and_garbage_never_gets_in() {
             std::thread::sleep(Duration::from_millis(5));
         }
     });
+    // The arm and the observer woken by the bridge's event (`--trigger state`).
     let o = launcher(&sc, &out, &p)
+        .args(["--trigger", "state"])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .output()
@@ -102,12 +126,16 @@ fn bridge_and_emulator_run_the_paper_scenario_and_garbage_never_gets_in() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_ne!(summary["verdict"], "diverged", "{summary:#}");
-    assert!(summary["trip"].is_null(), "{summary:#}");
+    assert!(summary["stopped"].is_null(), "{summary:#}");
     assert_eq!(summary["mode"], "realtime");
     let link = &summary["inputs"]["link"];
     assert!(link["accepted"].as_u64().unwrap() >= 2900, "{link}");
     assert!(link["wrong_source"].as_u64().unwrap() > 100, "{link}");
     assert!(summary["timing"]["emulator"]["cycles"].as_u64().unwrap() > 2900);
+    // Each state the bridge published woke the arm (with no event it would wait forever).
+    let arm = &summary["timing"]["arm_ctrl"];
+    let answered = arm["cycles"].as_u64().unwrap() - arm["deadline_misses"].as_u64().unwrap();
+    assert!(answered > 2500, "{arm}");
     let rows = std::fs::read_to_string(out.join("recording.csv"))
         .unwrap()
         .lines()
@@ -120,6 +148,7 @@ fn bridge_and_emulator_run_the_paper_scenario_and_garbage_never_gets_in() {
 
 #[test]
 fn a_silent_hardware_stops_the_run_with_a_named_error() {
+    let _machine = machine();
     let out = temp_dir("silent");
     let sc = scenario(20.0, &out, free_ports(), "hardware_timeout_s = 0.3");
     let p = prefix("bs");
@@ -164,17 +193,11 @@ fn a_silent_hardware_stops_the_run_with_a_named_error() {
 
 #[test]
 fn lockstep_through_the_wire_records_exactly_what_the_simulation_records() {
+    let _machine = machine();
     let (sim_out, run_out) = (temp_dir("lsim"), temp_dir("lrun"));
     let sc = scenario(2.0, &run_out, free_ports(), "");
     let p = prefix("bl");
-    let s = Command::new(env!("CARGO_BIN_EXE_launcher"))
-        .arg("sim")
-        .arg(&sc)
-        .args(["--no-figures", "--out"])
-        .arg(&sim_out)
-        .output()
-        .unwrap();
-    assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
+    sim(&sc, &sim_out);
     let r = launcher_in("lockstep", &sc, &run_out, &p).output().unwrap();
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let a = std::fs::read(sim_out.join("recording.csv")).unwrap();
@@ -192,6 +215,7 @@ fn lockstep_through_the_wire_records_exactly_what_the_simulation_records() {
 
 #[test]
 fn a_frozen_bridge_puts_the_robot_into_its_safe_state_until_commands_resume() {
+    let _machine = machine();
     let out = temp_dir("frozen");
     let sc = scenario(3.0, &out, free_ports(), "command_timeout_periods = 20");
     let p = prefix("bf");
@@ -219,7 +243,7 @@ fn a_frozen_bridge_puts_the_robot_into_its_safe_state_until_commands_resume() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let emu = &summary["timing"]["emulator"];
-    assert!(emu["watchdog_trips"].as_u64().unwrap() >= 1, "{emu}");
+    assert!(emu["watchdog_trips"].as_u64().unwrap() >= 1, "{summary:#}");
     // 300 ms frozen, less the 20 periods of the timeout: about 280 periods of safe state.
     let safe = emu["safe_state_periods"].as_u64().unwrap();
     assert!(
@@ -234,4 +258,79 @@ fn a_frozen_bridge_puts_the_robot_into_its_safe_state_until_commands_resume() {
     );
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// End-effector and base position errors (m) at the end of a run.
+fn final_errors(summary: &serde_json::Value) -> [f64; 4] {
+    let f = |g: &str, k: &str| summary[g][k].as_f64().unwrap();
+    [
+        f("ee_error", "final_pos"),
+        f("ee_error", "final_rot"),
+        f("base_error", "final_pos"),
+        f("base_error", "final_rot"),
+    ]
+}
+
+#[test]
+fn a_5_ms_link_with_prediction_ends_where_the_simulation_ends_and_without_it_diverges() {
+    let _machine = machine();
+    // The acceptance: the paper scenario, all 60 s, in real time, 5 ms added each way
+    // (a 10 ms round trip). Only the final errors compare: on the way, the base controller's
+    // free-running 2 Hz phase against the robot's start moves the runs apart by up to 10 % of
+    // the initial error, with or without delay.
+    let (sim_out, out, raw_out) = (temp_dir("dsim"), temp_dir("dpred"), temp_dir("draw"));
+    let sc = scenario(60.0, &out, free_ports(), "link_delay_s = 0.005");
+    sim(&sc, &sim_out);
+    let sim = support::summary(&sim_out);
+    assert_eq!(sim["verdict"], "converged");
+
+    let p = prefix("bd");
+    let o = launcher(&sc, &out, &p).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let run = support::summary(&out);
+    assert!(run["stopped"].is_null(), "{run:#}");
+    assert_eq!(run["verdict"], "converged", "{run:#}");
+    let pred = &run["inputs"]["prediction"];
+    // The round trip is 10 periods; the model is the robot's own, so each prediction matches
+    // the measurement of its tick far below anything the controllers notice.
+    assert!(pred["predicted"].as_u64().unwrap() > 55_000, "{pred}");
+    assert!(
+        pred["horizon_max_periods"].as_u64().unwrap() >= 10,
+        "{pred}"
+    );
+    let mean = pred["horizon_mean_periods"].as_f64().unwrap();
+    assert!((9.5..10.5).contains(&mean), "{pred}");
+    assert!(
+        pred["joint_error_max_rad"].as_f64().unwrap() < 1e-3,
+        "{pred}"
+    );
+    let initial = sim["ee_error"]["initial_pos"].as_f64().unwrap();
+    for (a, b) in final_errors(&sim).iter().zip(final_errors(&run)) {
+        assert!(
+            (a - b).abs() <= 0.01 * initial,
+            "sim {a} vs bridge {b}: {run:#}"
+        );
+    }
+    assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
+
+    // The same link with the controllers seeing raw measurements: the divergence guard stops
+    // the run within a fraction of a second (a finished run with its verdict, exit status 0).
+    let raw = scenario(
+        3.0,
+        &raw_out,
+        free_ports(),
+        "link_delay_s = 0.005\nprediction = \"off\"",
+    );
+    let p = prefix("bo");
+    let o = launcher(&raw, &raw_out, &p).output().unwrap();
+    let run = support::summary(&raw_out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(run["verdict"], "diverged", "{run:#}");
+    assert!(run["stopped"]["signal"].is_string(), "{run:#}");
+    assert!(run["simulated_s"].as_f64().unwrap() < 1.0, "{run:#}");
+    assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
+    assert!(node_pids("_node", &p).is_empty());
+    for d in [sim_out, out, raw_out] {
+        let _ = std::fs::remove_dir_all(&d);
+    }
 }

@@ -58,6 +58,15 @@ impl PlantUnit {
         self.tick
     }
 
+    /// Puts the robot at the state of message `m` (its tick, configuration, velocity and the
+    /// PC wrench it reports), without allocating: the bridge's predictor starts each roll-out
+    /// from the newest measurement this way.
+    pub fn reset_to(&mut self, m: &PlantState) {
+        self.state.set_from_message(m);
+        self.tick = m.tick;
+        self.pc_applied = m.pc_applied;
+    }
+
     /// Latest commands; each is held until the next one arrives.
     pub fn set_arm(&mut self, c: &ArmCommand) {
         self.arm = *c;

@@ -3,7 +3,7 @@
 use crate::{PoseErrors, pose_errors};
 use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
 use model::{Configuration, Data, forward_kinematics, kinetic_energy};
-use nalgebra::{DVector, Quaternion, UnitQuaternion};
+use nalgebra::DVector;
 use plant::{Input, InputGuard, PlantUnit, SafeEvent};
 use scenario::{Channel, Setup};
 use transport::{ChannelCounts, Clock, ImpairedChannel};
@@ -56,8 +56,7 @@ pub struct TickMaker<'a> {
     setup: &'a Setup,
     data: Data,
     /// The configuration and velocity of a state known only by its message (the bridge).
-    cfg: Configuration,
-    nu: DVector<f64>,
+    from_message: plant::PlantState,
 }
 
 impl<'a> TickMaker<'a> {
@@ -65,8 +64,7 @@ impl<'a> TickMaker<'a> {
         Self {
             setup,
             data: Data::new(&setup.model),
-            cfg: setup.initial.cfg.clone(),
-            nu: setup.initial.nu.clone(),
+            from_message: setup.initial.clone(),
         }
     }
 
@@ -115,21 +113,7 @@ impl<'a> TickMaker<'a> {
         pc: PcCommand,
         (applied_base, applied_pc): (&BaseCommand, &PcCommand),
     ) -> Tick {
-        self.cfg.base_pos = state.base_pos.into();
-        let [w, x, y, z] = state.base_quat;
-        let quat = Quaternion::new(w, x, y, z);
-        // Kept bit for bit when it is a unit quaternion (as the plant sends it).
-        self.cfg.base_quat = if (quat.norm_squared() - 1.0).abs() < 1e-12 {
-            UnitQuaternion::new_unchecked(quat)
-        } else {
-            UnitQuaternion::new_normalize(quat)
-        };
-        self.cfg.q.copy_from_slice(&state.q);
-        let twist = state.base_twist();
-        self.nu.fixed_rows_mut::<6>(0).copy_from_slice(&twist);
-        self.nu
-            .rows_mut(6, state.dq.len())
-            .copy_from_slice(&state.dq);
+        self.from_message.set_from_message(&state);
         let pc_applied = if self.setup.pc_fast() {
             applied_pc.f_pc
         } else {
@@ -140,7 +124,7 @@ impl<'a> TickMaker<'a> {
         Self::build(
             self.setup,
             &mut self.data,
-            (&self.cfg, &self.nu),
+            (&self.from_message.cfg, &self.from_message.nu),
             state,
             (arm, base, pc),
             (base_wrench, pc_applied),

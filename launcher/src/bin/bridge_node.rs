@@ -1,10 +1,13 @@
 //! The bridge node: takes the plant's place on the bus and talks to the robot over UDP.
 //!
-//! It publishes every valid state packet from the hardware as `plant/state` the moment it
-//! arrives, and at the [`bridge::SEND_PHASES`] of each `T_m` (after the controllers have
-//! published) sends the latest commands to the hardware when they are new, which applies them
-//! from its next period on, as the simulated plant does. Nothing that fails the link's checks reaches the
-//! bus. It records the run (the files of `launcher sim`) from what it sees: each state with the
+//! The moment valid states arrive from the hardware it publishes the newest as `plant/state`:
+//! with `[bridge] prediction = "model"` (the default) the state rolled forward over the
+//! commands still in flight ([`bridge::Predictor`]), so that a delay on the link does not
+//! enter the controllers' loops; with `"off"` the measurement itself. At the
+//! [`bridge::SEND_PHASES`] of each `T_m` (after the controllers have published) it sends the
+//! latest commands to the hardware when they are new, which applies them from its next period
+//! on, as the simulated plant does. Nothing that fails the link's checks reaches the bus. It
+//! records the run (the files of `launcher sim`) from what it measured: each state with the
 //! commands sent in the period it arrived in. It ends after the scenario's periods, or with an
 //! error when the hardware has been silent for `hardware_timeout_s`.
 //!
@@ -13,7 +16,7 @@
 
 use anyhow::{Context, Result, bail};
 use bridge::{CommandMsg, Kind, Payload, wire};
-use launcher::node::{Mode, NodeShell, POLL};
+use launcher::node::{Mode, NodeShell, POLL, Trigger};
 use launcher::plant_inputs::{PlantInputs, Taken};
 use messages::PlantState;
 use sim::{RunFiles, TickMaker, guard};
@@ -22,6 +25,10 @@ use transport::{Bus, LoopStats, PLANT_FROM_ARM, PLANT_FROM_PASSIVITY, Wake, dead
 
 /// A lock-step period that takes longer than this means a peer is gone.
 const PEER_TIMEOUT: Duration = Duration::from_secs(5);
+
+/// Predictions in a row that may fail for a round trip longer than the predictor rolls
+/// before the run stops (a tenth of a second of states at 1 kHz).
+const TOO_LONG_LIMIT: u32 = 100;
 
 /// How long the bridge waits for the hardware's first state before giving up.
 const STARTUP_TIMEOUT_NS: u64 = 10_000_000_000;
@@ -123,6 +130,8 @@ fn main() -> Result<()> {
     shell.ready("bridge");
     let start = Instant::now();
     let mut silent = false;
+    let mut prediction = None;
+    let mut skipped_periods = 0;
     if lockstep {
         shell.pin_lockstep("bridge");
         // The schedule of `launcher sim`, the hardware stepping once per command: the plant
@@ -203,6 +212,23 @@ fn main() -> Result<()> {
         // what the last send point sent (recorded with the state of its period).
         let mut current = pending;
         let mut sent = Taken::default();
+        // The state the controllers see: the measurement rolled over the commands in flight.
+        // With `--trigger state` the arm and the observer answer the bus's event, as with the
+        // plant node.
+        let events = match shell.args.trigger {
+            Trigger::State => Some((bus.notifier(Wake::Arm)?, bus.notifier(Wake::Passivity)?)),
+            Trigger::Deadline => None,
+        };
+        let mut skipped = 0u64;
+        // Predictions in a row that the round trip made impossible (published as measured).
+        let mut too_long = 0u32;
+        let mut predictor = (cfg.prediction == bridge::Prediction::Model).then(|| {
+            bridge::Predictor::new(
+                setup.model.clone(),
+                t_m,
+                u64::from(cfg.max_prediction_periods),
+            )
+        });
         while !shell.stopped() {
             let wake = link.next_due().map_or(next, |d| d.min(next));
             let now = deadline::now_ns();
@@ -212,9 +238,16 @@ fn main() -> Result<()> {
             let now = deadline::now_ns();
             link.flush(now);
             let mut done = false;
-            while let Some(s) = link.recv(now).and_then(state_of) {
-                let m = publish(&s)?;
-                current = Some(m);
+            // Every state that arrived is recorded; only the newest goes to the controllers
+            // (after a late wake-up several come at once, and the older ones are superseded).
+            let mut newest = None;
+            while let Some(p) = link.recv(now) {
+                let Payload::State(s) = p.payload else {
+                    continue;
+                };
+                let mut m = s.to_plant();
+                m.stamp_ns = deadline::now_ns();
+                newest = Some((m, s.status, p.header));
                 last_state_ns = now;
                 if s.status != status {
                     if s.status & wire::STATUS_SAFE != 0 {
@@ -236,6 +269,46 @@ fn main() -> Result<()> {
                     }
                 }
             }
+            if let Some((m, robot_status, header)) = newest {
+                // The next command goes out in the period that `period_start` begins (the
+                // last send point of a period moves it on).
+                let shown = match predictor.as_mut() {
+                    Some(pr) if robot_status == 0 => {
+                        match pr.predict(
+                            &m,
+                            header.echo_send_ns,
+                            header.echo_age_periods(period),
+                            period_start / period,
+                        ) {
+                            Ok(shown) => {
+                                too_long = 0;
+                                shown
+                            }
+                            // Once (a stall, a burst) the measurement goes out as it is; a
+                            // round trip that stays too long stops the run.
+                            Err(e) => {
+                                too_long += 1;
+                                if too_long >= TOO_LONG_LIMIT {
+                                    return Err(e).context(format!(
+                                        "delay compensation, {TOO_LONG_LIMIT} states in a row"
+                                    ));
+                                }
+                                Some(pr.pass(&m))
+                            }
+                        }
+                    }
+                    Some(pr) => Some(pr.pass(&m)),
+                    None => Some(m),
+                };
+                if let Some(shown) = shown {
+                    state_out.send(&shown)?;
+                    if let Some((arm, pc)) = &events {
+                        arm.notify()?;
+                        pc.notify()?;
+                    }
+                    current = Some(shown);
+                }
+            }
             if done {
                 break;
             }
@@ -253,6 +326,9 @@ fn main() -> Result<()> {
                     let (a, b, p) = taken.commands;
                     let c = CommandMsg::from_bus(&a, &b, &p, pc_fast);
                     link.send(Payload::Command(c), next);
+                    if let Some(pr) = predictor.as_mut() {
+                        pr.sent(next, period_start / period, c);
+                    }
                 }
                 sent = taken;
             }
@@ -273,9 +349,20 @@ fn main() -> Result<()> {
             }
             stats.cycle(next, woke, deadline::now_ns(), period);
             period_start += period;
+            // Woken a whole period late or more (the host stalled): go on from the current
+            // period. Replaying the missed send points back to back would send stale commands
+            // stamped with past deadlines, and tell the predictor they went out on time.
+            let late = deadline::now_ns().saturating_sub(period_start);
+            if late >= period {
+                let missed = late / period;
+                period_start += missed * period;
+                skipped += missed;
+            }
             phase = 0;
             next = period_start + phases[0];
         }
+        prediction = predictor.map(|p| *p.stats());
+        skipped_periods = skipped;
     }
     let Recording {
         files, last, trip, ..
@@ -290,6 +377,10 @@ fn main() -> Result<()> {
     let mut timing = stats.to_json();
     if let Some(obj) = timing.as_object_mut() {
         obj.insert("link".into(), serde_json::to_value(link.counts())?);
+        if let Some(p) = &prediction {
+            obj.insert("prediction".into(), serde_json::to_value(p)?);
+        }
+        obj.insert("skipped_periods".into(), skipped_periods.into());
     }
     files
         .finish(
@@ -299,6 +390,9 @@ fn main() -> Result<()> {
             Some(("inputs", {
                 let mut v = inputs.report();
                 v["link"] = serde_json::to_value(link.counts())?;
+                if let Some(p) = &prediction {
+                    v["prediction"] = serde_json::to_value(p)?;
+                }
                 v
             })),
         )

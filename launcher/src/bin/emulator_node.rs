@@ -25,8 +25,20 @@ fn main() -> Result<()> {
         cfg.in_flight(t_m),
     )
     .with_context(|| format!("binding the hardware address {}", cfg.hardware_addr))?;
+    // The robot the emulator plays: the scenario's, or one whose arm is heavier or lighter
+    // than the model the controllers and the bridge's predictor use (`emulator_mass_scale`).
+    let mut robot = setup.model.clone();
+    if cfg.emulator_mass_scale != 1.0 {
+        for body in robot.bodies.iter_mut().skip(1) {
+            body.inertia.scale(cfg.emulator_mass_scale);
+        }
+        tracing::warn!(
+            scale = cfg.emulator_mass_scale,
+            "the emulated arm's masses and inertias differ from the model's"
+        );
+    }
     let mut emu = Emulator::new(
-        setup.model.clone(),
+        robot,
         setup.initial.clone(),
         t_m,
         plant::SafeState::default(),

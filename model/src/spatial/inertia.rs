@@ -40,6 +40,14 @@ impl Inertia {
         }
     }
 
+    /// The same body with its density multiplied by `s`: mass, first and second moments all
+    /// scale by `s`, the centre of mass stays (a model-error knob for the hardware emulator).
+    pub fn scale(&mut self, s: f64) {
+        self.mass *= s;
+        self.h *= s;
+        self.io *= s;
+    }
+
     /// Centre of mass, `None` for a massless body.
     pub fn com(&self) -> Option<Vector3<f64>> {
         (self.mass > 0.0).then(|| self.h / self.mass)
