@@ -183,6 +183,30 @@ const CASES: &[Case] = &[
         input: Input::Missing,
         expect: &["cannot read", "No such file"],
     },
+    Case {
+        name: "unknown bridge prediction",
+        input: Input::Edit("[record]", "[bridge]\nprediction = \"smith\"\n\n[record]"),
+        expect: &["prediction", "unknown variant `smith`", "`model` or `off`"],
+    },
+    Case {
+        name: "bridge prediction shorter than the link's round trip",
+        input: Input::Edit(
+            "[record]",
+            "[bridge]\nlink_delay_s = 0.04\ncommand_timeout_periods = 100\n\n[record]",
+        ),
+        expect: &[
+            "`bridge.max_prediction_periods`",
+            "round trip of 82 periods",
+        ],
+    },
+    Case {
+        name: "negative emulator mass scale",
+        input: Input::Edit(
+            "[record]",
+            "[bridge]\nemulator_mass_scale = -1.0\n\n[record]",
+        ),
+        expect: &["`bridge.emulator_mass_scale`", "must be positive"],
+    },
 ];
 
 /// Writes the case's scenario (and robot) under `dir` and returns the scenario's path.
