@@ -115,19 +115,9 @@ impl StateMsg {
         }
     }
 
+    /// Every number finite: the bus message's check, as the two carry the same numbers.
     fn is_finite(&self) -> bool {
-        self.t_s.is_finite()
-            && [
-                &self.base_pos[..],
-                &self.base_quat,
-                &self.q,
-                &self.base_vel,
-                &self.base_omega,
-                &self.dq,
-                &self.pc_applied,
-            ]
-            .iter()
-            .all(|s| s.iter().all(|x| x.is_finite()))
+        self.to_plant().is_finite()
     }
 }
 
