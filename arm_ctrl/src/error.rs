@@ -18,6 +18,9 @@ pub enum ParamError {
     /// Full gain matrix with a negative eigenvalue; `value` is the smallest eigenvalue.
     #[error("`{field}` must be positive semi-definite, smallest eigenvalue is {value}")]
     NotPositiveSemiDefinite { field: String, value: f64 },
+    /// A choice between keys made wrongly (both given, neither, or a bad value).
+    #[error("`{field}` {what}")]
+    Choice { field: String, what: String },
 }
 
 /// Shape mismatch between `J_m` (must be 6 × n) and the torque buffer (length n) in eq. (7).

@@ -2,7 +2,7 @@
 //! unknown keys are errors.
 
 use crate::Channels;
-use arm_ctrl::PdGainsConfig;
+use arm_ctrl::{ArmGainsConfig, PdGainsConfig};
 use passivity::PassivityConfig;
 use plant::SafeState;
 use serde::{Deserialize, Serialize};
@@ -29,9 +29,10 @@ pub struct ScenarioFile {
     /// Base controller period `T_b = n T_m` (s), `n` a positive integer.
     pub t_b_s: f64,
     pub initial: Initial,
-    /// Cartesian PD of the end effector, eq. (8): `kp` (N/m x3, N m/rad x3), `kd` (N s/m x3,
-    /// N m s/rad x3), world axes.
-    pub arm: PdGainsConfig,
+    /// Cartesian PD of the end effector, eq. (8): `kp` (N/m x3, N m/rad x3) and either `kd`
+    /// (N s/m x3, N m s/rad x3) or `damping_ratio` (`K_D` from the operational-space inertia),
+    /// world axes.
+    pub arm: ArmGainsConfig,
     /// PD of the base, eq. (9), same units.
     pub base: PdGainsConfig,
     /// Passivity observer and controller, eqs. (19)-(22).

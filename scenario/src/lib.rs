@@ -8,11 +8,14 @@
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+mod arm_gains;
+mod arm_loop;
 mod channels;
 mod error;
 mod file;
 mod setup;
 
+pub use arm_loop::{ArmLoopReport, analyse as analyse_arm_loop};
 pub use channels::{BASE_LINKS, CHANNEL_NAMES, Channel, Channels};
 pub use error::ScenarioError;
 pub use file::{Initial, Record, ScenarioFile, VerdictRule, Watchdog};

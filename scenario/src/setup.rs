@@ -1,6 +1,7 @@
 //! A validated scenario and the units it builds.
 
 use crate::Channel;
+use crate::arm_gains::{ArmGainsError, arm_gains};
 use crate::{ScenarioError, ScenarioFile};
 use arm_ctrl::{ArmController, ArmUnit};
 use base_ctrl::{BaseController, BaseUnit, rate_ratio};
@@ -159,7 +160,11 @@ impl Setup {
                 invalid(p, &key, what)
             })
         };
-        let arm_gains = gains("arm", &file.arm)?;
+        // Checked here, made once the robot is loaded (a damping ratio needs its inertia).
+        file.arm.damping().map_err(|e| {
+            let (key, what) = prefixed("arm", e.to_string());
+            invalid(p, &key, what)
+        })?;
         let base_gains = gains("base", &file.base)?;
         let passivity_error = |e: passivity::PassivityError| {
             let (key, what) = prefixed("passivity", e.to_string());
@@ -311,6 +316,17 @@ impl Setup {
             data.ee.translation + Vector3::from(ini.ee_pos_error_m),
             UnitQuaternion::from_scaled_axis(Vector3::from(ini.ee_rot_error_rad)) * ee_q,
         );
+        let arm_gains = arm_gains(&file.arm, &model, &initial.cfg).map_err(|e| match e {
+            ArmGainsError::Param(e) => {
+                let (key, what) = prefixed("arm", e.to_string());
+                invalid(p, &key, what)
+            }
+            ArmGainsError::Singular(e) => invalid(
+                p,
+                "arm.damping_ratio",
+                format!("{e} at the initial configuration `initial.q_rad`"),
+            ),
+        })?;
         let arm = ArmController::new(arm_gains, ee_desired.0, ee_desired.1);
         let base = BaseController::new(base_gains, base_desired.0, base_desired.1, ratio)
             .map_err(|e| invalid(p, "t_b_s", e.to_string()))?;
@@ -327,6 +343,16 @@ impl Setup {
             base_desired,
             ee_desired,
         })
+    }
+
+    /// The arm controller's validated gains `K_Pm`, `K_Dm` (eq. 15).
+    pub fn arm_gains(&self) -> &arm_ctrl::PdGains {
+        self.arm.gains()
+    }
+
+    /// The base controller's validated gains `K_Pb`, `K_Db` (eq. 16).
+    pub fn base_gains(&self) -> &arm_ctrl::PdGains {
+        self.base.gains()
     }
 
     /// Whether the PC force reaches the base at the fast rate (`fast_rate`) rather than with

@@ -1,6 +1,8 @@
 //! The three regimes of the paper, from the scenario files users run: continuous-time control
 //! converges (Fig. 2), the 2 Hz base loop diverges (Fig. 3) with a negative energy trend
-//! (Fig. 7), and the passivity controller restores convergence (Figs. 9-10).
+//! (Fig. 7), and the passivity controller as printed (eqs. 19-22, E(0) = 0) keeps it from
+//! diverging: bounded, not converged, with critically damped arm gains (README, "The three
+//! regimes").
 
 use scenario::{ScenarioFile, Setup};
 use sim::{Summary, SummaryBuilder, Verdict};
@@ -62,10 +64,16 @@ fn multirate_control_diverges_and_the_port_is_active() {
 }
 
 #[test]
-fn passivity_controller_restores_convergence() {
+fn passivity_controller_as_printed_keeps_the_loop_bounded() {
     let s = simulate("paper_passivity");
     assert!(s.stopped.is_none());
-    assert_eq!(s.verdict, Verdict::Converged);
+    assert_eq!(s.verdict, Verdict::Bounded);
+    // Bounded well below the initial error (what is left is a slow base oscillation of a few
+    // per cent), where without the PC the same loop diverges within 24 s (test above).
+    for e in [&s.base_error, &s.ee_error] {
+        assert!(ratio(e.settled_pos, e.initial_pos) < 0.1);
+        assert!(ratio(e.settled_rot, e.initial_rot) < 0.1);
+    }
     // Passive: E(0) = 0 and the observed energy never goes below it by more than the one
     // period that the controller needs to react (a few mJ).
     let e_min = s
