@@ -47,6 +47,20 @@ pub struct SweepArgs {
     /// Worker threads; default: all cores.
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// Also run every cell with the PC on the spring energy budget (`budget = "spring"`,
+    /// `sampling = "exact"`, `deficit = "threshold"`, `e0 = 0`) and draw `sweep_pc_budget.png`.
+    #[arg(long)]
+    pub budget: bool,
+}
+
+/// How a cell runs the passivity controller.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum PcVariant {
+    Off,
+    /// As the scenario configures it.
+    On,
+    /// The spring energy budget with the exact observer.
+    Budget,
 }
 
 #[derive(Serialize)]
@@ -58,6 +72,8 @@ struct SweepOutput {
     y: Vec<f64>,
     pc_off: Vec<SweepCell>,
     pc_on: Vec<SweepCell>,
+    /// With `--budget`: the PC on the spring budget; `null` when not run.
+    pc_budget: Option<Vec<SweepCell>>,
 }
 
 fn grid_x(a: &SweepArgs, t_m: f64) -> Result<Vec<f64>> {
@@ -112,11 +128,17 @@ fn cell(
     axis: YAxis,
     x: f64,
     y: f64,
-    pc: bool,
+    pc: PcVariant,
 ) -> Result<SweepCell> {
     let mut f = base.clone();
     f.t_b_s = x;
-    f.passivity.enabled = pc;
+    f.passivity.enabled = pc != PcVariant::Off;
+    if pc == PcVariant::Budget {
+        f.passivity.budget = passivity::Budget::Spring;
+        f.passivity.sampling = passivity::EnergySampling::Exact;
+        f.passivity.deficit = passivity::Deficit::Threshold;
+        f.passivity.e0 = [0.0; 6];
+    }
     match axis {
         YAxis::KdScale => f.base.kd.iter_mut().for_each(|k| *k *= y),
         YAxis::BaseDelay => f.channels.base_to_plant.delay_s = y * 1e-3,
@@ -170,7 +192,11 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
                 .unwrap_or(1)
         })
         .max(1);
-    let tasks: Vec<(usize, bool)> = [false, true]
+    let mut variants = vec![PcVariant::Off, PcVariant::On];
+    if a.budget {
+        variants.push(PcVariant::Budget);
+    }
+    let tasks: Vec<(usize, PcVariant)> = variants
         .into_iter()
         .flat_map(|pc| (0..xs.len() * ys.len()).map(move |i| (i, pc)))
         .collect();
@@ -223,12 +249,21 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
         x: xs.clone(),
         y: ys.clone(),
         pc_off: cells[..n].to_vec(),
-        pc_on: cells[n..].to_vec(),
+        pc_on: cells[n..2 * n].to_vec(),
+        pc_budget: a.budget.then(|| cells[2 * n..].to_vec()),
     };
-    for (name, cells, title) in [
+    let mut maps = vec![
         ("sweep_pc_off.png", &out.pc_off, "passivity controller off"),
         ("sweep_pc_on.png", &out.pc_on, "passivity controller on"),
-    ] {
+    ];
+    if let Some(cells) = &out.pc_budget {
+        maps.push((
+            "sweep_pc_budget.png",
+            cells,
+            "passivity controller on, spring budget",
+        ));
+    }
+    for (name, cells, title) in maps {
         let grid = SweepGrid {
             x_label: x_label.clone(),
             y_label: y_label.clone(),

@@ -122,7 +122,7 @@ fn report_on_a_folder_without_recording_fails_clearly() {
 }
 
 #[test]
-fn sweep_draws_both_maps_and_writes_the_grid() {
+fn sweep_draws_the_maps_and_writes_the_grid() {
     let out = temp_dir("sweep");
     let r = launcher(&[
         "sweep".as_ref(),
@@ -139,6 +139,7 @@ fn sweep_draws_both_maps_and_writes_the_grid() {
         "0.001".as_ref(),
         "--tb-max".as_ref(),
         "0.5".as_ref(),
+        "--budget".as_ref(),
     ]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let json: serde_json::Value =
@@ -147,7 +148,8 @@ fn sweep_draws_both_maps_and_writes_the_grid() {
     assert_eq!(json["x"].as_array().map(Vec::len), Some(2));
     assert_eq!(json["pc_off"].as_array().map(Vec::len), Some(4));
     assert_eq!(json["pc_on"].as_array().map(Vec::len), Some(4));
-    for f in ["sweep_pc_off.png", "sweep_pc_on.png"] {
+    assert_eq!(json["pc_budget"].as_array().map(Vec::len), Some(4));
+    for f in ["sweep_pc_off.png", "sweep_pc_on.png", "sweep_pc_budget.png"] {
         assert!(out.join(f).exists(), "{f}");
     }
     let bad = launcher(&[

@@ -1,5 +1,6 @@
 //! Scenario-file configuration of the PO/PC pair.
 
+use crate::energy_budget::Budget;
 use crate::error::{PassivityError, require_cap, require_non_negative_finite, require_positive};
 use crate::passivity_controller::Deficit;
 use crate::passivity_observer::EnergySampling;
@@ -18,7 +19,8 @@ use serde::{Deserialize, Serialize};
 /// f_max_linear = inf        # N, PC force cap per translation dof (inf = none)
 /// f_max_angular = inf       # N m, PC torque cap per rotation dof
 /// application = "fast_rate" # or "slow_rate", eq. (22)
-/// sampling = "paper"        # or "interval": observer correlation (EnergySampling)
+/// sampling = "paper"        # or "exact": observer correlation (EnergySampling)
+/// budget = "none"           # or "spring": E(0) and its bound from the base spring (Budget)
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -44,6 +46,9 @@ pub struct PassivityConfig {
     pub application: PcApplication,
     /// Observer correlation. Default `paper` (eq. 19).
     pub sampling: EnergySampling,
+    /// What the PC compares `E_obs` with. Default `none` (eq. 20 with `e0`); `spring` needs
+    /// `e0` all zero (it sets `E(0)` itself) and `deficit = "threshold"`.
+    pub budget: Budget,
 }
 
 impl Default for PassivityConfig {
@@ -58,6 +63,7 @@ impl Default for PassivityConfig {
             f_max_angular: f64::INFINITY,
             application: PcApplication::FastRate,
             sampling: EnergySampling::Paper,
+            budget: Budget::None,
         }
     }
 }
@@ -71,7 +77,26 @@ impl PassivityConfig {
         require_positive("v_min_linear", self.v_min_linear)?;
         require_positive("v_min_angular", self.v_min_angular)?;
         require_cap("f_max_linear", self.f_max_linear)?;
-        require_cap("f_max_angular", self.f_max_angular)
+        require_cap("f_max_angular", self.f_max_angular)?;
+        if self.budget == Budget::Spring {
+            if let Some(i) = self.e0.iter().position(|&e| e != 0.0) {
+                return Err(PassivityError::Conflict {
+                    field: format!("e0[{i}]"),
+                    message: "must be 0 with budget = \"spring\", which takes E(0) from the \
+                              base controller's spring"
+                        .into(),
+                });
+            }
+            if self.deficit != Deficit::Threshold {
+                return Err(PassivityError::Conflict {
+                    field: "deficit".into(),
+                    message: "must be \"threshold\" with budget = \"spring\" (the PC brings \
+                              the budget back to zero)"
+                        .into(),
+                });
+            }
+        }
+        Ok(())
     }
 
     /// Dead zone of dof `i` (0-2 linear, 3-5 angular).
@@ -107,6 +132,7 @@ mod tests {
         assert!(c.enabled && c.deficit == Deficit::Paper);
         assert_eq!(c.application, PcApplication::FastRate);
         assert_eq!(c.sampling, EnergySampling::Paper);
+        assert_eq!(c.budget, Budget::None);
         assert_eq!((c.v_min(2), c.f_max(5)), (1e-3, f64::INFINITY));
     }
 
@@ -123,6 +149,16 @@ mod tests {
         for f_max_linear in [-1.0, f64::NAN] {
             assert!(bad(PassivityConfig { f_max_linear, ..d }).contains("f_max_linear"));
         }
+        let spring = PassivityConfig {
+            budget: Budget::Spring,
+            deficit: Deficit::Threshold,
+            ..d
+        };
+        spring.validate().unwrap();
+        let e0 = [0.0, 0.0, 0.5, 0.0, 0.0, 0.0];
+        assert!(bad(PassivityConfig { e0, ..spring }).contains("`e0[2]`"));
+        let deficit = Deficit::Paper;
+        assert!(bad(PassivityConfig { deficit, ..spring }).contains("`deficit` must be"));
     }
 
     #[test]
@@ -140,10 +176,14 @@ mod tests {
         assert_eq!(Deficit::deserialize(d).unwrap(), Deficit::Threshold);
         let d: StrDeserializer<'_, DeError> = "paper".into_deserializer();
         assert_eq!(Deficit::deserialize(d).unwrap(), Deficit::Paper);
-        let d: StrDeserializer<'_, DeError> = "interval".into_deserializer();
+        let d: StrDeserializer<'_, DeError> = "exact".into_deserializer();
         assert_eq!(
             EnergySampling::deserialize(d).unwrap(),
-            EnergySampling::Interval
+            EnergySampling::Exact
         );
+        let d: StrDeserializer<'_, DeError> = "spring".into_deserializer();
+        assert_eq!(Budget::deserialize(d).unwrap(), Budget::Spring);
+        let d: StrDeserializer<'_, DeError> = "interval".into_deserializer();
+        assert!(EnergySampling::deserialize(d).is_err());
     }
 }

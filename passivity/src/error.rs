@@ -14,6 +14,9 @@ pub enum PassivityError {
     /// Zero, negative or NaN where `> 0` is required.
     #[error("`{field}` must be positive, got {value}")]
     NonPositive { field: String, value: f64 },
+    /// A value that contradicts another field of the configuration.
+    #[error("`{field}` {message}")]
+    Conflict { field: String, message: String },
     /// A NaN or infinite input to `step`/`update`. The observer state is left unchanged.
     #[error("non-finite input `{input}[{dof}]` = {value}; passivity state left unchanged")]
     NonFiniteInput {

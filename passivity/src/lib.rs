@@ -18,13 +18,14 @@
 //! `F_b` is read as the force the base exerts on the controller. The PC term uses the PC force
 //! that actually reached the actuators, so held (slow-rate) or capped PC forces are honestly
 //! accounted for and any un-dissipated deficit is carried over. An optional
-//! [`EnergySampling::Interval`] correlation (force held over the last sample × velocity at its
-//! end) also sees the work a held force does through the velocity change it causes.
+//! [`EnergySampling::Exact`] correlation (force held over the last period × the displacement
+//! over it) books exactly the work a held force did, and an optional [`Budget::Spring`] bounds
+//! what the port may deliver by what the base controller's spring holds ([`spring_budget`]).
 //!
 //! # Per-tick use (k = fast tick, n = T_b / T_m)
 //! ```text
 //! f_b     = base.tick(k, &base_input);                       // held F_b, no PC inside
-//! out     = port.step(&f_b, &xdot_b, &applied_prev)?;         // eqs. 19-21
+//! out     = port.step(&PortSample { f_b, xdot_b, dx_b, f_pc_applied_prev, stored })?;
 //! applied = f_pc at the fast rate, or sampled at update ticks and held (slow rate);
 //! command base with f_b + applied;                            // eq. 22
 //! applied_prev = applied;
@@ -36,19 +37,21 @@
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 mod config;
+mod energy_budget;
 mod error;
-mod initial_energy;
 mod passivity_controller;
 mod passivity_observer;
 mod passivity_unit;
 mod pc_application;
 mod port_passivity;
+mod spring_energy;
 
 pub use config::PassivityConfig;
+pub use energy_budget::{Budget, spring_budget};
 pub use error::PassivityError;
-pub use initial_energy::spring_energy_per_dof;
 pub use passivity_controller::{Deficit, PassivityController, PcDof};
 pub use passivity_observer::{EnergySampling, PassivityObserver};
 pub use passivity_unit::PassivityUnit;
 pub use pc_application::PcApplication;
-pub use port_passivity::{PcOutput, PortPassivity};
+pub use port_passivity::{PcOutput, PortPassivity, PortSample};
+pub use spring_energy::{BaseSpring, spring_energy_per_dof};

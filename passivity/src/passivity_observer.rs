@@ -8,16 +8,21 @@ use serde::{Deserialize, Serialize};
 #[serde(rename_all = "snake_case")]
 pub enum EnergySampling {
     /// `"paper"`, eq. (19): `−F_b(k) ẋ(k) T_m − F_pc,applied(k−1) ẋ(k−1) T_m`. A damper
-    /// `F_b = −d ẋ` on the port never decreases `E_obs`. It misses the work a held force does
-    /// through the velocity change it causes within the sample (≈ `½ F² T_m² / m` per sample,
-    /// always an unseen injection), which matters for light bodies and large forces.
+    /// `F_b = −d ẋ` on the port never decreases `E_obs`. It books the velocity at the start of
+    /// a period as if it lasted the whole period, so it misses what the held force does to the
+    /// velocity within the period: a held damper is credited about `d ẋ² T_m` per period
+    /// whatever the velocity does next, and on the paper scenario the port's true work (the
+    /// plant's `e_true`) falls below `E_obs` by a few mJ over 120 s (README, "Energy budget").
     #[default]
     Paper,
-    /// `"interval"`: work of the forces held over the previous sample, with the velocity at its
-    /// end: `−(F_b(k−1) + F_pc,applied(k−1)) ẋ(k) T_m`. Exact for a plant integrated with
-    /// semi-implicit Euler at `T_m`, and it sees a sampled damper inject energy when the
-    /// velocity reverses within a sample (real discrete-time activity).
-    Interval,
+    /// `"exact"`: the work of the forces held over the previous period, from the base
+    /// displacement over that period: `−(F_b(k−1) + F_pc,applied(k−1)) · Δx_b(k−1 → k)`.
+    /// For a force held constant over the period this is exactly `−∫ F ẋ dt`, whatever the
+    /// velocity did inside it, so nothing is credited that did not happen. Not in the paper.
+    /// `Δx_b` is `[p(k) − p(k−1); φ]` with `R(k) = exp([φ]×) R(k−1)` (world), the caller's
+    /// business (see `PassivityUnit`); for rotations `∫ ω dt` differs from `φ` by a term of
+    /// order `T_m³ |ω| |ω̇|` (the plant's true work measures it: `sim/tests/energy_accounting.rs`).
+    Exact,
 }
 
 /// Energy observed at one dof of the base-controller port, run every `T_m`.
@@ -29,7 +34,7 @@ pub enum EnergySampling {
 /// Here, equivalently:
 ///
 /// `E_obs(k) = E_obs(k−1) − F_b(k) ẋ_b(k) T_m − F_pc,applied(k−1) ẋ_b(k−1) T_m`
-/// ([`EnergySampling::Paper`]; see [`EnergySampling::Interval`] for the alternative)
+/// ([`EnergySampling::Paper`]; see [`EnergySampling::Exact`] for the alternative)
 ///
 /// The last term is the energy the PC absorbed during the previous sample; with a PC force
 /// `−β ẋ` applied at the fast rate it equals `+β(k−1) ẋ_b(k−1)² T_m` as in eq. (19). The
@@ -63,19 +68,22 @@ impl PassivityObserver {
 
     /// One sample of eq. (19); returns the new `E_obs` in J (N m · rad = J for rotation dofs).
     ///
-    /// `f` = controller force/torque on the base (this dof, without PC), `v` = base velocity
-    /// (this dof), `f_pc_applied_prev` = PC force applied during the previous sample. A
-    /// non-finite input or an overflowing energy returns an error (dof reported as 0) and
-    /// leaves the state unchanged.
+    /// `f` = controller force/torque on the base (this dof, without PC) held from now on,
+    /// `v` = base velocity now, `dx` = base displacement over the previous period (m or rad;
+    /// read by [`EnergySampling::Exact`] only), `f_pc_applied_prev` = PC force applied during
+    /// the previous period. A non-finite input or an overflowing energy returns an error (dof
+    /// reported as 0) and leaves the state unchanged.
     pub fn update(
         &mut self,
         f: f64,
         v: f64,
+        dx: f64,
         f_pc_applied_prev: f64,
     ) -> Result<f64, PassivityError> {
         for (input, value) in [
             ("f_b", f),
             ("xdot_b", v),
+            ("dx_b", dx),
             ("f_pc_applied_prev", f_pc_applied_prev),
         ] {
             if !value.is_finite() {
@@ -91,10 +99,7 @@ impl PassivityObserver {
                 -f * v * self.t_m,
                 -f_pc_applied_prev * self.v_prev * self.t_m,
             ),
-            EnergySampling::Interval => (
-                -self.f_prev * v * self.t_m,
-                -f_pc_applied_prev * v * self.t_m,
-            ),
+            EnergySampling::Exact => (-self.f_prev * dx, -f_pc_applied_prev * dx),
         };
         let energy = self.energy + port + pc;
         let pc_energy = self.pc_energy + pc;
@@ -161,29 +166,44 @@ mod tests {
         // k1: (-1, 2, -1) : PC term +1*1*0.5 = 0.5    E = -1 + 1 + 0.5         = 0.5
         // k2: (4, -1, 3)  : PC term -3*2*0.5 = -3     E = 0.5 + 2 - 3          = -0.5
         let mut o = PassivityObserver::new(0.5, EnergySampling::Paper).unwrap();
-        assert_relative_eq!(o.update(2.0, 1.0, 9.0).unwrap(), -1.0);
-        assert_relative_eq!(o.update(-1.0, 2.0, -1.0).unwrap(), 0.5);
-        assert_relative_eq!(o.update(4.0, -1.0, 3.0).unwrap(), -0.5);
+        assert_relative_eq!(o.update(2.0, 1.0, 7.0, 9.0).unwrap(), -1.0);
+        assert_relative_eq!(o.update(-1.0, 2.0, 7.0, -1.0).unwrap(), 0.5);
+        assert_relative_eq!(o.update(4.0, -1.0, 7.0, 3.0).unwrap(), -0.5);
         assert_relative_eq!(o.pc_energy(), -2.5);
         o.reset();
         assert_eq!(o.energy(), 0.0);
     }
 
     #[test]
-    fn interval_hand_computed_sequence() {
-        // T = 0.5; (f, v, f_pc_prev) -> E = E - (f_prev + f_pc_prev) * v * T
-        // k0: (2, 1, 9)   : f_prev = 0           E = 0 - (0 + 9)*1*0.5    = -4.5
-        // k1: (-1, 2, -1) : f_prev = 2           E = -4.5 - (2 - 1)*2*0.5 = -5.5
-        // k2: (4, -1, 3)  : f_prev = -1          E = -5.5 - (-1 + 3)*(-1)*0.5 = -4.5
-        let mut o = PassivityObserver::new(0.5, EnergySampling::Interval).unwrap();
-        assert_relative_eq!(o.update(2.0, 1.0, 9.0).unwrap(), -4.5);
-        assert_relative_eq!(o.update(-1.0, 2.0, -1.0).unwrap(), -5.5);
-        assert_relative_eq!(o.update(4.0, -1.0, 3.0).unwrap(), -4.5);
-        assert_relative_eq!(o.pc_energy(), -4.5 + 1.0 + 1.5);
-        // A damper evaluated on the sampled velocity looks active across a sign reversal.
-        let mut o = PassivityObserver::new(0.5, EnergySampling::Interval).unwrap();
-        o.update(-1.0, 1.0, 0.0).unwrap(); // F = -d v with d = 1
-        assert!(o.update(1.0, -1.0, 0.0).unwrap() < 0.0);
+    fn exact_hand_computed_sequence() {
+        // (f, v, dx, f_pc_prev) -> E = E - (f_prev + f_pc_prev) * dx; v is not read.
+        // k0: (2, 1, 0.3, 9)    : f_prev = 0   E = 0 - (0 + 9) * 0.3        = -2.7
+        // k1: (-1, 2, 0.5, -1)  : f_prev = 2   E = -2.7 - (2 - 1) * 0.5     = -3.2
+        // k2: (4, -1, -0.2, 3)  : f_prev = -1  E = -3.2 - (-1 + 3) * (-0.2) = -2.8
+        let mut o = PassivityObserver::new(0.5, EnergySampling::Exact).unwrap();
+        let eps = 1e-12;
+        assert_relative_eq!(o.update(2.0, 1.0, 0.3, 9.0).unwrap(), -2.7, epsilon = eps);
+        assert_relative_eq!(o.update(-1.0, 2.0, 0.5, -1.0).unwrap(), -3.2, epsilon = eps);
+        assert_relative_eq!(o.update(4.0, -1.0, -0.2, 3.0).unwrap(), -2.8, epsilon = eps);
+        assert_relative_eq!(o.pc_energy(), -2.7 + 0.5 + 0.6, epsilon = 1e-12);
+    }
+
+    /// A damper held over the period while the velocity reverses inside it: the paper's
+    /// sampling credits `d v0² T` of dissipation, the exact one books what happened.
+    #[test]
+    fn exact_sampling_sees_a_held_damper_inject_energy() {
+        let (d, t) = (10.0, 0.1);
+        // v(t) = v0 - a t over the period, reversing at t = 0.05.
+        let (v0, a) = (1.0, 20.0);
+        let dx = v0 * t - 0.5 * a * t * t; // = 0: the base came back where it started
+        let f = -d * v0;
+        let mut paper = PassivityObserver::new(t, EnergySampling::Paper).unwrap();
+        let mut exact = PassivityObserver::new(t, EnergySampling::Exact).unwrap();
+        let e_paper = paper.update(f, v0, 0.0, 0.0).unwrap();
+        exact.update(f, v0, 0.0, 0.0).unwrap();
+        let e_exact = exact.update(0.0, v0 - a * t, dx, 0.0).unwrap();
+        assert_relative_eq!(e_paper, d * v0 * v0 * t); // 1 J credited
+        assert_relative_eq!(e_exact, 0.0, epsilon = 1e-15); // no net work was done
     }
 
     #[test]
@@ -197,7 +217,7 @@ mod tests {
             if k > 0 && v * vel(k - 1) < 0.0 {
                 changed_sign += 1;
             }
-            let e = o.update(-d * v, v, 0.0).unwrap();
+            let e = o.update(-d * v, v, 0.0, 0.0).unwrap();
             assert!(e >= prev, "damper decreased E_obs at k={k}: {prev} -> {e}");
             prev = e;
         }
@@ -216,7 +236,7 @@ mod tests {
         for i in 0..10_000 {
             let s = i as f64 * t;
             let e = o
-                .update(-k_s * a * (w * s).sin(), a * w * (w * s).cos(), 0.0)
+                .update(-k_s * a * (w * s).sin(), a * w * (w * s).cos(), 0.0, 0.0)
                 .unwrap();
             lo = lo.min(e);
             hi = hi.max(e);
@@ -241,7 +261,7 @@ mod tests {
         let mut prev = 0.0;
         for k in 0..5_000 {
             let v = vel(k);
-            let e = o.update(10.0 * v, v, 0.0).unwrap();
+            let e = o.update(10.0 * v, v, 0.0, 0.0).unwrap();
             assert!(e <= prev);
             if v != 0.0 {
                 assert!(e < prev);
@@ -254,22 +274,26 @@ mod tests {
     #[test]
     fn non_finite_input_is_rejected_without_state_change() {
         let mut o = PassivityObserver::new(1e-3, EnergySampling::Paper).unwrap();
-        o.update(1.0, -1.0, 0.0).unwrap();
+        o.update(1.0, -1.0, 0.0, 0.0).unwrap();
         let before = o;
         assert!(matches!(
-            o.update(f64::NAN, 1.0, 0.0),
+            o.update(f64::NAN, 1.0, 0.0, 0.0),
             Err(PassivityError::NonFiniteInput { input: "f_b", .. })
         ));
         assert!(matches!(
-            o.update(1.0, f64::INFINITY, 0.0),
+            o.update(1.0, f64::INFINITY, 0.0, 0.0),
             Err(PassivityError::NonFiniteInput {
                 input: "xdot_b",
                 ..
             })
         ));
-        assert!(o.update(f64::MAX, -f64::MAX, 0.0).is_err());
+        assert!(matches!(
+            o.update(1.0, 1.0, f64::NAN, 0.0),
+            Err(PassivityError::NonFiniteInput { input: "dx_b", .. })
+        ));
+        assert!(o.update(f64::MAX, -f64::MAX, 0.0, 0.0).is_err());
         assert_eq!(o, before);
         assert!(PassivityObserver::new(0.0, EnergySampling::Paper).is_err());
-        assert!(PassivityObserver::new(f64::NAN, EnergySampling::Interval).is_err());
+        assert!(PassivityObserver::new(f64::NAN, EnergySampling::Exact).is_err());
     }
 }

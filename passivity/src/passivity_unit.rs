@@ -1,34 +1,61 @@
 //! The passivity observer and controller as their node runs them, every `T_m`.
 
-use crate::{PassivityError, PortPassivity};
+use crate::{BaseSpring, Budget, EnergySampling, PassivityError, PortPassivity, PortSample};
 use messages::{BaseCommand, PcCommand, PlantState};
-use nalgebra::Vector6;
+use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
 
-/// Eqs. (19)-(21) on messages: the port `(F_b, xdot_b)` with `F_b` the base controller's
-/// latest (held) command and `xdot_b` from the plant state at the fast rate.
+/// Eqs. (19)-(21) on messages: the port `(F_b, ẋ_b)` with `F_b` the base controller's
+/// latest (held) command and `ẋ_b` from the plant state at the fast rate.
 pub struct PassivityUnit {
     port: PortPassivity,
+    spring: BaseSpring,
+    /// Base pose of the previous state received (for `sampling = "exact"`).
+    previous: Option<(Vector3<f64>, UnitQuaternion<f64>)>,
 }
 
 impl PassivityUnit {
-    pub fn new(port: PortPassivity) -> Self {
-        Self { port }
+    /// `spring`: the base controller's stiffness and set-point (read by `budget = "spring"`).
+    pub fn new(port: PortPassivity, spring: BaseSpring) -> Self {
+        Self {
+            port,
+            spring,
+            previous: None,
+        }
     }
 
     /// One period. The PC work of the previous period is taken from what the plant reports
     /// it applied (`state.pc_applied`), not from what was asked, so losses, delays and holds
-    /// on the PC channel are accounted honestly. A non-finite input is an error (the
-    /// divergence guard's business); the state is then left as it was.
+    /// on the PC channel are accounted honestly. The base displacement of the exact sampling
+    /// is taken between consecutive states received (one period apart unless the state
+    /// channel lost or delayed some). A non-finite input is an error (the divergence guard's
+    /// business); the state is then left as it was.
     pub fn step(
         &mut self,
         state: &PlantState,
         base: &BaseCommand,
     ) -> Result<PcCommand, PassivityError> {
-        let out = self.port.step(
-            &Vector6::from(base.f_b),
-            &Vector6::from(state.base_twist()),
-            &Vector6::from(state.pc_applied),
-        )?;
+        let position = Vector3::from(state.base_pos);
+        let [w, x, y, z] = state.base_quat;
+        let orientation = UnitQuaternion::new_normalize(Quaternion::new(w, x, y, z));
+        let mut sample = PortSample {
+            f_b: Vector6::from(base.f_b),
+            xdot_b: Vector6::from(state.base_twist()),
+            f_pc_applied_prev: Vector6::from(state.pc_applied),
+            ..PortSample::default()
+        };
+        if self.port.sampling() == EnergySampling::Exact
+            && let Some((p0, q0)) = &self.previous
+        {
+            // R(k) = exp([phi]x) R(k-1): phi is the rotation over the period, world frame.
+            let phi = (orientation * q0.inverse()).scaled_axis();
+            let dp = position - p0;
+            sample.dx_b = Vector6::new(dp.x, dp.y, dp.z, phi.x, phi.y, phi.z);
+        }
+        if self.port.budget_kind() == Budget::Spring {
+            sample.stored = self.spring.stored(&position, &orientation);
+        }
+        let out = self.port.step(&sample)?;
+        self.previous = Some((position, orientation));
         Ok(PcCommand {
             tick: state.tick,
             state_tick: state.tick,

@@ -1,17 +1,38 @@
 //! PO + PC on the 6-dof base port `(F_b, ẋ_b)`, each dof separately (eq. 18), every `T_m`.
 
 use crate::config::PassivityConfig;
+use crate::energy_budget::{Budget, spring_budget};
 use crate::error::PassivityError;
-use crate::passivity_controller::PassivityController;
-use crate::passivity_observer::PassivityObserver;
+use crate::passivity_controller::{Deficit, PassivityController};
+use crate::passivity_observer::{EnergySampling, PassivityObserver};
 use crate::pc_application::PcApplication;
 use nalgebra::Vector6;
+
+/// What the port shows in one period `k`. Dof order `[x, y, z, rx, ry, rz]`, world.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PortSample {
+    /// Base-controller wrench applied to the base (at its CoM), without PC, held from now on.
+    pub f_b: Vector6<f64>,
+    /// Base twist `[v_com; ω]` now.
+    pub xdot_b: Vector6<f64>,
+    /// Base displacement over the previous period `[Δp; φ]` (m, rad; `R(k) = exp([φ]×) R(k−1)`),
+    /// read by `sampling = "exact"` only.
+    pub dx_b: Vector6<f64>,
+    /// PC wrench that actually acted on the base during the previous period.
+    pub f_pc_applied_prev: Vector6<f64>,
+    /// Energy the base controller's spring holds now, `½ K_P Δx_b(k)²` per dof (J), read by
+    /// `budget = "spring"` only.
+    pub stored: Vector6<f64>,
+}
 
 /// Result of one [`PortPassivity::step`]. Dof order `[x, y, z, rx, ry, rz]`, world.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PcOutput {
     /// `E_obs(k)` per dof (J), eq. (19) with the absorbed-positive sign.
     pub e_obs: Vector6<f64>,
+    /// Energy the port may still deliver before the PC acts (J): `E(0) + E_obs(k)` without a
+    /// budget (eq. 17), the spring budget `B(k)` with one ([`spring_budget`]).
+    pub budget: Vector6<f64>,
     /// `β(k)` per dof (eq. 20), zero when disabled.
     pub beta: Vector6<f64>,
     /// `F_pc(k) = −β ẋ` (eq. 21), `[f; n]` to add to the base wrench, zero when disabled.
@@ -25,7 +46,7 @@ pub struct PcOutput {
 /// Passivity observer and controller on the base-controller port.
 ///
 /// Per fast tick `k`, with `F_b` the (held) base-controller wrench WITHOUT the PC force:
-/// 1. `out = step(F_b(k), ẋ_b(k), F_pc_applied(k−1))?`
+/// 1. `out = step(&PortSample { f_b: F_b(k), xdot_b: ẋ(k), f_pc_applied_prev, .. })?`
 /// 2. `F_pc_applied(k)`: `out.f_pc` at the fast rate, or sampled every `n` ticks and held
 /// 3. command `F_b(k) + F_pc_applied(k)` to the base (eq. 22); keep `F_pc_applied(k)`.
 ///
@@ -35,8 +56,13 @@ pub struct PcOutput {
 pub struct PortPassivity {
     enabled: bool,
     application: PcApplication,
+    budget_kind: Budget,
+    /// `E(0)` per dof for `budget = "none"`.
+    e0: [f64; 6],
     observers: [PassivityObserver; 6],
     controllers: [PassivityController; 6],
+    /// `B(k−1)` per dof (spring budget), `None` before the first period (then `B(−1) = H(0)`).
+    budget: Option<[f64; 6]>,
 }
 
 impl PortPassivity {
@@ -44,39 +70,34 @@ impl PortPassivity {
     pub fn new(config: &PassivityConfig, t_m: f64) -> Result<Self, PassivityError> {
         config.validate()?;
         let observer = PassivityObserver::new(t_m, config.sampling)?;
+        // With the spring budget the controller is fed `B(k)` and acts below 0.
+        let (e0, deficit) = match config.budget {
+            Budget::None => (config.e0, config.deficit),
+            Budget::Spring => ([0.0; 6], Deficit::Threshold),
+        };
         let make = |i: usize| {
-            PassivityController::new(
-                t_m,
-                config.e0[i],
-                config.deficit,
-                config.v_min(i),
-                config.f_max(i),
-            )
+            PassivityController::new(t_m, e0[i], deficit, config.v_min(i), config.f_max(i))
         };
         let controllers = [make(0)?, make(1)?, make(2)?, make(3)?, make(4)?, make(5)?];
         Ok(Self {
             enabled: config.enabled,
             application: config.application,
+            budget_kind: config.budget,
+            e0: config.e0,
             observers: [observer; 6],
             controllers,
+            budget: None,
         })
     }
 
-    /// One fast tick: PO (eq. 19) then, if enabled, PC (eqs. 20-21).
-    ///
-    /// `f_b`: base-controller wrench applied to the base (world, at CoM), without PC.
-    /// `xdot_b`: base twist `[v_com; ω]` (world). `f_pc_applied_prev`: PC wrench that
-    /// actually acted on the base during the previous tick (zero if none / disabled).
-    pub fn step(
-        &mut self,
-        f_b: &Vector6<f64>,
-        xdot_b: &Vector6<f64>,
-        f_pc_applied_prev: &Vector6<f64>,
-    ) -> Result<PcOutput, PassivityError> {
+    /// One fast tick: PO (eq. 19), the budget, then, if enabled, PC (eqs. 20-21).
+    pub fn step(&mut self, s: &PortSample) -> Result<PcOutput, PassivityError> {
         for (input, v) in [
-            ("f_b", f_b),
-            ("xdot_b", xdot_b),
-            ("f_pc_applied_prev", f_pc_applied_prev),
+            ("f_b", &s.f_b),
+            ("xdot_b", &s.xdot_b),
+            ("dx_b", &s.dx_b),
+            ("f_pc_applied_prev", &s.f_pc_applied_prev),
+            ("stored", &s.stored),
         ] {
             if let Some((dof, &value)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
                 return Err(PassivityError::NonFiniteInput { input, dof, value });
@@ -84,16 +105,30 @@ impl PortPassivity {
         }
         // Update a copy so that an overflow on one dof leaves every dof untouched.
         let mut observers = self.observers;
+        // B(-1) = H(0): the spring's charge at the start is E(0).
+        let mut budget = self.budget.unwrap_or(s.stored.into());
         let mut out = PcOutput::default();
         for (i, o) in observers.iter_mut().enumerate() {
-            out.e_obs[i] = o
-                .update(f_b[i], xdot_b[i], f_pc_applied_prev[i])
+            let before = o.energy();
+            let e = o
+                .update(s.f_b[i], s.xdot_b[i], s.dx_b[i], s.f_pc_applied_prev[i])
                 .map_err(|e| e.at_dof(i))?;
+            out.e_obs[i] = e;
+            out.budget[i] = match self.budget_kind {
+                Budget::None => self.e0[i] + e,
+                Budget::Spring => spring_budget(budget[i], e - before, s.stored[i]),
+            };
+            budget[i] = out.budget[i];
         }
         self.observers = observers;
+        self.budget = Some(budget);
         if self.enabled {
             for (i, c) in self.controllers.iter().enumerate() {
-                let r = c.compute(out.e_obs[i], xdot_b[i]);
+                let level = match self.budget_kind {
+                    Budget::None => out.e_obs[i],
+                    Budget::Spring => out.budget[i],
+                };
+                let r = c.compute(level, s.xdot_b[i]);
                 out.beta[i] = r.beta;
                 out.f_pc[i] = r.f_pc;
                 out.active[i] = r.active;
@@ -128,18 +163,28 @@ impl PortPassivity {
         self.application
     }
 
-    /// Observers back to zero energy.
+    /// The configured budget.
+    pub fn budget_kind(&self) -> Budget {
+        self.budget_kind
+    }
+
+    /// The configured observer correlation.
+    pub fn sampling(&self) -> EnergySampling {
+        self.observers[0].sampling()
+    }
+
+    /// Observers back to zero energy, the spring budget to its start.
     pub fn reset(&mut self) {
         for o in &mut self.observers {
             o.reset();
         }
+        self.budget = None;
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::passivity_controller::Deficit;
     use approx::assert_relative_eq;
 
     fn cfg() -> PassivityConfig {
@@ -151,6 +196,21 @@ mod tests {
 
     fn x_only(x: f64) -> Vector6<f64> {
         Vector6::new(x, 0.0, 0.0, 0.0, 0.0, 0.0)
+    }
+
+    /// A paper-sampling period: force, velocity, PC force of the previous period.
+    fn step3(
+        p: &mut PortPassivity,
+        f_b: &Vector6<f64>,
+        xdot_b: &Vector6<f64>,
+        f_pc_applied_prev: &Vector6<f64>,
+    ) -> Result<PcOutput, PassivityError> {
+        p.step(&PortSample {
+            f_b: *f_b,
+            xdot_b: *xdot_b,
+            f_pc_applied_prev: *f_pc_applied_prev,
+            ..PortSample::default()
+        })
     }
 
     /// 1-dof (x) hand sequence, T = 0.1, E0 = 0, Paper, no cap, PC applied at fast rate:
@@ -172,7 +232,7 @@ mod tests {
         ];
         let mut applied = Vector6::zeros();
         for (k, &(f, v, e, beta, fpc)) in seq.iter().enumerate() {
-            let out = p.step(&x_only(f), &x_only(v), &applied).unwrap();
+            let out = step3(&mut p, &x_only(f), &x_only(v), &applied).unwrap();
             assert_relative_eq!(out.e_obs[0], e, epsilon = 1e-12);
             assert_relative_eq!(out.beta[0], beta, epsilon = 1e-12);
             assert_relative_eq!(out.f_pc[0], fpc, epsilon = 1e-12);
@@ -187,24 +247,20 @@ mod tests {
         let mut p = PortPassivity::new(&cfg(), 0.1).unwrap();
         // Active step: E = -0.2 at v = 1 ... but pretend the PC could not act (applied = 0),
         // then the base stalls at exactly zero / subnormal speed.
-        let out = p
-            .step(&x_only(2.0), &x_only(1.0), &Vector6::zeros())
-            .unwrap();
+        let out = step3(&mut p, &x_only(2.0), &x_only(1.0), &Vector6::zeros()).unwrap();
         assert_relative_eq!(out.e_obs[0], -0.2, epsilon = 1e-15);
         for v in [0.0, 5e-324, -2e-310, 0.0] {
-            let out = p.step(&x_only(2.0), &x_only(v), &Vector6::zeros()).unwrap();
+            let out = step3(&mut p, &x_only(2.0), &x_only(v), &Vector6::zeros()).unwrap();
             assert!(out.f_pc.iter().all(|x| *x == 0.0) && out.beta.iter().all(|x| *x == 0.0));
             assert!(!out.active[0]);
             assert!(out.e_obs[0] < -0.19); // deficit still there
         }
         // Motion resumes: v = 1, F_b = 0: the whole deficit is dissipated in one sample.
         let e = p.energy()[0];
-        let out = p
-            .step(&Vector6::zeros(), &x_only(1.0), &Vector6::zeros())
-            .unwrap();
+        let out = step3(&mut p, &Vector6::zeros(), &x_only(1.0), &Vector6::zeros()).unwrap();
         assert_relative_eq!(out.e_obs[0], e, epsilon = 1e-15);
         assert_relative_eq!(out.f_pc[0], e / 0.1, epsilon = 1e-12);
-        let out = p.step(&Vector6::zeros(), &x_only(1.0), &out.f_pc).unwrap();
+        let out = step3(&mut p, &Vector6::zeros(), &x_only(1.0), &out.f_pc).unwrap();
         assert_relative_eq!(out.e_obs[0], 0.0, epsilon = 1e-12);
         assert!(out.f_pc[0].abs() < 1e-9);
     }
@@ -217,15 +273,13 @@ mod tests {
             ..cfg()
         };
         let mut p = PortPassivity::new(&c, 0.1).unwrap();
-        let out = p
-            .step(&x_only(2.0), &x_only(1.0), &Vector6::zeros())
-            .unwrap();
+        let out = step3(&mut p, &x_only(2.0), &x_only(1.0), &Vector6::zeros()).unwrap();
         assert_relative_eq!(out.f_pc[0], -1.0);
         assert!(out.saturated[0]);
-        let out = p.step(&Vector6::zeros(), &x_only(1.0), &out.f_pc).unwrap();
+        let out = step3(&mut p, &Vector6::zeros(), &x_only(1.0), &out.f_pc).unwrap();
         assert_relative_eq!(out.e_obs[0], -0.1, epsilon = 1e-12); // only 0.1 J was absorbed
         assert_relative_eq!(out.f_pc[0], -1.0, epsilon = 1e-12);
-        let out = p.step(&Vector6::zeros(), &x_only(1.0), &out.f_pc).unwrap();
+        let out = step3(&mut p, &Vector6::zeros(), &x_only(1.0), &out.f_pc).unwrap();
         assert_relative_eq!(out.e_obs[0], 0.0, epsilon = 1e-12);
         assert!(out.f_pc[0].abs() < 1e-9);
         assert_relative_eq!(p.pc_energy()[0], 0.2, epsilon = 1e-12);
@@ -237,7 +291,7 @@ mod tests {
         let mut p = PortPassivity::new(&c, 0.1).unwrap();
         let f = Vector6::new(2.0, 0.0, 0.0, 2.0, 0.0, 0.0);
         let v = Vector6::new(1.0, 0.0, 0.0, 1.0, 0.0, 0.0);
-        let out = p.step(&f, &v, &Vector6::zeros()).unwrap();
+        let out = step3(&mut p, &f, &v, &Vector6::zeros()).unwrap();
         assert_relative_eq!(out.f_pc[0], -2.0, epsilon = 1e-12);
         assert_relative_eq!(out.f_pc[3], -0.5, epsilon = 1e-12);
     }
@@ -252,16 +306,20 @@ mod tests {
         let mut out = PcOutput::default();
         for k in 0..1000 {
             let v = Vector6::repeat((k as f64 * 0.01).sin());
-            out = p.step(&(v * 3.0), &v, &Vector6::zeros()).unwrap(); // active element
+            out = step3(&mut p, &(v * 3.0), &v, &Vector6::zeros()).unwrap(); // active element
         }
         assert!(out.e_obs.iter().all(|e| *e < -1.0));
         assert_eq!(out.f_pc, Vector6::zeros());
         assert_eq!(out.beta, Vector6::zeros());
         assert!(!out.active.iter().any(|a| *a));
         p.set_enabled(true);
-        let out = p
-            .step(&Vector6::zeros(), &Vector6::repeat(1.0), &Vector6::zeros())
-            .unwrap();
+        let out = step3(
+            &mut p,
+            &Vector6::zeros(),
+            &Vector6::repeat(1.0),
+            &Vector6::zeros(),
+        )
+        .unwrap();
         assert!(out.active.iter().all(|a| *a));
     }
 
@@ -274,14 +332,54 @@ mod tests {
                 ..cfg()
             };
             let mut p = PortPassivity::new(&c, 0.1).unwrap();
-            let out = p
-                .step(&x_only(3.0), &x_only(1.0), &Vector6::zeros())
-                .unwrap();
+            let out = step3(&mut p, &x_only(3.0), &x_only(1.0), &Vector6::zeros()).unwrap();
             assert_relative_eq!(out.e_obs[0], -0.3, epsilon = 1e-12);
-            let out = p.step(&Vector6::zeros(), &x_only(1.0), &out.f_pc).unwrap();
+            let out = step3(&mut p, &Vector6::zeros(), &x_only(1.0), &out.f_pc).unwrap();
             assert_relative_eq!(out.e_obs[0], level, epsilon = 1e-12);
             assert!(out.f_pc[0].abs() < 1e-9); // at most round-off is left
         }
+    }
+
+    #[test]
+    fn spring_budget_starts_at_the_spring_charge_and_is_capped_by_it() {
+        let c = PassivityConfig {
+            budget: Budget::Spring,
+            deficit: Deficit::Threshold,
+            ..cfg()
+        };
+        let none = PassivityConfig {
+            e0: [1.0; 6],
+            deficit: Deficit::Threshold,
+            ..cfg()
+        };
+        let sample = |f: f64, stored: f64| PortSample {
+            f_b: x_only(f),
+            xdot_b: x_only(1.0),
+            stored: x_only(stored),
+            ..PortSample::default()
+        };
+        let mut p = PortPassivity::new(&c, 0.1).unwrap();
+        let mut q = PortPassivity::new(&none, 0.1).unwrap();
+        // k0: the spring holds 1 J, the port delivers 0.2 J: B = 1 - 0.2.
+        let out = p.step(&sample(2.0, 1.0)).unwrap();
+        assert_relative_eq!(out.budget[0], 0.8, epsilon = 1e-15);
+        assert!(!out.active[0]);
+        // k1: it delivers 0.3 J and the spring holds 0.1 J: B = min(0.5, 0.1).
+        let out = p.step(&sample(3.0, 0.1)).unwrap();
+        assert_relative_eq!(out.budget[0], 0.1, epsilon = 1e-15);
+        // k2: 0.3 J more: B = -0.2, the PC dissipates 0.2 J at 1 m/s in 0.1 s: F = -2 N.
+        let out = p.step(&sample(3.0, 0.1)).unwrap();
+        assert_relative_eq!(out.budget[0], -0.2, epsilon = 1e-15);
+        assert_relative_eq!(out.f_pc[0], -2.0, epsilon = 1e-12);
+        // Without the bound (E(0) = 1 J, eq. 20) the same periods leave 0.2 J to spend.
+        for f in [2.0, 3.0, 3.0] {
+            let out = q.step(&sample(f, 0.0)).unwrap();
+            assert!(!out.active[0]);
+        }
+        assert_relative_eq!(q.energy()[0] + 1.0, 0.2, epsilon = 1e-15);
+        p.reset();
+        let out = p.step(&sample(0.0, 0.7)).unwrap();
+        assert_relative_eq!(out.budget[0], 0.7);
     }
 
     #[test]
@@ -290,7 +388,7 @@ mod tests {
         let mut prev = Vector6::zeros();
         for k in 0..5000 {
             let v = Vector6::from_fn(|i, _| ((k + 13 * i) as f64 * 0.31).sin());
-            let out = p.step(&(-v * 40.0), &v, &Vector6::zeros()).unwrap();
+            let out = step3(&mut p, &(-v * 40.0), &v, &Vector6::zeros()).unwrap();
             assert!(out.e_obs.iter().zip(prev.iter()).all(|(e, q)| e >= q));
             assert!(!out.active.iter().any(|a| *a));
             prev = out.e_obs;
@@ -300,13 +398,12 @@ mod tests {
     #[test]
     fn non_finite_inputs_leave_state_unchanged() {
         let mut p = PortPassivity::new(&cfg(), 0.1).unwrap();
-        p.step(&x_only(2.0), &x_only(1.0), &Vector6::zeros())
-            .unwrap();
+        step3(&mut p, &x_only(2.0), &x_only(1.0), &Vector6::zeros()).unwrap();
         let before = p;
         let mut bad = Vector6::zeros();
         bad[2] = f64::NAN;
         assert!(matches!(
-            p.step(&bad, &x_only(1.0), &Vector6::zeros()),
+            step3(&mut p, &bad, &x_only(1.0), &Vector6::zeros()),
             Err(PassivityError::NonFiniteInput {
                 input: "f_b",
                 dof: 2,
@@ -315,7 +412,7 @@ mod tests {
         ));
         bad[2] = f64::INFINITY;
         assert!(matches!(
-            p.step(&Vector6::zeros(), &bad, &Vector6::zeros()),
+            step3(&mut p, &Vector6::zeros(), &bad, &Vector6::zeros()),
             Err(PassivityError::NonFiniteInput {
                 input: "xdot_b",
                 dof: 2,
@@ -326,7 +423,7 @@ mod tests {
         let mut huge = Vector6::repeat(1.0);
         huge[5] = f64::MAX;
         assert!(matches!(
-            p.step(&huge, &(-huge), &Vector6::zeros()),
+            step3(&mut p, &huge, &(-huge), &Vector6::zeros()),
             Err(PassivityError::EnergyOverflow { dof: 5, .. })
         ));
         assert_eq!(p, before);

@@ -6,7 +6,8 @@
 
 use nalgebra::Vector6;
 use passivity::{
-    Deficit, EnergySampling, PassivityConfig, PcApplication, PortPassivity, spring_energy_per_dof,
+    Deficit, EnergySampling, PassivityConfig, PcApplication, PortPassivity, PortSample,
+    spring_energy_per_dof,
 };
 
 const T_M: f64 = 1e-3;
@@ -27,6 +28,7 @@ struct Run {
 fn run(config: PassivityConfig, seconds: f64) -> Run {
     let mut port = PortPassivity::new(&config, T_M).unwrap();
     let (mut x, mut v) = (X0, 0.0);
+    let mut x_prev = x;
     let mut f_b = 0.0;
     let mut applied_prev = Vector6::zeros();
     let mut r = Run {
@@ -41,7 +43,16 @@ fn run(config: PassivityConfig, seconds: f64) -> Run {
         }
         let fb = Vector6::new(f_b, 0.0, 0.0, 0.0, 0.0, 0.0);
         let xd = Vector6::new(v, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let out = port.step(&fb, &xd, &applied_prev).unwrap();
+        let out = port
+            .step(&PortSample {
+                f_b: fb,
+                xdot_b: xd,
+                dx_b: Vector6::new(x - x_prev, 0.0, 0.0, 0.0, 0.0, 0.0),
+                f_pc_applied_prev: applied_prev,
+                ..PortSample::default()
+            })
+            .unwrap();
+        x_prev = x;
         // Eq. (22): the PC force as it reaches the actuators (held with F_b at the slow rate).
         let applied = match config.application {
             PcApplication::FastRate => out.f_pc,
@@ -98,8 +109,8 @@ fn paper_sampling_keeps_observer_passive() {
 }
 
 #[test]
-fn interval_sampling_bounds_plant_energy_by_initial_storage() {
-    let r = run(config(true, EnergySampling::Interval), 60.0);
+fn exact_sampling_bounds_plant_energy_by_initial_storage() {
+    let r = run(config(true, EnergySampling::Exact), 60.0);
     assert!(r.min_e_obs > -1.1 * E0, "{}", r.min_e_obs);
     assert!(r.max_kinetic < 1.02 * E0, "{}", r.max_kinetic);
 }

@@ -23,6 +23,9 @@ pub struct PlantUnit {
     pc: PcCommand,
     /// The PC wrench that acted over the last period (reported in the state message).
     pc_applied: [f64; 6],
+    /// Energy absorbed through the base port since the start, per dof (J), see
+    /// [`PlantUnit::e_true`].
+    e_true: [f64; 6],
 }
 
 impl PlantUnit {
@@ -43,6 +46,7 @@ impl PlantUnit {
             base: BaseCommand::default(),
             pc: PcCommand::default(),
             pc_applied: [0.0; 6],
+            e_true: [0.0; 6],
         }
     }
 
@@ -65,6 +69,15 @@ impl PlantUnit {
         self.state.set_from_message(m);
         self.tick = m.tick;
         self.pc_applied = m.pc_applied;
+    }
+
+    /// The true energy absorbed by the controller side of the base port since the start, per
+    /// dof `[x, y, z, rx, ry, rz]` (J): `−∫ F'_b,i ẋ_b,i dt` with `F'_b` the whole wrench on
+    /// the base (base controller and PC, eq. 22), integrated by the plant's RK4 at every stage
+    /// ([`Rk4::base_work`]). Same sign as the observer's `E_obs` (eq. 19, absorbed positive),
+    /// so the two can be compared period by period.
+    pub fn e_true(&self) -> [f64; 6] {
+        self.e_true
     }
 
     /// Latest commands; each is held until the next one arrives.
@@ -132,6 +145,10 @@ impl PlantUnit {
             &self.force,
             self.t_m,
         );
+        let w = self.rk4.base_work();
+        for (e, wi) in self.e_true.iter_mut().zip(w.iter()) {
+            *e -= wi;
+        }
         self.tick += 1;
     }
 }

@@ -9,7 +9,7 @@
 
 use crate::PlantState;
 use model::{Configuration, Data, Model, aba};
-use nalgebra::{DVector, UnitQuaternion, Vector3};
+use nalgebra::{DVector, UnitQuaternion, Vector3, Vector6};
 
 /// Preallocated RK4 integrator: a step allocates nothing.
 #[derive(Clone, Debug)]
@@ -21,6 +21,10 @@ pub struct Rk4 {
     yx: DVector<f64>,
     yv: DVector<f64>,
     stage: Configuration,
+    /// Base twist `[v_b; omega_b]` at each stage of the last step.
+    base_twist: [Vector6<f64>; 4],
+    /// Work of the base wrench over the last step, per dof (J), see [`Rk4::base_work`].
+    base_work: Vector6<f64>,
 }
 
 /// `J_l(phi)^-1 w`, the rate of the local coordinate for world angular velocity `w`.
@@ -48,6 +52,8 @@ impl Rk4 {
             yx: z(),
             yv: z(),
             stage: Configuration::neutral(model),
+            base_twist: [Vector6::zeros(); 4],
+            base_work: Vector6::zeros(),
         }
     }
 
@@ -88,7 +94,14 @@ impl Rk4 {
             // Velocity rates.
             let acc = aba(model, data, &self.stage, &self.yv, force);
             self.kv[s].copy_from(acc);
+            self.base_twist[s] = self.yv.fixed_rows::<6>(0).into_owned();
         }
+        // The base port's power F_b,i nu_i at the same stages, with the same weights: the work
+        // the plant's own integrator does through the port (F_b held over the step).
+        let t = &self.base_twist;
+        self.base_work = Vector6::from_fn(|i, _| {
+            force[i] * (dt / 6.0) * (t[0][i] + 2.0 * t[1][i] + 2.0 * t[2][i] + t[3][i])
+        });
         let h6 = dt / 6.0;
         // x1 = x0 + dt/6 (k1 + 2 k2 + 2 k3 + k4), the same for nu.
         self.yx
@@ -105,6 +118,16 @@ impl Rk4 {
         let q = UnitQuaternion::from_scaled_axis(phi) * q0;
         state.cfg.base_quat = UnitQuaternion::new_normalize(*q.quaternion());
         state.cfg.q.copy_from(&self.yx.rows(6, nj));
+    }
+}
+
+impl Rk4 {
+    /// The work the base wrench `F_b = force[0..6]` did on the base over the last [`Rk4::step`],
+    /// per dof `[x, y, z, rx, ry, rz]` (J; world, torque about the CoM): the RK4 quadrature of
+    /// the power `F_b,i nu_i(t)` over the stages of that step. For the translation dofs it is
+    /// `F_b,i` times the step's displacement, to round-off.
+    pub fn base_work(&self) -> Vector6<f64> {
+        self.base_work
     }
 }
 

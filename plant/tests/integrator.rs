@@ -118,3 +118,43 @@ fn rk4_converges_with_order_four() {
         assert!((13.5..18.5).contains(&r), "ratio {r} is not about 16");
     }
 }
+
+/// The base port's work that `Rk4::base_work` reports is the work that reached the robot: with
+/// no joint torque, the kinetic energy changes by exactly the work of the base wrench (up to
+/// the integrator's own error), and for translation it is the force times the displacement.
+#[test]
+fn base_work_is_the_energy_the_base_wrench_puts_in() {
+    let model = robot();
+    let mut data = Data::new(&model);
+    let mut rk = Rk4::new(&model);
+    let mut s = moving_state(&model);
+    let mut force = DVector::zeros(model.nv());
+    let e0 = kinetic_energy(&model, &mut data, &s.cfg, &s.nu);
+    let (mut work, mut moved, mut worst_lin) = (0.0f64, 0.0f64, 0.0f64);
+    for k in 0..2_000 {
+        // A wrench that changes every period, as a held controller output does.
+        let t = k as f64 * 1e-3;
+        for i in 0..6 {
+            force[i] = 40.0 * (3.0 * t + i as f64).sin();
+        }
+        let p0 = s.cfg.base_pos;
+        rk.step(&model, &mut data, &mut s, &force, 1e-3);
+        let w = rk.base_work();
+        let dp = s.cfg.base_pos - p0;
+        for i in 0..3 {
+            worst_lin = worst_lin.max((w[i] - force[i] * dp[i]).abs());
+        }
+        work += w.sum();
+        moved += w.abs().sum();
+    }
+    let e = kinetic_energy(&model, &mut data, &s.cfg, &s.nu);
+    let balance = ((e - e0) - work).abs();
+    eprintln!(
+        "2 s, base wrench 40 N: dE = {:e} J, base work {work:e} J, balance {balance:e} J, \
+         F.dp worst {worst_lin:e} J",
+        e - e0
+    );
+    assert!(moved > 1.0, "the wrench did work: {moved}");
+    assert!(balance < 1e-9 * moved, "energy balance {balance:e}");
+    assert!(worst_lin < 1e-12, "F dp {worst_lin:e}");
+}

@@ -1,7 +1,8 @@
 //! The paper's run figures drawn from `recording.csv`.
 //!
 //! * `fig_errors.png` — Figs. 2/3/10: base and end-effector pose errors (2×2).
-//! * `fig_energy.png` — Figs. 7/9: observed energy, translation and rotation.
+//! * `fig_energy.png` — Figs. 7/9: observed energy, translation and rotation; below it the
+//!   true energy absorbed through the base port (`e_true_*`) and the observer's gap to it.
 //! * `fig_pc.png` — Fig. 8: passivity-controller force and torque at the base.
 //!
 //! The file is read once; all series go through one [`MinMaxDecimator`], so
@@ -32,12 +33,23 @@ const COMPONENT_COLORS: [RGBColor; 3] = [
     RGBColor(31, 119, 180),
 ];
 
+/// Where a line's values come from.
+#[derive(Clone, Copy)]
+enum Source {
+    /// A CSV column.
+    Column(&'static str),
+    /// The difference of two CSV columns, `a − b`.
+    Difference(&'static str, &'static str),
+}
+
 struct PanelSpec {
     caption: &'static str,
     y_desc: &'static str,
-    /// (CSV column, legend label), one per line.
-    series: [(&'static str, &'static str); 3],
+    /// (values, legend label), one per line.
+    series: [(Source, &'static str); 3],
 }
+
+use Source::{Column, Difference};
 
 struct FigureSpec {
     file: &'static str,
@@ -58,58 +70,98 @@ const FIGURES: [FigureSpec; 3] = [
                 caption: "Base position error",
                 y_desc: "error [m]",
                 series: [
-                    ("base_err_x_m", "x"),
-                    ("base_err_y_m", "y"),
-                    ("base_err_z_m", "z"),
+                    (Column("base_err_x_m"), "x"),
+                    (Column("base_err_y_m"), "y"),
+                    (Column("base_err_z_m"), "z"),
                 ],
             },
             PanelSpec {
                 caption: "Base orientation error",
                 y_desc: "error [rad]",
                 series: [
-                    ("base_err_yaw_rad", "yaw"),
-                    ("base_err_pitch_rad", "pitch"),
-                    ("base_err_roll_rad", "roll"),
+                    (Column("base_err_yaw_rad"), "yaw"),
+                    (Column("base_err_pitch_rad"), "pitch"),
+                    (Column("base_err_roll_rad"), "roll"),
                 ],
             },
             PanelSpec {
                 caption: "End-effector position error",
                 y_desc: "error [m]",
                 series: [
-                    ("ee_err_x_m", "x"),
-                    ("ee_err_y_m", "y"),
-                    ("ee_err_z_m", "z"),
+                    (Column("ee_err_x_m"), "x"),
+                    (Column("ee_err_y_m"), "y"),
+                    (Column("ee_err_z_m"), "z"),
                 ],
             },
             PanelSpec {
                 caption: "End-effector orientation error",
                 y_desc: "error [rad]",
                 series: [
-                    ("ee_err_yaw_rad", "yaw"),
-                    ("ee_err_pitch_rad", "pitch"),
-                    ("ee_err_roll_rad", "roll"),
+                    (Column("ee_err_yaw_rad"), "yaw"),
+                    (Column("ee_err_pitch_rad"), "pitch"),
+                    (Column("ee_err_roll_rad"), "roll"),
                 ],
             },
         ],
     },
     FigureSpec {
         file: "fig_energy.png",
-        heading: "Observed energy",
-        size: (1200, 900),
-        grid: (2, 1),
+        heading: "Energy through the base port",
+        size: (1600, 1300),
+        grid: (3, 2),
         panels: &[
             PanelSpec {
-                caption: "Translation",
-                y_desc: "E_obs [J]",
-                series: [("e_obs_x_J", "x"), ("e_obs_y_J", "y"), ("e_obs_z_J", "z")],
-            },
-            PanelSpec {
-                caption: "Rotation",
+                caption: "Observed, translation",
                 y_desc: "E_obs [J]",
                 series: [
-                    ("e_obs_rx_J", "rx"),
-                    ("e_obs_ry_J", "ry"),
-                    ("e_obs_rz_J", "rz"),
+                    (Column("e_obs_x_J"), "x"),
+                    (Column("e_obs_y_J"), "y"),
+                    (Column("e_obs_z_J"), "z"),
+                ],
+            },
+            PanelSpec {
+                caption: "Observed, rotation",
+                y_desc: "E_obs [J]",
+                series: [
+                    (Column("e_obs_rx_J"), "rx"),
+                    (Column("e_obs_ry_J"), "ry"),
+                    (Column("e_obs_rz_J"), "rz"),
+                ],
+            },
+            PanelSpec {
+                caption: "True (plant), translation",
+                y_desc: "E_true [J]",
+                series: [
+                    (Column("e_true_x_J"), "x"),
+                    (Column("e_true_y_J"), "y"),
+                    (Column("e_true_z_J"), "z"),
+                ],
+            },
+            PanelSpec {
+                caption: "True (plant), rotation",
+                y_desc: "E_true [J]",
+                series: [
+                    (Column("e_true_rx_J"), "rx"),
+                    (Column("e_true_ry_J"), "ry"),
+                    (Column("e_true_rz_J"), "rz"),
+                ],
+            },
+            PanelSpec {
+                caption: "Observer minus true, translation",
+                y_desc: "E_obs - E_true [J]",
+                series: [
+                    (Difference("e_obs_x_J", "e_true_x_J"), "x"),
+                    (Difference("e_obs_y_J", "e_true_y_J"), "y"),
+                    (Difference("e_obs_z_J", "e_true_z_J"), "z"),
+                ],
+            },
+            PanelSpec {
+                caption: "Observer minus true, rotation",
+                y_desc: "E_obs - E_true [J]",
+                series: [
+                    (Difference("e_obs_rx_J", "e_true_rx_J"), "rx"),
+                    (Difference("e_obs_ry_J", "e_true_ry_J"), "ry"),
+                    (Difference("e_obs_rz_J", "e_true_rz_J"), "rz"),
                 ],
             },
         ],
@@ -123,30 +175,62 @@ const FIGURES: [FigureSpec; 3] = [
             PanelSpec {
                 caption: "Force",
                 y_desc: "force [N]",
-                series: [("f_pc_x_N", "x"), ("f_pc_y_N", "y"), ("f_pc_z_N", "z")],
+                series: [
+                    (Column("f_pc_x_N"), "x"),
+                    (Column("f_pc_y_N"), "y"),
+                    (Column("f_pc_z_N"), "z"),
+                ],
             },
             PanelSpec {
                 caption: "Torque",
                 y_desc: "torque [N m]",
                 series: [
-                    ("f_pc_rx_Nm", "x"),
-                    ("f_pc_ry_Nm", "y"),
-                    ("f_pc_rz_Nm", "z"),
+                    (Column("f_pc_rx_Nm"), "x"),
+                    (Column("f_pc_ry_Nm"), "y"),
+                    (Column("f_pc_rz_Nm"), "z"),
                 ],
             },
         ],
     },
 ];
 
-/// Every column [`render_run`] needs, time first.
+/// Every column [`render_run`] needs, time first, each once.
 pub fn required_columns() -> Vec<&'static str> {
     let mut cols = vec![TIME_COLUMN];
+    let mut add = |c: &'static str| {
+        if !cols.contains(&c) {
+            cols.push(c);
+        }
+    };
     for fig in &FIGURES {
         for panel in fig.panels {
-            cols.extend(panel.series.iter().map(|&(c, _)| c));
+            for &(source, _) in &panel.series {
+                match source {
+                    Column(c) => add(c),
+                    Difference(a, b) => {
+                        add(a);
+                        add(b);
+                    }
+                }
+            }
         }
     }
     cols
+}
+
+/// For every line of every figure, in order, how to get its value from a row of
+/// [`required_columns`]: the index of a column, or of two to subtract.
+fn line_sources(columns: &[&str]) -> Vec<(usize, Option<usize>)> {
+    let at = |c: &str| columns.iter().position(|&x| x == c).unwrap_or(0);
+    FIGURES
+        .iter()
+        .flat_map(|f| f.panels.iter())
+        .flat_map(|p| p.series.iter())
+        .map(|&(source, _)| match source {
+            Column(c) => (at(c), None),
+            Difference(a, b) => (at(a), Some(at(b))),
+        })
+        .collect()
 }
 
 /// Same as [`render_run_titled`] with no run name in the headings.
@@ -170,9 +254,14 @@ pub fn render_run(dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
 /// drawing/encoding failure; see [`ReportError`].
 pub fn render_run_titled(dir: &Path, title: &str) -> Result<Vec<PathBuf>, ReportError> {
     let columns = required_columns();
-    let mut decimator = MinMaxDecimator::new(columns.len() - 1, MAX_BUCKETS);
+    let lines = line_sources(&columns);
+    let mut decimator = MinMaxDecimator::new(lines.len(), MAX_BUCKETS);
+    let mut values = vec![0.0; lines.len()];
     read_columns(&dir.join(RECORDING_FILE), &columns, |row| {
-        decimator.push(row[0], &row[1..]);
+        for (v, &(a, b)) in values.iter_mut().zip(&lines) {
+            *v = b.map_or(row[a], |b| row[a] - row[b]);
+        }
+        decimator.push(row[0], &values);
     })?;
     let t_range = match decimator.time_range() {
         None => (0.0, 1.0),

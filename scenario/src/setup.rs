@@ -8,7 +8,7 @@ use messages::ARM_DOF;
 use messages::Stamped;
 use model::{Data, Model, ModelOptions, forward_kinematics};
 use nalgebra::{DVector, UnitQuaternion, Vector3};
-use passivity::{PassivityUnit, PcApplication, PortPassivity};
+use passivity::{BaseSpring, PassivityUnit, PcApplication, PortPassivity};
 use plant::{InputGuard, PlantState, PlantUnit};
 use std::path::{Path, PathBuf};
 use transport::{Clock, ImpairedChannel};
@@ -343,8 +343,16 @@ impl Setup {
         BaseUnit::new(self.base, self.file.passivity.enabled && !self.pc_fast())
     }
 
+    /// The observer and PC, with the base controller's spring (stiffness and set-point) for
+    /// `budget = "spring"`.
     pub fn passivity_unit(&self) -> PassivityUnit {
-        PassivityUnit::new(self.port)
+        let kp = self.base.gains().kp();
+        let spring = BaseSpring {
+            kp: std::array::from_fn(|i| kp[(i, i)]),
+            position: self.base_desired.0,
+            orientation: self.base_desired.1,
+        };
+        PassivityUnit::new(self.port, spring)
     }
 
     pub fn plant_unit(&self) -> PlantUnit {

@@ -56,6 +56,12 @@ const TOPICS: [Topic; 5] = [
                 "wrench on the base over the period, PC included [N x3, N m x3]",
             ),
             ("pc_applied", Arr(6), "PC part of base_wrench"),
+            (
+                "e_true",
+                Arr(6),
+                "true energy absorbed through the base port since the start, per dof (J), \
+                 the plant's RK4 integral of -base_wrench . twist; null: not measured",
+            ),
         ],
     },
     Topic {
@@ -358,6 +364,7 @@ fn write_message(i: usize, t: &Tick, buf: &mut Vec<u8>) {
             j.arr("dq", &s.dq);
             j.arr("base_wrench", &t.base_wrench);
             j.arr("pc_applied", &t.pc_applied);
+            j.arr("e_true", &t.e_true.unwrap_or([f64::NAN; 6]));
         }
         1 => {
             j.int("tick", t.arm.tick);

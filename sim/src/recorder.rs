@@ -7,7 +7,9 @@ const AXES6: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
 
 /// The header, built once. Column groups (world frame, `[linear; angular]`):
 /// time; base and end-effector pose errors (eq. 4 and yaw/pitch/roll of `R_d R^T`); observed
-/// energy per dof (eq. 19); PC wrench applied; base controller wrench `F_b` (eq. 16, held);
+/// energy per dof (eq. 19); the true energy absorbed through the base port per dof (the
+/// plant's RK4 integral of `−F'_b · ẋ_b`, same sign as `E_obs`; `NaN` = not measured, the
+/// hardware bridge); PC wrench applied; base controller wrench `F_b` (eq. 16, held);
 /// arm wrench `F_m` (eq. 15); joint torques (eq. 7); the plant state; PC damping `beta`
 /// (eq. 20); kinetic energy; the age (periods) of the arm, base and PC command the plant holds
 /// (-1 before the first; delays show as a steady age, losses and outages as a rising one);
@@ -21,6 +23,7 @@ pub fn csv_header() -> String {
     }
     let wrench_units = |i: usize| if i < 3 { "N" } else { "Nm" };
     cols.extend(AXES6.iter().map(|a| format!("e_obs_{a}_J")));
+    cols.extend(AXES6.iter().map(|a| format!("e_true_{a}_J")));
     for name in ["f_pc", "f_b", "f_m"] {
         cols.extend(
             AXES6
@@ -100,6 +103,7 @@ impl<W: Write> CsvRecorder<W> {
             put(&e.ypr)?;
         }
         put(&t.pc.e_obs)?;
+        put(&t.e_true.unwrap_or([f64::NAN; 6]))?;
         put(&t.pc_applied)?;
         put(&t.base.f_b)?;
         put(&t.arm.f_m)?;

@@ -24,6 +24,11 @@ pub struct Tick {
     pub base_wrench: [f64; 6],
     /// PC part of `base_wrench`.
     pub pc_applied: [f64; 6],
+    /// True energy absorbed through the base port up to `x(k)`, per dof (J, absorbed
+    /// positive like `E_obs`): the plant's RK4 integral of `−F'_b · ẋ_b`
+    /// (`plant::PlantUnit::e_true`). `None` where no plant of ours integrates the robot (the
+    /// hardware bridge): not measured.
+    pub e_true: Option<[f64; 6]>,
     pub base_err: PoseErrors,
     pub ee_err: PoseErrors,
     pub kinetic_energy: f64,
@@ -80,14 +85,16 @@ impl<'a> TickMaker<'a> {
     ) -> Tick {
         let s = plant.state();
         let (base_wrench, pc_applied) = (plant.base_wrench(), plant.pc_applied_next());
-        Self::build(
+        let mut t = Self::build(
             self.setup,
             &mut self.data,
             (&s.cfg, &s.nu),
             state,
             (arm, base, pc),
             (base_wrench, pc_applied),
-        )
+        );
+        t.e_true = Some(plant.e_true());
+        t
     }
 
     /// The same from the state message alone, for a node that has no plant of its own (the
@@ -160,6 +167,7 @@ impl<'a> TickMaker<'a> {
             pc,
             base_wrench,
             pc_applied,
+            e_true: None,
             base_err,
             ee_err,
             kinetic_energy: kinetic_energy(model, data, cfg, nu),

@@ -52,6 +52,13 @@ pub struct EnergySummary {
     /// Least-squares slope of the summed observed energy over the run (J/s): negative means
     /// the port kept producing energy (Fig. 7).
     pub trend_j_per_s: f64,
+    /// Lowest true energy absorbed through the base port per dof (J, the plant's RK4 integral
+    /// of `−F'_b · ẋ_b`, the recording's `e_true_*`); `null` when not measured (bridge).
+    pub true_min_per_dof: Option<[f64; 6]>,
+    pub true_final_per_dof: Option<[f64; 6]>,
+    /// Largest `|E_obs − E_true|` per dof over the run (J): how far the observer drifted from
+    /// the port's true work; `null` when not measured.
+    pub observer_gap_max_per_dof: Option<[f64; 6]>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -78,6 +85,14 @@ pub struct Summary {
     pub wall_s: f64,
 }
 
+/// The true-work figures of [`EnergySummary`], accumulated.
+#[derive(Clone, Copy, Debug, Default)]
+struct TrueEnergy {
+    min: [f64; 6],
+    last: [f64; 6],
+    gap: [f64; 6],
+}
+
 /// Accumulates a run's figures period by period, without storing the periods.
 #[derive(Clone, Debug, Default)]
 pub struct SummaryBuilder {
@@ -88,6 +103,8 @@ pub struct SummaryBuilder {
     ee: ErrorSummary,
     e_min: [f64; 6],
     e_final: [f64; 6],
+    /// True port energy: min, final, largest gap to `E_obs`; `None` once a period lacked it.
+    e_true: Option<TrueEnergy>,
     // Running sums for the least-squares slope of E(t).
     st: f64,
     se: f64,
@@ -118,6 +135,22 @@ impl SummaryBuilder {
             *m = if first { x } else { m.min(x) };
         }
         self.e_final = *e;
+        self.e_true = match (t.e_true, first) {
+            (Some(w), true) => Some(TrueEnergy {
+                min: w,
+                last: w,
+                gap: std::array::from_fn(|i| (e[i] - w[i]).abs()),
+            }),
+            (Some(w), false) => self.e_true.map(|mut a| {
+                for i in 0..6 {
+                    a.min[i] = a.min[i].min(w[i]);
+                    a.gap[i] = a.gap[i].max((e[i] - w[i]).abs());
+                }
+                a.last = w;
+                a
+            }),
+            (None, _) => None,
+        };
         let (time, total) = (t.state.t_s, e.iter().sum::<f64>());
         self.st += time;
         self.se += total;
@@ -185,6 +218,9 @@ impl SummaryBuilder {
                 min_per_dof: self.e_min,
                 final_per_dof: self.e_final,
                 trend_j_per_s: trend,
+                true_min_per_dof: self.e_true.map(|a| a.min),
+                true_final_per_dof: self.e_true.map(|a| a.last),
+                observer_gap_max_per_dof: self.e_true.map(|a| a.gap),
             },
             pc: PcSummary {
                 peak_force: self.peak_f,

@@ -70,6 +70,7 @@ fn tick_of(state: PlantState, arm: ArmCommand, base: BaseCommand, pc: PcCommand)
         pc,
         base_wrench: base.wrench(),
         pc_applied: state.pc_applied,
+        e_true: None,
         base_err: err,
         ee_err: err,
         kinetic_energy: 0.0,
