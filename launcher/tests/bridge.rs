@@ -200,13 +200,19 @@ fn lockstep_through_the_wire_records_exactly_what_the_simulation_records() {
     sim(&sc, &sim_out);
     let r = launcher_in("lockstep", &sc, &run_out, &p).output().unwrap();
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-    let a = std::fs::read(sim_out.join("recording.csv")).unwrap();
-    let b = std::fs::read(run_out.join("recording.csv")).unwrap();
+    let a = std::fs::read_to_string(sim_out.join("recording.csv")).unwrap();
+    let b = std::fs::read_to_string(run_out.join("recording.csv")).unwrap();
+    // The bridge sees the robot only through its messages: the true port work, which only a
+    // plant that integrates the robot knows, is NaN there ("not measured"); all else is equal.
+    let (a, a_true) = without_true_work(&a);
+    let (b, b_true) = without_true_work(&b);
     assert_eq!(a.len(), b.len());
     assert!(
         a == b,
         "the recording through the wire differs from the simulation's"
     );
+    assert!(a_true.iter().all(|v| v.is_finite()) && !a_true.is_empty());
+    assert!(b_true.iter().all(|v| v.is_nan()) && b_true.len() == a_true.len());
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     assert!(node_pids("_node", &p).is_empty());
     let _ = std::fs::remove_dir_all(&sim_out);
@@ -333,4 +339,32 @@ fn a_5_ms_link_with_prediction_ends_where_the_simulation_ends_and_without_it_div
     for d in [sim_out, out, raw_out] {
         let _ = std::fs::remove_dir_all(&d);
     }
+}
+
+/// The CSV text without its `e_true_*` columns, and the values of those columns.
+fn without_true_work(csv: &str) -> (String, Vec<f64>) {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let keep: Vec<bool> = header.iter().map(|h| !h.starts_with("e_true_")).collect();
+    let mut text = String::new();
+    let mut values = Vec::new();
+    for line in std::iter::once(header.join(",")).chain(lines.map(str::to_string)) {
+        let fields: Vec<&str> = line.split(',').collect();
+        let kept: Vec<&str> = fields
+            .iter()
+            .zip(&keep)
+            .filter(|(_, k)| **k)
+            .map(|(f, _)| *f)
+            .collect();
+        values.extend(
+            fields
+                .iter()
+                .zip(&keep)
+                .filter(|(_, k)| !**k)
+                .filter_map(|(f, _)| f.parse::<f64>().ok()),
+        );
+        text.push_str(&kept.join(","));
+        text.push('\n');
+    }
+    (text, values)
 }

@@ -20,8 +20,9 @@ pub enum EnergySampling {
     /// For a force held constant over the period this is exactly `−∫ F ẋ dt`, whatever the
     /// velocity did inside it, so nothing is credited that did not happen. Not in the paper.
     /// `Δx_b` is `[p(k) − p(k−1); φ]` with `R(k) = exp([φ]×) R(k−1)` (world), the caller's
-    /// business (see `PassivityUnit`); for rotations `∫ ω dt` differs from `φ` by a term of
-    /// order `T_m³ |ω| |ω̇|` (the plant's true work measures it: `sim/tests/energy_accounting.rs`).
+    /// business (see `PassivityUnit`, which also corrects `φ` to `∫ ω dt` to third order); on
+    /// the paper robot it matches the plant's true work to 2e-15 J per period
+    /// (`sim/tests/energy_accounting.rs`).
     Exact,
 }
 

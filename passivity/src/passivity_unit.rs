@@ -4,13 +4,22 @@ use crate::{BaseSpring, Budget, EnergySampling, PassivityError, PortPassivity, P
 use messages::{BaseCommand, PcCommand, PlantState};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
 
+#[derive(Debug, Clone, Copy)]
+struct Previous {
+    t_s: f64,
+    position: Vector3<f64>,
+    orientation: UnitQuaternion<f64>,
+    omega: Vector3<f64>,
+}
+
 /// Eqs. (19)-(21) on messages: the port `(F_b, ẋ_b)` with `F_b` the base controller's
 /// latest (held) command and `ẋ_b` from the plant state at the fast rate.
 pub struct PassivityUnit {
     port: PortPassivity,
     spring: BaseSpring,
-    /// Base pose of the previous state received (for `sampling = "exact"`).
-    previous: Option<(Vector3<f64>, UnitQuaternion<f64>)>,
+    /// Time, base pose and angular velocity of the previous state received (for
+    /// `sampling = "exact"`).
+    previous: Option<Previous>,
 }
 
 impl PassivityUnit {
@@ -43,19 +52,22 @@ impl PassivityUnit {
             f_pc_applied_prev: Vector6::from(state.pc_applied),
             ..PortSample::default()
         };
+        let omega = Vector3::from(state.base_omega);
         if self.port.sampling() == EnergySampling::Exact
-            && let Some((p0, q0)) = &self.previous
+            && let Some(p) = &self.previous
         {
-            // R(k) = exp([phi]x) R(k-1): phi is the rotation over the period, world frame.
-            let phi = (orientation * q0.inverse()).scaled_axis();
-            let dp = position - p0;
-            sample.dx_b = Vector6::new(dp.x, dp.y, dp.z, phi.x, phi.y, phi.z);
+            sample.dx_b = displacement(p, state.t_s, &position, &orientation, &omega);
         }
         if self.port.budget_kind() == Budget::Spring {
             sample.stored = self.spring.stored(&position, &orientation);
         }
         let out = self.port.step(&sample)?;
-        self.previous = Some((position, orientation));
+        self.previous = Some(Previous {
+            t_s: state.t_s,
+            position,
+            orientation,
+            omega,
+        });
         Ok(PcCommand {
             tick: state.tick,
             state_tick: state.tick,
@@ -65,4 +77,23 @@ impl PassivityUnit {
             beta: out.beta.into(),
         })
     }
+}
+
+/// The base displacement `[Δp; ∫ω dt]` from the previous state to this one (world).
+///
+/// `R(k) = exp([φ]×) R(k−1)` gives the rotation vector `φ`; with `φ̇ = ω − ½ φ × ω + O(φ² ω)`
+/// and `ω` linear over the period `h`, `∫ω dt = φ + (h²/12) ω(k−1) × ω(k)` up to third-order
+/// terms, so the work of a held torque is booked as the plant does it.
+fn displacement(
+    p: &Previous,
+    t_s: f64,
+    position: &Vector3<f64>,
+    orientation: &UnitQuaternion<f64>,
+    omega: &Vector3<f64>,
+) -> Vector6<f64> {
+    let h = t_s - p.t_s;
+    let phi = (orientation * p.orientation.inverse()).scaled_axis();
+    let rot = phi + p.omega.cross(omega) * (h * h / 12.0);
+    let dp = position - p.position;
+    Vector6::new(dp.x, dp.y, dp.z, rot.x, rot.y, rot.z)
 }

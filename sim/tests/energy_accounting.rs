@@ -19,7 +19,6 @@ struct Gap {
     worst_period: f64,
     /// Largest `|E_obs − E_true|` per dof over the run (J).
     worst: [f64; 6],
-    /// Time of the largest summed gap (s).
     final_obs: [f64; 6],
     final_true: [f64; 6],
     /// Lowest summed true energy, and when.

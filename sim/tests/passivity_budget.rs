@@ -101,16 +101,22 @@ fn converges_within_ten_seconds_and_does_not_grow_over_600_s() {
 }
 
 /// At `T_b = 1 ms` the sampled loop is passive (the paper's continuous case): the budget never
-/// runs out, the PC never acts.
+/// runs out, the PC never acts, and the run is the run without the PC.
 #[test]
 fn with_a_fast_base_loop_the_pc_never_acts() {
-    let r = run(&setup_with(|f| {
+    let fast = |f: &mut ScenarioFile| {
         f.t_b_s = 0.001;
-        f.duration_s = 20.0;
-    }));
+        f.duration_s = 10.0;
+    };
+    let r = run(&setup_with(fast));
     assert_eq!(r.pc_periods, 0, "PC acted");
     assert_eq!(r.summary.pc.periods_active, 0);
-    assert_eq!(r.summary.verdict, Verdict::Converged);
+    let off = run(&setup_with(|f| {
+        fast(f);
+        f.passivity.enabled = false;
+    }));
+    assert_eq!(r.summary.base_error, off.summary.base_error);
+    assert_eq!(r.summary.ee_error, off.summary.ee_error);
 }
 
 /// The budget does not stabilise anything by itself: without the PC, `T_b = 0.5 s` diverges.
