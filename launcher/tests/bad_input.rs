@@ -207,6 +207,19 @@ const CASES: &[Case] = &[
         ),
         expect: &["`bridge.emulator_mass_scale`", "must be positive"],
     },
+    Case {
+        name: "spring budget with an initial energy of its own",
+        input: Input::Edit(
+            "e0 = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\ndeficit = \"paper\"",
+            "e0 = [0.0, 1.0, 0.0, 0.0, 0.0, 0.0]\ndeficit = \"threshold\"\nbudget = \"spring\"",
+        ),
+        expect: &["`passivity.e0[1]`", "must be 0 with budget = \"spring\""],
+    },
+    Case {
+        name: "spring budget with the paper's deficit",
+        input: Input::Edit("sampling = \"paper\"", "budget = \"spring\""),
+        expect: &["`passivity.deficit`", "must be \"threshold\""],
+    },
 ];
 
 /// Writes the case's scenario (and robot) under `dir` and returns the scenario's path.

@@ -97,3 +97,49 @@ fn displacement(
     let dp = position - p.position;
     Vector6::new(dp.x, dp.y, dp.z, rot.x, rot.y, rot.z)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::PassivityConfig;
+
+    fn state(tick: u64, t_s: f64, pos: [f64; 3], q: UnitQuaternion<f64>, w: [f64; 3]) -> PlantState {
+        PlantState {
+            tick,
+            t_s,
+            base_pos: pos,
+            base_quat: [q.w, q.i, q.j, q.k],
+            base_omega: w,
+            ..PlantState::default()
+        }
+    }
+
+    /// The exact observer books the held wrench times the displacement between two states.
+    #[test]
+    fn exact_sampling_uses_the_displacement_between_states() {
+        let config = PassivityConfig {
+            enabled: false,
+            sampling: EnergySampling::Exact,
+            ..PassivityConfig::default()
+        };
+        let spring = BaseSpring {
+            kp: [0.0; 6],
+            position: Vector3::zeros(),
+            orientation: UnitQuaternion::identity(),
+        };
+        let mut unit = PassivityUnit::new(PortPassivity::new(&config, 0.01).unwrap(), spring);
+        let base = BaseCommand {
+            f_b: [3.0, 0.0, 0.0, 0.0, 0.0, 2.0],
+            ..BaseCommand::default()
+        };
+        let w = [0.0, 0.0, 0.5];
+        let q0 = UnitQuaternion::identity();
+        let out = unit.step(&state(0, 0.0, [0.0; 3], q0, w), &base).unwrap();
+        assert_eq!(out.e_obs, [0.0; 6]);
+        // 0.01 s later: 1 mm along x, 5 mrad about z.
+        let q1 = UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.0, 0.005));
+        let out = unit.step(&state(1, 0.01, [1e-3, 0.0, 0.0], q1, w), &base).unwrap();
+        assert!((out.e_obs[0] + 3e-3).abs() < 1e-15, "{:?}", out.e_obs);
+        assert!((out.e_obs[5] + 1e-2).abs() < 1e-15, "{:?}", out.e_obs);
+    }
+}

@@ -108,7 +108,7 @@ fn renders_the_three_run_figures() {
         .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
         .collect();
     assert_eq!(names, ["fig_errors.png", "fig_energy.png", "fig_pc.png"]);
-    let sizes = [(1600, 1000), (1200, 900), (1200, 900)];
+    let sizes = [(1600, 1000), (1600, 1300), (1200, 900)];
     for (path, size) in paths.iter().zip(sizes) {
         assert_eq!(path.parent(), Some(dir.as_path()));
         let png = inspect(path);

@@ -128,6 +128,20 @@ fn the_paper_observer_against_the_true_work() {
         let setup = setup_with(name, |_| {});
         let g = run_gap(&setup);
         print(name, &g);
+        // Eq. (19) is not the port's work period by period (the exact observer is, to 1e-12).
+        assert!(g.worst_period > 1e-9, "{name}: {:e}", g.worst_period);
+        if name == "paper_passivity" {
+            // README, "Energy budget": on every rotation axis the port has delivered more than
+            // 0.1 mJ by 60 s that the observer does not see.
+            for i in 3..6 {
+                assert!(
+                    g.final_true[i] < g.final_obs[i] - 1e-4,
+                    "dof {i}: true {:e}, observed {:e}",
+                    g.final_true[i],
+                    g.final_obs[i]
+                );
+            }
+        }
     }
 }
 
