@@ -103,7 +103,13 @@ mod tests {
     use super::*;
     use crate::PassivityConfig;
 
-    fn state(tick: u64, t_s: f64, pos: [f64; 3], q: UnitQuaternion<f64>, w: [f64; 3]) -> PlantState {
+    fn state(
+        tick: u64,
+        t_s: f64,
+        pos: [f64; 3],
+        q: UnitQuaternion<f64>,
+        w: [f64; 3],
+    ) -> PlantState {
         PlantState {
             tick,
             t_s,
@@ -138,7 +144,9 @@ mod tests {
         assert_eq!(out.e_obs, [0.0; 6]);
         // 0.01 s later: 1 mm along x, 5 mrad about z.
         let q1 = UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.0, 0.005));
-        let out = unit.step(&state(1, 0.01, [1e-3, 0.0, 0.0], q1, w), &base).unwrap();
+        let out = unit
+            .step(&state(1, 0.01, [1e-3, 0.0, 0.0], q1, w), &base)
+            .unwrap();
         assert!((out.e_obs[0] + 3e-3).abs() < 1e-15, "{:?}", out.e_obs);
         assert!((out.e_obs[5] + 1e-2).abs() < 1e-15, "{:?}", out.e_obs);
     }
