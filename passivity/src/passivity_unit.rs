@@ -1,34 +1,73 @@
 //! The passivity observer and controller as their node runs them, every `T_m`.
 
-use crate::{PassivityError, PortPassivity};
+use crate::{BaseSpring, Budget, EnergySampling, PassivityError, PortPassivity, PortSample};
 use messages::{BaseCommand, PcCommand, PlantState};
-use nalgebra::Vector6;
+use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
 
-/// Eqs. (19)-(21) on messages: the port `(F_b, xdot_b)` with `F_b` the base controller's
-/// latest (held) command and `xdot_b` from the plant state at the fast rate.
+#[derive(Debug, Clone, Copy)]
+struct Previous {
+    t_s: f64,
+    position: Vector3<f64>,
+    orientation: UnitQuaternion<f64>,
+    omega: Vector3<f64>,
+}
+
+/// Eqs. (19)-(21) on messages: the port `(F_b, ẋ_b)` with `F_b` the base controller's
+/// latest (held) command and `ẋ_b` from the plant state at the fast rate.
 pub struct PassivityUnit {
     port: PortPassivity,
+    spring: BaseSpring,
+    /// Time, base pose and angular velocity of the previous state received (for
+    /// `sampling = "exact"`).
+    previous: Option<Previous>,
 }
 
 impl PassivityUnit {
-    pub fn new(port: PortPassivity) -> Self {
-        Self { port }
+    /// `spring`: the base controller's stiffness and set-point (read by `budget = "spring"`).
+    pub fn new(port: PortPassivity, spring: BaseSpring) -> Self {
+        Self {
+            port,
+            spring,
+            previous: None,
+        }
     }
 
     /// One period. The PC work of the previous period is taken from what the plant reports
     /// it applied (`state.pc_applied`), not from what was asked, so losses, delays and holds
-    /// on the PC channel are accounted honestly. A non-finite input is an error (the
-    /// divergence guard's business); the state is then left as it was.
+    /// on the PC channel are accounted honestly. The base displacement of the exact sampling
+    /// is taken between consecutive states received (one period apart unless the state
+    /// channel lost or delayed some). A non-finite input is an error (the divergence guard's
+    /// business); the state is then left as it was.
     pub fn step(
         &mut self,
         state: &PlantState,
         base: &BaseCommand,
     ) -> Result<PcCommand, PassivityError> {
-        let out = self.port.step(
-            &Vector6::from(base.f_b),
-            &Vector6::from(state.base_twist()),
-            &Vector6::from(state.pc_applied),
-        )?;
+        let position = Vector3::from(state.base_pos);
+        let [w, x, y, z] = state.base_quat;
+        let orientation = UnitQuaternion::new_normalize(Quaternion::new(w, x, y, z));
+        let mut sample = PortSample {
+            f_b: Vector6::from(base.f_b),
+            xdot_b: Vector6::from(state.base_twist()),
+            f_pc_applied_prev: Vector6::from(state.pc_applied),
+            ..PortSample::default()
+        };
+        let omega = Vector3::from(state.base_omega);
+        if self.port.sampling() == EnergySampling::Exact
+            && let Some(p) = &self.previous
+        {
+            sample.dx_b = displacement(p, state.t_s, &position, &orientation, &omega);
+        }
+        if self.port.budget_kind() == Budget::Spring {
+            sample.stored = self.spring.stored(&position, &orientation);
+        }
+        let out = self.port.step(&sample)?;
+        self.previous = Some(Previous {
+            t_s: state.t_s,
+            position,
+            orientation,
+            omega,
+        });
         Ok(PcCommand {
             tick: state.tick,
             state_tick: state.tick,
@@ -37,5 +76,78 @@ impl PassivityUnit {
             e_obs: out.e_obs.into(),
             beta: out.beta.into(),
         })
+    }
+}
+
+/// The base displacement `[Δp; ∫ω dt]` from the previous state to this one (world).
+///
+/// `R(k) = exp([φ]×) R(k−1)` gives the rotation vector `φ`; with `φ̇ = ω − ½ φ × ω + O(φ² ω)`
+/// and `ω` linear over the period `h`, `∫ω dt = φ + (h²/12) ω(k−1) × ω(k)` up to third-order
+/// terms, so the work of a held torque is booked as the plant does it.
+fn displacement(
+    p: &Previous,
+    t_s: f64,
+    position: &Vector3<f64>,
+    orientation: &UnitQuaternion<f64>,
+    omega: &Vector3<f64>,
+) -> Vector6<f64> {
+    let h = t_s - p.t_s;
+    let phi = (orientation * p.orientation.inverse()).scaled_axis();
+    let rot = phi + p.omega.cross(omega) * (h * h / 12.0);
+    let dp = position - p.position;
+    Vector6::new(dp.x, dp.y, dp.z, rot.x, rot.y, rot.z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::PassivityConfig;
+
+    fn state(
+        tick: u64,
+        t_s: f64,
+        pos: [f64; 3],
+        q: UnitQuaternion<f64>,
+        w: [f64; 3],
+    ) -> PlantState {
+        PlantState {
+            tick,
+            t_s,
+            base_pos: pos,
+            base_quat: [q.w, q.i, q.j, q.k],
+            base_omega: w,
+            ..PlantState::default()
+        }
+    }
+
+    /// The exact observer books the held wrench times the displacement between two states.
+    #[test]
+    fn exact_sampling_uses_the_displacement_between_states() {
+        let config = PassivityConfig {
+            enabled: false,
+            sampling: EnergySampling::Exact,
+            ..PassivityConfig::default()
+        };
+        let spring = BaseSpring {
+            kp: [0.0; 6],
+            position: Vector3::zeros(),
+            orientation: UnitQuaternion::identity(),
+        };
+        let mut unit = PassivityUnit::new(PortPassivity::new(&config, 0.01).unwrap(), spring);
+        let base = BaseCommand {
+            f_b: [3.0, 0.0, 0.0, 0.0, 0.0, 2.0],
+            ..BaseCommand::default()
+        };
+        let w = [0.0, 0.0, 0.5];
+        let q0 = UnitQuaternion::identity();
+        let out = unit.step(&state(0, 0.0, [0.0; 3], q0, w), &base).unwrap();
+        assert_eq!(out.e_obs, [0.0; 6]);
+        // 0.01 s later: 1 mm along x, 5 mrad about z.
+        let q1 = UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.0, 0.005));
+        let out = unit
+            .step(&state(1, 0.01, [1e-3, 0.0, 0.0], q1, w), &base)
+            .unwrap();
+        assert!((out.e_obs[0] + 3e-3).abs() < 1e-15, "{:?}", out.e_obs);
+        assert!((out.e_obs[5] + 1e-2).abs() < 1e-15, "{:?}", out.e_obs);
     }
 }
