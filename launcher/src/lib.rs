@@ -1,6 +1,12 @@
 //! What the node binaries share: their command line, the stop flag, logging, and the two
 //! clocks. Each node binary (`src/bin/*_node.rs`) is a thin loop around its unit.
 
+pub mod logging;
 pub mod node;
+pub mod out_dir;
 pub mod plant_inputs;
 pub mod progress;
+pub mod provenance;
+pub mod signals;
+pub mod usage;
+pub mod verdict_text;

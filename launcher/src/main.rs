@@ -1,7 +1,7 @@
 //! `launcher`: runs the paper's scenarios.
 //!
 //! * `launcher run SCENARIO --mode lockstep|realtime`: the four node processes over iceoryx2.
-//! * `launcher sim SCENARIO --out DIR`: the deterministic multi-rate simulation in one process.
+//! * `launcher sim SCENARIO [--out DIR]`: the deterministic multi-rate simulation in one process.
 //! * `launcher report DIR`: redraws the figures of a recording.
 //! * `launcher sweep SCENARIO`: a stability map over `T_b` and the base damping or a delay.
 
@@ -11,6 +11,7 @@ mod sweep_command;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
+use launcher::usage::UsageError;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -20,7 +21,7 @@ use std::process::ExitCode;
     about = "Multi-rate control of a manipulator on an actuated base"
 )]
 struct Cli {
-    /// More log output (repeat for more); RUST_LOG overrides.
+    /// More log output of this project's crates (-v debug, -vv trace); RUST_LOG overrides.
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
     verbose: u8,
     #[command(subcommand)]
@@ -34,8 +35,17 @@ enum Command {
         scenario: PathBuf,
         #[arg(long, value_enum, default_value = "lockstep")]
         mode: launcher::node::Mode,
-        #[arg(long, default_value = "out/run")]
-        out: PathBuf,
+        /// Output folder; default a fresh `out/<scenario>-<UTC time>/`. A folder that holds
+        /// an earlier run is refused unless --force.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// With --out: remove the files of an earlier run in that folder first (only the
+        /// files this tool writes).
+        #[arg(long)]
+        force: bool,
+        /// Simulated time (s) in place of the scenario's `duration_s`.
+        #[arg(long)]
+        duration: Option<f64>,
         /// iceoryx2 resource prefix; runs with the same prefix share (and clean up) resources.
         #[arg(long, default_value = "sat_")]
         prefix: String,
@@ -48,11 +58,12 @@ enum Command {
         #[arg(long, value_name = "CHANNEL:KEY=VALUE,...")]
         impair: Vec<String>,
         /// Real time only: what starts the arm's and the observer's periods, their own
-        /// deadlines (free-running) or the plant's event as it publishes a state.
-        #[arg(long, value_enum, default_value = "deadline")]
-        trigger: launcher::node::Trigger,
-        /// Lock-step: the CPU all nodes run on (default: the last one this process may use;
-        /// their periods hand over one to the next, and same-CPU wake-ups are the cheap ones).
+        /// deadlines (free-running, the default) or the plant's event as it publishes a state.
+        #[arg(long, value_enum)]
+        trigger: Option<launcher::node::Trigger>,
+        /// Lock-step only: the CPU all nodes run on (default: the last one this process may
+        /// use; their periods hand over one to the next, and same-CPU wake-ups are the cheap
+        /// ones).
         #[arg(long)]
         cpu: Option<usize>,
         /// What plays the robot: the simulated plant node, or the hardware emulator behind the
@@ -67,9 +78,18 @@ enum Command {
     /// Run a scenario in one process on virtual time (same schedule as the nodes).
     Sim {
         scenario: PathBuf,
-        /// Output folder for recording.csv, summary.json and the figures.
-        #[arg(long, default_value = "out")]
-        out: PathBuf,
+        /// Output folder for the recording, summary.json and the figures; default a fresh
+        /// `out/<scenario>-<UTC time>/`. A folder that holds an earlier run is refused unless
+        /// --force.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// With --out: remove the files of an earlier run in that folder first (only the
+        /// files this tool writes).
+        #[arg(long)]
+        force: bool,
+        /// Simulated time (s) in place of the scenario's `duration_s`.
+        #[arg(long)]
+        duration: Option<f64>,
         /// Skip drawing the figures.
         #[arg(long)]
         no_figures: bool,
@@ -83,31 +103,29 @@ enum Command {
     Sweep(sweep_command::SweepArgs),
 }
 
-fn init_logging(verbose: u8) {
-    let default = match verbose {
-        0 => "info",
-        1 => "debug",
-        _ => "trace",
-    };
-    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
-        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(default));
-    tracing_subscriber::fmt()
-        .with_env_filter(filter)
-        .with_writer(std::io::stderr)
-        .with_target(false)
-        .init();
-}
-
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    init_logging(cli.verbose);
+    if cli.verbose > 0 && std::env::var_os("RUST_LOG").is_none() {
+        // SAFETY: before any thread is started; the node processes inherit it.
+        unsafe {
+            std::env::set_var(
+                "RUST_LOG",
+                launcher::logging::filter_directives(cli.verbose),
+            )
+        };
+    }
+    launcher::logging::init(cli.verbose);
     match run(cli.command) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("launcher: error: {e:#}");
-            ExitCode::FAILURE
+            launcher::progress::eprint_line(&format!("launcher: error: {e:#}"));
+            ExitCode::from(launcher::usage::error_status(&e))
         }
     }
+}
+
+fn usage(message: String) -> anyhow::Error {
+    UsageError(message).into()
 }
 
 fn run(command: Command) -> Result<ExitCode> {
@@ -115,13 +133,26 @@ fn run(command: Command) -> Result<ExitCode> {
         Command::Sim {
             scenario,
             out,
+            force,
+            duration,
             no_figures,
             impair,
-        } => sim_command::sim(&scenario, &out, !no_figures, &impair),
+        } => sim_command::sim(&sim_command::SimOptions {
+            scenario: &scenario,
+            out: out.as_deref(),
+            force,
+            figures: !no_figures,
+            overrides: scenario::Overrides {
+                impair,
+                duration_s: duration,
+            },
+        }),
         Command::Run {
             scenario,
             mode,
             out,
+            force,
+            duration,
             prefix,
             no_figures,
             impair,
@@ -130,38 +161,112 @@ fn run(command: Command) -> Result<ExitCode> {
             link_delay_ms,
             cpu,
         } => {
+            use launcher::node::{Mode, Trigger};
             if let Some(ms) = link_delay_ms {
+                if plant != run_command::PlantSide::Bridge {
+                    return Err(usage(
+                        "--link-delay-ms: delays the hardware bridge's link; only with --plant bridge"
+                            .into(),
+                    ));
+                }
                 if !(ms.is_finite() && (0.0..=1000.0).contains(&ms)) {
-                    anyhow::bail!("--link-delay-ms must be within 0 and 1000, got {ms}");
+                    return Err(usage(format!(
+                        "--link-delay-ms must be within 0 and 1000, got {ms}"
+                    )));
                 }
                 // SAFETY: set before the run starts any thread; the nodes inherit it.
                 unsafe { std::env::set_var(bridge::LINK_DELAY_ENV, ms.to_string()) };
             }
+            if mode == Mode::Lockstep && trigger == Some(Trigger::State) {
+                return Err(usage(
+                    "--trigger state: real time only (in lock-step the plant wakes every node); \
+                     use --mode realtime"
+                        .into(),
+                ));
+            }
+            if let Some(c) = cpu {
+                if mode != Mode::Lockstep {
+                    return Err(usage(
+                        "--cpu: lock-step only (real-time nodes run where the system puts them)"
+                            .into(),
+                    ));
+                }
+                if !allowed_cpus().contains(&c) {
+                    return Err(usage(format!(
+                        "--cpu {c}: not a CPU this process may run on (allowed: {})",
+                        allowed_cpus()
+                            .iter()
+                            .map(|c| c.to_string())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )));
+                }
+            }
             run_command::run(&run_command::RunOptions {
                 scenario: &scenario,
                 mode,
-                out: &out,
+                out: out.as_deref(),
+                force,
                 prefix: &prefix,
                 figures: !no_figures,
-                impair: &impair,
-                trigger,
+                overrides: scenario::Overrides {
+                    impair,
+                    duration_s: duration,
+                },
+                trigger: trigger.unwrap_or(Trigger::Deadline),
                 plant,
+                link_delay_ms,
                 cpu: match mode {
-                    launcher::node::Mode::Lockstep => cpu.or_else(launcher::node::last_allowed_cpu),
-                    launcher::node::Mode::Realtime => None,
+                    Mode::Lockstep => cpu.or_else(launcher::node::last_allowed_cpu),
+                    Mode::Realtime => None,
                 },
             })
         }
-        Command::Sweep(args) => {
-            sweep_command::sweep(&args)?;
-            Ok(ExitCode::SUCCESS)
+        Command::Sweep(args) => sweep_command::sweep(&args),
+        Command::Report { dir } => report_command(&dir),
+    }
+}
+
+/// `launcher report DIR`: the figures again, titled from the run's `summary.json` when there
+/// is one.
+fn report_command(dir: &std::path::Path) -> Result<ExitCode> {
+    let csv = dir.join(report::RECORDING_FILE);
+    if !dir.is_dir() {
+        return Err(usage(format!(
+            "{}: no such folder; `launcher sim` or `launcher run` write one (--out DIR)",
+            dir.display()
+        )));
+    }
+    if !csv.is_file() {
+        return Err(usage(format!(
+            "{}: no {} in this folder; `launcher sim` or `launcher run` write one (--out DIR)",
+            dir.display(),
+            report::RECORDING_FILE
+        )));
+    }
+    let title = std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .map(|v| launcher::verdict_text::figure_title(&v))
+        .unwrap_or_default();
+    let written = report::render_run_titled(dir, &title)?;
+    for p in written {
+        println!("{}", p.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The CPUs this process may run on (empty if that cannot be told).
+fn allowed_cpus() -> Vec<usize> {
+    // SAFETY: a zeroed cpu_set_t is valid; sched_getaffinity gets its true size and CPU_ISSET
+    // reads the set the kernel filled in.
+    unsafe {
+        let mut set: libc::cpu_set_t = std::mem::zeroed();
+        if libc::sched_getaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &mut set) != 0 {
+            return Vec::new();
         }
-        Command::Report { dir } => {
-            let written = report::render_run(&dir)?;
-            for p in written {
-                println!("{}", p.display());
-            }
-            Ok(ExitCode::SUCCESS)
-        }
+        (0..libc::CPU_SETSIZE as usize)
+            .filter(|&c| libc::CPU_ISSET(c, &set))
+            .collect()
     }
 }

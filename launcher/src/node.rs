@@ -4,8 +4,6 @@ use anyhow::{Context, Result};
 use clap::{Parser, ValueEnum};
 use scenario::Setup;
 use std::path::PathBuf;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 /// How time passes.
@@ -52,6 +50,9 @@ pub struct NodeArgs {
     /// Lock-step only: the CPU every node's loop runs on (the launcher picks one).
     #[arg(long)]
     pub cpu: Option<usize>,
+    /// Simulated time (s) in place of the scenario's `duration_s`, as given to the launcher.
+    #[arg(long)]
+    pub duration: Option<f64>,
 }
 
 /// A node's start: arguments, logging, the scenario, and the stop flag that SIGINT and SIGTERM
@@ -59,7 +60,6 @@ pub struct NodeArgs {
 pub struct NodeShell {
     pub args: NodeArgs,
     pub setup: Setup,
-    stop: Arc<AtomicBool>,
 }
 
 /// Phases of the real-time loops on the shared grid of the monotonic clock, in percent of
@@ -114,24 +114,29 @@ pub const POLL: Duration = Duration::from_millis(100);
 impl NodeShell {
     pub fn start(name: &str) -> Result<NodeShell> {
         let args = NodeArgs::parse();
-        let filter = tracing_subscriber::EnvFilter::try_from_default_env()
-            .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info"));
-        tracing_subscriber::fmt()
-            .with_env_filter(filter)
-            .with_writer(std::io::stderr)
-            .with_target(false)
-            .init();
-        let stop = Arc::new(AtomicBool::new(false));
-        let flag = stop.clone();
-        ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))
-            .context("installing the SIGINT/SIGTERM handler")?;
-        let setup = Setup::load_with(&args.scenario, &args.impair)?;
+        crate::logging::init(0);
+        crate::signals::install().context("installing the SIGINT/SIGTERM handler")?;
+        let overrides = scenario::Overrides {
+            impair: args.impair.clone(),
+            duration_s: args.duration,
+        };
+        let setup = Setup::load_with_overrides(&args.scenario, &overrides)?;
         tracing::debug!(node = name, "scenario loaded");
-        Ok(NodeShell { args, setup, stop })
+        Ok(NodeShell { args, setup })
     }
 
     pub fn stopped(&self) -> bool {
-        self.stop.load(Ordering::Relaxed)
+        crate::signals::stopped()
+    }
+
+    /// What stopped the run, for its summary: the signal, if one came before the run's last
+    /// period (`ticks` periods recorded).
+    pub fn interruption(&self, ticks: u64) -> Option<sim::Interruption> {
+        crate::signals::received().map(|sig| sim::Interruption {
+            signal: sim::signal_name(sig),
+            ticks,
+            t_s: ticks as f64 * self.setup.file.t_m_s,
+        })
     }
 
     /// The clock the node's channels run on: periods in lock-step, nanoseconds in real time.

@@ -70,17 +70,7 @@ impl PlantInputs {
             pc.offer(p);
         })?;
         let stamp = deadline::now_ns();
-        if let Some(s) = self.supervision.latest()? {
-            for (bit, input) in [
-                (Supervision::ARM, Input::Arm),
-                (Supervision::BASE, Input::Base),
-                (Supervision::PASSIVITY, Input::Passivity),
-            ] {
-                if s.dead & bit != 0 {
-                    self.guard.dead(input, state, stamp);
-                }
-            }
-        }
+        self.note_supervision(state, stamp)?;
         let (held, fresh) = sim::plant_inputs(
             now,
             state.tick,
@@ -95,6 +85,29 @@ impl PlantInputs {
             commands: self.guard.commands(state, held),
             fresh,
         })
+    }
+
+    /// The launcher's word on dead nodes: their inputs go to the safe state from the period of
+    /// `state` on. Also called while a lock-step period waits for an answer that a dead node
+    /// will never send, so that the death is on the record.
+    pub fn note_supervision(&mut self, state: &PlantState, stamp: u64) -> Result<()> {
+        if let Some(s) = self.supervision.latest()? {
+            for (bit, input) in [
+                (Supervision::ARM, Input::Arm),
+                (Supervision::BASE, Input::Base),
+                (Supervision::PASSIVITY, Input::Passivity),
+            ] {
+                if s.dead & bit != 0 {
+                    self.guard.dead(input, state, stamp);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The failure the plant side saw: the first input latched into the safe state.
+    pub fn failure(&self) -> Option<sim::Failure> {
+        sim::Failure::from_safe_events(self.guard.events())
     }
 
     /// Tells the log which inputs went to the safe state, once at the end.

@@ -1,11 +1,50 @@
 //! The progress bar of `launcher run`: simulated time, fed by the plant's `progress K` lines
-//! (one every [`PROGRESS_EVERY`] periods, so the loops do no per-period I/O for it).
+//! (one every [`PROGRESS_EVERY`] periods, so the loops do no per-period I/O for it). The bar
+//! shown is registered here, so that log lines (ours and the nodes', forwarded) are written
+//! around it ([`suspend`]) instead of through it.
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
+use std::sync::Mutex;
 
 /// The plant reports every this many periods (1 s of simulated time at `T_m` = 1 ms).
 pub const PROGRESS_EVERY: u64 = 1000;
+
+/// The bar on screen, if any.
+static SHOWN: Mutex<Option<ProgressBar>> = Mutex::new(None);
+
+/// Runs `f` (a write to stderr) with the bar on screen cleared and drawn again after it.
+pub fn suspend<R>(f: impl FnOnce() -> R) -> R {
+    let bar = SHOWN.lock().ok().and_then(|b| b.clone());
+    match bar {
+        Some(bar) => bar.suspend(f),
+        None => f(),
+    }
+}
+
+/// Writes one line to stderr around the bar.
+pub fn eprint_line(line: &str) {
+    use std::io::Write;
+    suspend(|| {
+        let mut e = std::io::stderr().lock();
+        let _ = writeln!(e, "{line}");
+    });
+}
+
+/// Shows `bar` (log lines now go around it).
+pub fn show(bar: &ProgressBar) {
+    if let Ok(mut b) = SHOWN.lock() {
+        *b = Some(bar.clone());
+    }
+}
+
+/// Clears the bar from the screen and from the log writer.
+pub fn clear(bar: &ProgressBar) {
+    if let Ok(mut b) = SHOWN.lock() {
+        *b = None;
+    }
+    bar.finish_and_clear();
+}
 
 /// The line the plant prints after period `k`, or `None` between reports.
 pub fn progress_line(k: u64) -> Option<String> {
@@ -26,6 +65,7 @@ pub fn run_bar(ticks: u64, t_m_s: f64) -> ProgressBar {
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     bar.set_message(label(0, ticks, t_m_s));
+    show(&bar);
     bar
 }
 

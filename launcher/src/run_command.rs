@@ -2,11 +2,13 @@
 
 use anyhow::{Context, Result, anyhow, bail};
 use launcher::node::Mode;
-use scenario::Setup;
+use launcher::signals;
+use scenario::{Overrides, Setup};
+use serde_json::{Value, json};
 use std::io::{BufRead, BufReader};
 use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
-use std::process::{Child, ChildStdout, Command, ExitCode, Stdio};
+use std::process::{Child, ChildStderr, ChildStdout, Command, ExitCode, Stdio};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
@@ -46,7 +48,10 @@ fn node_list(plant: PlantSide) -> Vec<(&'static str, &'static str)> {
 }
 
 struct Running {
+    /// The node's role for the supervisor (`plant` for whatever plays the robot).
     name: &'static str,
+    /// What the node is called in the timing table and the failure: its role, or `bridge`.
+    label: &'static str,
     child: Child,
     /// A pidfd of the child: readable the moment it exits, so a death is seen at once.
     pidfd: Option<std::os::fd::OwnedFd>,
@@ -113,13 +118,16 @@ fn node_binary(bin: &str) -> Result<PathBuf> {
 }
 
 /// Starts one node; it dies with the launcher (PR_SET_PDEATHSIG), whatever kills the launcher.
-fn spawn(name: &'static str, bin: &str, o: &RunOptions) -> Result<(Running, ChildStdout)> {
+fn spawn(
+    name: &'static str,
+    bin: &str,
+    o: &RunOptions,
+    out: &Path,
+) -> Result<(Running, ChildStdout, ChildStderr)> {
     let RunOptions {
         scenario,
         mode,
-        out,
         prefix,
-        impair,
         trigger,
         ..
     } = *o;
@@ -135,8 +143,11 @@ fn spawn(name: &'static str, bin: &str, o: &RunOptions) -> Result<(Running, Chil
         .arg(prefix)
         .arg("--out")
         .arg(out);
-    for i in impair {
+    for i in &o.overrides.impair {
         cmd.arg("--impair").arg(i);
+    }
+    if let Some(d) = o.overrides.duration_s {
+        cmd.arg("--duration").arg(d.to_string());
     }
     if let Some(cpu) = o.cpu {
         cmd.arg("--cpu").arg(cpu.to_string());
@@ -145,9 +156,10 @@ fn spawn(name: &'static str, bin: &str, o: &RunOptions) -> Result<(Running, Chil
         launcher::node::Trigger::Deadline => "deadline",
         launcher::node::Trigger::State => "state",
     });
+    // Stderr through the launcher: its log lines go around the progress bar.
     cmd.stdin(Stdio::null())
         .stdout(Stdio::piped())
-        .stderr(Stdio::inherit());
+        .stderr(Stdio::piped());
     // SAFETY: prctl is async-signal-safe; nothing else runs between fork and exec.
     unsafe {
         cmd.pre_exec(|| {
@@ -160,8 +172,32 @@ fn spawn(name: &'static str, bin: &str, o: &RunOptions) -> Result<(Running, Chil
         .stdout
         .take()
         .ok_or_else(|| anyhow!("{name}: no stdout"))?;
+    let stderr = child
+        .stderr
+        .take()
+        .ok_or_else(|| anyhow!("{name}: no stderr"))?;
     let pidfd = pidfd_open(child.id());
-    Ok((Running { name, child, pidfd }, stdout))
+    let label = if bin == "bridge_node" { "bridge" } else { name };
+    Ok((
+        Running {
+            name,
+            label,
+            child,
+            pidfd,
+        },
+        stdout,
+        stderr,
+    ))
+}
+
+/// Copies a node's log lines to stderr, around the progress bar, until the node exits.
+fn forward_stderr(stderr: ChildStderr) -> std::thread::JoinHandle<()> {
+    std::thread::spawn(move || {
+        for line in BufReader::new(stderr).lines() {
+            let Ok(line) = line else { break };
+            launcher::progress::eprint_line(&line);
+        }
+    })
 }
 
 /// Reads a node's stdout lines into a channel (ready and done reports); the plant's progress
@@ -222,50 +258,156 @@ fn stop_all(nodes: &mut [Running], grace: Duration) {
     }
 }
 
-/// Creates `out` and checks that a file can be written in it (the plant writes the recording
-/// there, long after the nodes have started).
-fn check_output_folder(out: &Path) -> Result<()> {
-    let what = || {
-        format!(
-            "--out {}: cannot create the output folder or write in it",
-            out.display()
-        )
-    };
-    std::fs::create_dir_all(out).with_context(what)?;
-    let probe = out.join(".launcher-write-check");
-    std::fs::write(&probe, b"").with_context(what)?;
-    let _ = std::fs::remove_file(&probe);
-    Ok(())
-}
-
 /// What `launcher run` was asked to do.
-#[derive(Clone, Copy)]
 pub struct RunOptions<'a> {
     pub scenario: &'a Path,
     pub mode: Mode,
-    pub out: &'a Path,
+    /// `None`: a fresh folder under `out/`.
+    pub out: Option<&'a Path>,
+    pub force: bool,
     pub prefix: &'a str,
     pub figures: bool,
-    pub impair: &'a [String],
+    pub overrides: Overrides,
     pub trigger: launcher::node::Trigger,
     pub plant: PlantSide,
+    pub link_delay_ms: Option<f64>,
     /// Lock-step: the CPU every node runs on.
     pub cpu: Option<usize>,
 }
 
+/// How the supervision of a run ended.
+enum Supervised {
+    /// The plant (or the bridge) finished and exited cleanly.
+    Finished,
+    /// SIGINT or SIGTERM reached the launcher.
+    Interrupted,
+    /// A node exited while the run was on.
+    Died {
+        name: &'static str,
+        label: &'static str,
+        status: String,
+        wall_s: f64,
+    },
+}
+
+/// A node's lines, as `(node, line)`.
+type Lines = (&'static str, String);
+
+/// What the supervision of a run holds: the nodes, their log forwarders, their stdout lines,
+/// the progress bar and the supervision topic.
+struct Watch {
+    nodes: Vec<Running>,
+    logs: Vec<std::thread::JoinHandle<()>>,
+    tx: mpsc::Sender<Lines>,
+    rx: mpsc::Receiver<Lines>,
+    bar: indicatif::ProgressBar,
+    supervision: transport::Publisher<messages::Supervision>,
+    start: Instant,
+}
+
+/// `sim::Verdict` of a summary's `verdict` string.
+fn verdict_of(summary: &Value) -> sim::Verdict {
+    match summary["verdict"].as_str() {
+        Some("converged") => sim::Verdict::Converged,
+        Some("bounded") => sim::Verdict::Bounded,
+        Some("diverged") => sim::Verdict::Diverged,
+        Some("interrupted") => sim::Verdict::Interrupted,
+        _ => sim::Verdict::Failed,
+    }
+}
+
+/// The supervised part of a run: the nodes started (the plant last, each once the one before
+/// reported ready) and watched until the plant finishes, a node dies or a signal comes.
+fn supervise(o: &RunOptions, out: &Path, setup: &Setup, w: &mut Watch) -> Result<Supervised> {
+    let Watch {
+        nodes,
+        logs,
+        tx,
+        rx,
+        bar,
+        supervision,
+        start,
+    } = w;
+    let start = *start;
+    for (name, bin) in node_list(o.plant) {
+        let (running, stdout, stderr) = spawn(name, bin, o, out)?;
+        nodes.push(running);
+        forward(name, stdout, tx.clone(), (bar.clone(), setup.file.t_m_s));
+        logs.push(forward_stderr(stderr));
+        // Wait for this node's ready report before the next (the plant last).
+        let t0 = Instant::now();
+        loop {
+            if signals::stopped() {
+                tracing::warn!(node = "launcher", "interrupted while starting {name}");
+                return Ok(Supervised::Interrupted);
+            }
+            match rx.recv_timeout(Duration::from_millis(20)) {
+                Ok((n, line)) if n == name && line.starts_with("ready") => break,
+                Ok(_) => {}
+                Err(mpsc::RecvTimeoutError::Timeout) => {}
+                Err(e) => bail!("{name}: {e}"),
+            }
+            for n in nodes.iter_mut() {
+                if let Ok(Some(status)) = n.child.try_wait() {
+                    bail!("node {} exited while starting ({status})", n.label);
+                }
+            }
+            if t0.elapsed() > Duration::from_secs(20) {
+                bail!("node {name} did not report ready within 20 s");
+            }
+        }
+        tracing::debug!(node = name, "ready");
+    }
+    tracing::info!(node = "launcher", scenario = %setup.file.name, mode = ?o.mode, "all nodes ready, running");
+    loop {
+        if signals::stopped() {
+            tracing::warn!(node = "launcher", "interrupted: stopping the nodes");
+            return Ok(Supervised::Interrupted);
+        }
+        for n in nodes.iter_mut() {
+            if let Ok(Some(status)) = n.child.try_wait() {
+                if n.name == "plant" && status.success() {
+                    return Ok(Supervised::Finished);
+                }
+                // A node that a terminal's Ctrl-C reached with the launcher stops with it.
+                if signals::stopped() {
+                    return Ok(Supervised::Interrupted);
+                }
+                let seen_ns = transport::deadline::now_ns();
+                // Tell the plant at once, so it replaces that node's input by the safe
+                // state, and let it hold the safe state for a few periods on the record.
+                let bit = supervision_bit(n.name);
+                if bit != 0 {
+                    supervision.send(&messages::Supervision {
+                        dead: bit,
+                        stamp_ns: seen_ns,
+                    })?;
+                    std::thread::sleep(SAFE_HOLD);
+                }
+                return Ok(Supervised::Died {
+                    name: n.name,
+                    label: n.label,
+                    status: status.to_string(),
+                    wall_s: start.elapsed().as_secs_f64(),
+                });
+            }
+        }
+        wait_any(nodes, Duration::from_millis(50));
+    }
+}
+
 pub fn run(o: &RunOptions) -> Result<ExitCode> {
-    let RunOptions {
-        scenario,
-        mode,
-        out,
-        prefix,
-        figures,
-        impair,
-        ..
-    } = *o;
-    let setup = Setup::load_with(scenario, impair)?;
-    // Before any shared memory or process: a run that cannot write its recording is refused.
-    check_output_folder(out)?;
+    let setup = Setup::load_with_overrides(o.scenario, &o.overrides)?;
+    let prefix = o.prefix;
+    // Before any shared memory or process: a run that cannot write its recording, or would
+    // mix its files with an earlier run's, is refused.
+    let out = launcher::out_dir::prepare(
+        o.out,
+        &setup.file.name,
+        o.force,
+        &launcher::out_dir::RUN_FILES,
+    )?;
+    let out = out.as_path();
     let config = transport::run_config(prefix)?;
     let removed = transport::cleanup_stale(&config)?;
     if removed > 0 {
@@ -277,23 +419,21 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
     }
     let alive = transport::alive_nodes(&config)?;
     if alive > 0 {
-        bail!(
-            "another run is active on the iceoryx2 prefix `{prefix}` ({alive} live nodes); stop it or pass another --prefix"
-        );
+        return Err(launcher::usage::UsageError(format!(
+            "--prefix {prefix}: another run is active on this iceoryx2 prefix ({alive} live nodes); stop it or pass another --prefix"
+        ))
+        .into());
     }
     if transport::remove_run_files(&config, prefix) > 0 {
         tracing::debug!(node = "launcher", "removed files left by an earlier run");
     }
-
-    let stop = Arc::new(AtomicBool::new(false));
-    let flag = stop.clone();
-    ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))
-        .context("installing the SIGINT/SIGTERM handler")?;
+    signals::install().context("installing the SIGINT/SIGTERM handler")?;
+    tracing::info!(node = "launcher", out = %out.display(), "writing the run");
 
     // A bare loop on absolute 1 ms deadlines beside the nodes, like cyclictest: what the
     // operating system gives, to compare the stack's figures with.
     let baseline_stop = Arc::new(AtomicBool::new(false));
-    let baseline = (mode == Mode::Realtime).then(|| {
+    let baseline = (o.mode == Mode::Realtime).then(|| {
         let stop = baseline_stop.clone();
         let period = (setup.file.t_m_s * 1e9) as u64;
         std::thread::spawn(move || -> Option<serde_json::Value> {
@@ -310,161 +450,303 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
         })
     });
     let (tx, rx) = mpsc::channel();
-    let bar = launcher::progress::run_bar(setup.ticks, setup.file.t_m_s);
-    let mut nodes: Vec<Running> = Vec::new();
-    let start = Instant::now();
     let bus = transport::Bus::open("launcher", prefix)?;
-    let supervision = bus.publisher::<messages::Supervision>()?;
-    let mut failure = None;
-    let failure = &mut failure;
-    let result = (|| -> Result<()> {
-        for (name, bin) in node_list(o.plant) {
-            let (running, stdout) = spawn(name, bin, o)?;
-            nodes.push(running);
-            forward(name, stdout, tx.clone(), (bar.clone(), setup.file.t_m_s));
-            // Wait for this node's ready report before the next (the plant last).
-            let t0 = Instant::now();
-            loop {
-                if stop.load(Ordering::Relaxed) {
-                    bail!("interrupted while starting {name}");
-                }
-                match rx.recv_timeout(Duration::from_millis(20)) {
-                    Ok((n, line)) if n == name && line.starts_with("ready") => break,
-                    Ok(_) => {}
-                    Err(mpsc::RecvTimeoutError::Timeout) => {}
-                    Err(e) => bail!("{name}: {e}"),
-                }
-                for n in nodes.iter_mut() {
-                    if let Ok(Some(status)) = n.child.try_wait() {
-                        bail!("node {} exited while starting ({status})", n.name);
-                    }
-                }
-                if t0.elapsed() > Duration::from_secs(20) {
-                    bail!("node {name} did not report ready within 20 s");
-                }
-            }
-            tracing::debug!(node = name, "ready");
-        }
-        tracing::info!(node = "launcher", scenario = %setup.file.name, ?mode, "all nodes ready, running");
-        loop {
-            if stop.load(Ordering::Relaxed) {
-                tracing::warn!(node = "launcher", "interrupted: stopping the nodes");
-                return Ok(());
-            }
-            for n in nodes.iter_mut() {
-                if let Ok(Some(status)) = n.child.try_wait() {
-                    if n.name == "plant" && status.success() {
-                        return Ok(());
-                    }
-                    let seen_ns = transport::deadline::now_ns();
-                    let at = start.elapsed().as_secs_f64();
-                    // Tell the plant at once, so it replaces that node's input by the safe
-                    // state, and let it hold the safe state for a few periods on the record.
-                    let bit = supervision_bit(n.name);
-                    if bit != 0 {
-                        supervision.send(&messages::Supervision {
-                            dead: bit,
-                            stamp_ns: seen_ns,
-                        })?;
-                        std::thread::sleep(SAFE_HOLD);
-                    }
-                    *failure = Some(serde_json::json!({
-                        "node": n.name,
-                        "status": status.to_string(),
-                        "t_s": at,
-                        "seen_ns": seen_ns,
-                    }));
-                    bail!("node {} exited ({status}) at {at:.3} s", n.name);
-                }
-            }
-            wait_any(&nodes, Duration::from_millis(50));
-        }
-    })();
+    let mut w = Watch {
+        nodes: Vec::new(),
+        logs: Vec::new(),
+        tx,
+        rx,
+        bar: launcher::progress::run_bar(setup.ticks, setup.file.t_m_s),
+        supervision: bus.publisher::<messages::Supervision>()?,
+        start: Instant::now(),
+    };
+    let result = supervise(o, out, &setup, &mut w);
+    let Watch {
+        mut nodes,
+        logs,
+        rx,
+        bar,
+        supervision,
+        ..
+    } = w;
     // The plant stops itself on an interrupt and finishes the recording; give it a moment.
     stop_all(&mut nodes, Duration::from_millis(900));
-    bar.finish_and_clear();
+    // Every node has exited: their last log lines are in the pipes.
+    for h in logs {
+        let _ = h.join();
+    }
+    launcher::progress::clear(&bar);
     drop(supervision);
     drop(bus);
     let _ = transport::cleanup_stale(&config);
     transport::remove_run_files(&config, prefix);
     baseline_stop.store(true, Ordering::Relaxed);
     let baseline = baseline.and_then(|h| h.join().ok().flatten());
-    if let Err(e) = result {
-        // The plant finished its files on SIGTERM: say in them what failed.
-        if let Some(f) = failure.take() {
-            let path = out.join("summary.json");
-            if let Ok(text) = std::fs::read_to_string(&path)
-                && let Ok(mut v) = serde_json::from_str::<serde_json::Value>(&text)
-                && let Some(obj) = v.as_object_mut()
-            {
-                obj.insert("failure".into(), f);
-                let _ = serde_json::to_string_pretty(&v).map(|j| std::fs::write(&path, j));
-            }
-        }
-        return Err(e);
-    }
+    let labels: Vec<(&str, &str)> = nodes.iter().map(|n| (n.name, n.label)).collect();
+    let label_of = |name: &str| {
+        labels
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map_or(name.to_string(), |(_, l)| l.to_string())
+    };
     // The nodes' timing reports, printed as they exited.
     let mut timing = serde_json::Map::new();
     while let Ok((name, line)) = rx.try_recv() {
         if let Some(j) = line.strip_prefix("timing ")
-            && let Ok(v) = serde_json::from_str::<serde_json::Value>(j)
+            && let Ok(v) = serde_json::from_str::<Value>(j)
         {
-            timing.insert(name.to_string(), v);
+            timing.insert(label_of(name), v);
         }
     }
     if let Some(b) = baseline {
         timing.insert("baseline".to_string(), b);
     }
+
+    // The plant's summary (it finishes its files on SIGTERM too), completed with what only
+    // the launcher knows; or, where the plant wrote none (killed, or never started), one
+    // written here from what is known.
     let summary_path = out.join("summary.json");
-    let text = std::fs::read_to_string(&summary_path)
-        .with_context(|| format!("{}: the plant wrote no summary", summary_path.display()))?;
-    let mut summary: serde_json::Value = serde_json::from_str(&text)
-        .with_context(|| format!("{}: not JSON", summary_path.display()))?;
-    if let Some(obj) = summary.as_object_mut() {
-        obj.insert(
-            "mode".into(),
-            serde_json::json!(format!("{mode:?}").to_lowercase()),
+    let written = std::fs::read_to_string(&summary_path)
+        .ok()
+        .and_then(|t| serde_json::from_str::<Value>(&t).ok())
+        .filter(Value::is_object);
+    let plant_wrote = written.is_some();
+    let mut summary = written.unwrap_or_else(|| {
+        json!({
+            "scenario": setup.file.name,
+            "verdict": "failed",
+            "stopped": null,
+            "interrupted": null,
+            "failure": null,
+            "simulated_s": null,
+            "ticks": null,
+        })
+    });
+    let supervised = match result {
+        Ok(s) => s,
+        Err(e) => {
+            // A node that could not start: on the record, then the error.
+            summary["verdict"] = json!("failed");
+            summary["failure"] = json!({
+                "node": "launcher", "reason": format!("{e:#}"), "t_s": null, "status": null,
+            });
+            let _ =
+                serde_json::to_string_pretty(&summary).map(|j| std::fs::write(&summary_path, j));
+            return Err(e);
+        }
+    };
+    let signal = signals::received();
+    match &supervised {
+        Supervised::Died {
+            name,
+            label,
+            status,
+            wall_s,
+        } => {
+            // Simulated time: when the plant replaced the dead node's input (its record).
+            let input = match *name {
+                "arm_ctrl" => Some("arm"),
+                "base_ctrl" => Some("base"),
+                "passivity" => Some("passivity"),
+                _ => None,
+            };
+            let t_s = input.and_then(|i| {
+                summary["inputs"]["safe_state"]
+                    .as_array()?
+                    .iter()
+                    .find(|e| e["input"] == i)?["t_s"]
+                    .as_f64()
+            });
+            let own = *name == "plant" && summary["failure"].is_object();
+            if own {
+                // The plant side said what failed (e.g. the hardware went silent).
+                summary["failure"]["status"] = json!(status);
+            } else {
+                summary["failure"] = json!({
+                    "node": label,
+                    "reason": "exited",
+                    "status": status,
+                    "t_s": t_s,
+                    "wall_s": wall_s,
+                });
+            }
+            summary["verdict"] = json!("failed");
+        }
+        Supervised::Interrupted => {
+            if !plant_wrote {
+                summary["verdict"] = json!("interrupted");
+                summary["interrupted"] = json!({ "signal": null, "ticks": 0, "t_s": 0.0 });
+            }
+            // The plant saw the launcher's SIGTERM; the run was stopped by the user's signal.
+            if summary["verdict"] == "interrupted"
+                && let Some(sig) = signal
+            {
+                summary["interrupted"]["signal"] = json!(sim::signal_name(sig));
+            }
+        }
+        Supervised::Finished => {
+            if !plant_wrote {
+                summary["failure"] = json!({
+                    "node": label_of("plant"), "reason": "wrote no summary", "t_s": null, "status": null,
+                });
+            }
+        }
+    }
+    if !plant_wrote {
+        tracing::warn!(
+            node = "launcher",
+            "{}: the plant wrote no summary; recording.csv may end in a partial line and \
+             recording.mcap has no summary section (`mcap recover` repairs it)",
+            out.display()
         );
-        obj.insert("timing".into(), serde_json::Value::Object(timing.clone()));
+        summary["recording_unfinished"] = json!(true);
+    }
+    if let Some(obj) = summary.as_object_mut() {
+        obj.insert("mode".into(), json!(format!("{:?}", o.mode).to_lowercase()));
+        obj.insert("timing".into(), Value::Object(timing.clone()));
+        obj.insert(
+            "invocation".into(),
+            launcher::provenance::invocation(
+                o.scenario,
+                json!({
+                    "mode": format!("{:?}", o.mode).to_lowercase(),
+                    "plant": format!("{:?}", o.plant).to_lowercase(),
+                    "trigger": format!("{:?}", o.trigger).to_lowercase(),
+                    "impair": o.overrides.impair,
+                    "duration_s": o.overrides.duration_s,
+                    "link_delay_ms": o.link_delay_ms,
+                    "cpu": o.cpu,
+                    "prefix": o.prefix,
+                    "out": o.out.map(|p| p.display().to_string()),
+                    "force": o.force,
+                }),
+            ),
+        );
     }
     let json = serde_json::to_string_pretty(&summary)?;
     std::fs::write(&summary_path, &json)
         .with_context(|| format!("{}: cannot write", summary_path.display()))?;
-    print_timing(&timing);
-    if figures {
-        report::render_run(out)
+    for line in timing_table(&timing) {
+        launcher::progress::eprint_line(&line);
+    }
+    if o.figures && summary["ticks"].as_u64().is_some_and(|t| t > 0) && plant_wrote {
+        let title = launcher::verdict_text::figure_title(&summary);
+        report::render_run_titled(out, &title)
             .with_context(|| format!("{}: drawing the figures", out.display()))?;
     }
     println!("{json}");
-    Ok(ExitCode::SUCCESS)
+    let text = launcher::verdict_text::verdict_text(&summary);
+    launcher::progress::eprint_line(&format!(
+        "launcher: {}: {text}; files in {}",
+        setup.file.name,
+        out.display()
+    ));
+    Ok(ExitCode::from(sim::exit_status(
+        verdict_of(&summary),
+        signal,
+    )))
 }
 
-/// The timing table on stderr: one row per loop, microseconds.
-fn print_timing(timing: &serde_json::Map<String, serde_json::Value>) {
-    let f = |v: &serde_json::Value, a: &str, b: &str| {
-        v[a][b]
-            .as_f64()
-            .map(|x| format!("{x:9.1}"))
-            .unwrap_or_else(|| "        -".into())
+/// The timing table (stderr): one row per loop, microseconds, at most 100 columns. Only the
+/// column groups that some loop measured are printed: in lock-step there are no deadlines, so
+/// no wake-up latency and no misses, only cycles and compute time.
+fn timing_table(timing: &serde_json::Map<String, Value>) -> Vec<String> {
+    const GROUPS: [(&str, &str); 3] = [
+        ("wake_latency", "wake"),
+        ("compute", "compute"),
+        ("state_to_torque_latency", "state->torque"),
+    ];
+    let has = |key: &str| timing.values().any(|v| v[key]["p50_us"].is_f64());
+    let groups: Vec<(&str, &str)> = GROUPS.into_iter().filter(|(k, _)| has(k)).collect();
+    if timing.is_empty() {
+        return Vec::new();
+    }
+    let deadlines = has("wake_latency");
+    let mut head = format!("{:<10} {:>8}", "loop", "cycles");
+    let mut sub = format!("{:<10} {:>8}", "", "");
+    if deadlines {
+        head.push_str(&format!(" {:>7}", "misses"));
+        sub.push_str(&format!(" {:>7}", ""));
+    }
+    for (_, title) in &groups {
+        head.push_str(&format!(" | {:<20}", format!("{title} (us)")));
+        sub.push_str(&format!(" | {:>6} {:>6} {:>6}", "p50", "p99", "max"));
+    }
+    let mut lines = vec![head.trim_end().to_string(), sub.trim_end().to_string()];
+    let num = |v: &Value| {
+        v.as_f64()
+            .map(|x| {
+                if x >= 999_999.5 {
+                    format!("{x:>6.0e}")
+                } else {
+                    format!("{x:>6.0}")
+                }
+            })
+            .unwrap_or_else(|| format!("{:>6}", "-"))
     };
-    eprintln!(
-        "{:<10} {:>8} {:>7} | wake p50   p99      max | compute p50  p99      max | state->torque p50  p99   max",
-        "loop", "cycles", "misses"
-    );
     for (name, v) in timing {
-        eprintln!(
-            "{name:<10} {:>8} {:>7} | {}{}{} | {}{}{} | {}{}{}",
-            v["cycles"].as_u64().unwrap_or(0),
-            v["deadline_misses"].as_u64().unwrap_or(0),
-            f(v, "wake_latency", "p50_us"),
-            f(v, "wake_latency", "p99_us"),
-            f(v, "wake_latency", "max_us"),
-            f(v, "compute", "p50_us"),
-            f(v, "compute", "p99_us"),
-            f(v, "compute", "max_us"),
-            f(v, "state_to_torque_latency", "p50_us"),
-            f(v, "state_to_torque_latency", "p99_us"),
-            f(v, "state_to_torque_latency", "max_us"),
+        let mut row = format!("{name:<10} {:>8}", v["cycles"].as_u64().unwrap_or(0));
+        if deadlines {
+            row.push_str(&format!(
+                " {:>7}",
+                v["deadline_misses"].as_u64().unwrap_or(0)
+            ));
+        }
+        for (key, _) in &groups {
+            row.push_str(&format!(
+                " | {} {} {}",
+                num(&v[*key]["p50_us"]),
+                num(&v[*key]["p99_us"]),
+                num(&v[*key]["max_us"])
+            ));
+        }
+        lines.push(row);
+    }
+    lines
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn stats(wake: bool, s2t: bool) -> Value {
+        let h = json!({"p50_us": 33.2, "p99_us": 104.0, "p999_us": 900.0, "max_us": 9576.4});
+        json!({
+            "cycles": 60000, "deadline_misses": 12,
+            "wake_latency": if wake { h.clone() } else { Value::Null },
+            "compute": h,
+            "state_to_torque_latency": if s2t { json!({"p50_us": 186.0, "p99_us": 560.0, "max_us": 123456.0}) } else { Value::Null },
+        })
+    }
+
+    #[test]
+    fn the_timing_table_fits_100_columns_and_shows_only_what_was_measured() {
+        let mut rt = serde_json::Map::new();
+        for (n, s2t) in [
+            ("plant", true),
+            ("arm_ctrl", false),
+            ("passivity", false),
+            ("baseline", false),
+        ] {
+            rt.insert(n.into(), stats(true, s2t));
+        }
+        let lines = timing_table(&rt);
+        assert_eq!(lines.len(), 6);
+        assert!(lines.iter().all(|l| l.chars().count() <= 100), "{lines:#?}");
+        assert!(lines[0].contains("misses") && lines[0].contains("state->torque"));
+        // Lock-step: no deadlines, so neither wake-up latency nor misses.
+        let mut ls = serde_json::Map::new();
+        ls.insert("plant".into(), stats(false, false));
+        ls.insert("arm_ctrl".into(), stats(false, false));
+        let lines = timing_table(&ls);
+        assert!(
+            !lines[0].contains("wake") && !lines[0].contains("misses"),
+            "{lines:#?}"
+        );
+        assert!(!lines[0].contains("state->torque"));
+        assert!(
+            lines[2].starts_with("plant") && !lines[2].contains(" - "),
+            "{lines:#?}"
         );
     }
 }

@@ -1,19 +1,31 @@
 //! `launcher sim`: one scenario in one process, recorded.
 
 use anyhow::{Context, Result};
-use scenario::Setup;
-use sim::RunFiles;
+use launcher::out_dir;
+use scenario::{Overrides, Setup};
+use sim::{Failure, Interruption, RunEnd, RunFiles};
 use std::path::Path;
 use std::process::ExitCode;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-/// Runs the scenario, writes `recording.csv`, `summary.json` and the figures into `out`, and
-/// prints the summary. Exit status 0 whatever the verdict: a diverging scenario that diverges is
-/// a successful run.
-pub fn sim(scenario: &Path, out: &Path, figures: bool, impair: &[String]) -> Result<ExitCode> {
-    let setup = Setup::load_with(scenario, impair)?;
+/// What `launcher sim` was asked to do.
+pub struct SimOptions<'a> {
+    pub scenario: &'a Path,
+    /// `None`: a fresh folder under `out/`.
+    pub out: Option<&'a Path>,
+    pub force: bool,
+    pub figures: bool,
+    pub overrides: Overrides,
+}
+
+/// Runs the scenario, writes `recording.csv`, `recording.mcap`, `summary.json` and the figures
+/// into the output folder, and prints the summary. Exit status from the verdict
+/// (`sim::exit_status`): 0 for a finished run whatever the verdict, 130/143 when SIGINT/SIGTERM
+/// stopped it (files finished, verdict `interrupted`), 1 for a failed run.
+pub fn sim(o: &SimOptions) -> Result<ExitCode> {
+    let setup = Setup::load_with_overrides(o.scenario, &o.overrides)?;
+    let out = out_dir::prepare(o.out, &setup.file.name, o.force, &out_dir::RUN_FILES)?;
+    let out = out.as_path();
     let mut files = RunFiles::create(out, &setup).with_context(|| {
         format!(
             "--out {}: cannot create the output folder or write in it",
@@ -22,40 +34,64 @@ pub fn sim(scenario: &Path, out: &Path, figures: bool, impair: &[String]) -> Res
     })?;
     let span = tracing::info_span!("sim", node = "launcher", scenario = %setup.file.name);
     let _guard = span.enter();
-    tracing::info!(ticks = setup.ticks, ratio = setup.ratio, "running");
-    // Ctrl-C ends the run at the next period with its files finished (CSV flushed, MCAP
-    // indexed, summary of the periods run), as `launcher run` does.
-    let stop = Arc::new(AtomicBool::new(false));
-    let flag = stop.clone();
-    ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))
-        .context("installing the SIGINT/SIGTERM handler")?;
+    tracing::info!(ticks = setup.ticks, ratio = setup.ratio, out = %out.display(), "running");
+    // SIGINT or SIGTERM ends the run before the next period with its files finished (CSV
+    // flushed, MCAP indexed, summary of the periods run), as `launcher run` does.
+    launcher::signals::install().context("installing the SIGINT/SIGTERM handler")?;
     let start = Instant::now();
-    let outcome = sim::run(&setup, |tick| {
-        if stop.load(Ordering::Relaxed) {
-            return Err(std::io::Error::from(std::io::ErrorKind::Interrupted));
-        }
-        files.add(tick)
-    });
-    let (trip, inputs) = match outcome {
-        Ok(o) => (
-            o.trip,
-            Some(sim::inputs_report(&o.safe_events, &o.channels)),
-        ),
-        Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {
-            tracing::warn!("interrupted: recording kept up to that point");
-            (None, None)
-        }
-        Err(e) => return Err(e.into()),
-    };
+    let outcome = sim::run_until(&setup, launcher::signals::stopped, |tick| files.add(tick))?;
     let wall = start.elapsed().as_secs_f64();
-    if let Some(trip) = &trip {
+    let ticks = files.ticks();
+    let end = RunEnd {
+        trip: outcome.trip.clone(),
+        interrupted: outcome.interrupted.then(|| Interruption {
+            signal: sim::signal_name(launcher::signals::received().unwrap_or(libc::SIGINT)),
+            ticks,
+            t_s: ticks as f64 * setup.file.t_m_s,
+        }),
+        failure: Failure::from_safe_events(&outcome.safe_events),
+    };
+    if let Some(trip) = &end.trip {
         tracing::warn!("{trip}; recording kept up to that point");
     }
-    let (_, json) = files.finish(&setup, trip, wall, inputs.map(|v| ("inputs", v)))?;
-    if figures {
-        report::render_run(out)
+    if let Some(i) = &end.interrupted {
+        tracing::warn!(
+            "interrupted by {} at simulated t = {:.3} s; recording kept up to that point",
+            i.signal,
+            i.t_s
+        );
+    }
+    let inputs = sim::inputs_report(&outcome.safe_events, &outcome.channels);
+    let invocation = launcher::provenance::invocation(
+        o.scenario,
+        serde_json::json!({
+            "impair": o.overrides.impair,
+            "duration_s": o.overrides.duration_s,
+            "out": o.out.map(|p| p.display().to_string()),
+            "force": o.force,
+        }),
+    );
+    let (summary, json) = files.finish(
+        &setup,
+        end,
+        wall,
+        [("inputs", inputs), ("invocation", invocation)],
+    )?;
+    let value: serde_json::Value = serde_json::from_str(&json)?;
+    if o.figures {
+        let title = launcher::verdict_text::figure_title(&value);
+        report::render_run_titled(out, &title)
             .with_context(|| format!("{}: drawing the figures", out.display()))?;
     }
     println!("{json}");
-    Ok(ExitCode::SUCCESS)
+    eprintln!(
+        "launcher: {}: {}; files in {}",
+        setup.file.name,
+        launcher::verdict_text::verdict_text(&value),
+        out.display()
+    );
+    Ok(ExitCode::from(sim::exit_status(
+        summary.verdict,
+        launcher::signals::received(),
+    )))
 }

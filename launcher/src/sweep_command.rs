@@ -3,13 +3,24 @@
 
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
+use launcher::signals;
+use launcher::usage::UsageError;
 use report::{SweepCell, SweepGrid, Verdict};
-use scenario::{ScenarioFile, Setup};
+use scenario::{Overrides, ScenarioFile, Setup};
 use serde::Serialize;
 use sim::SummaryBuilder;
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+/// The most cells a map may have (each is one simulation, twice: PC off and on).
+pub const MAX_CELLS: usize = 4096;
+
+/// Progress lines this often when stderr is not a terminal.
+const PROGRESS_LINE_EVERY: Duration = Duration::from_secs(5);
 
 /// The second axis of the map.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -23,8 +34,12 @@ pub enum YAxis {
 #[derive(Clone, Debug, clap::Args)]
 pub struct SweepArgs {
     pub scenario: PathBuf,
+    /// Output folder; a folder that holds an earlier sweep is refused unless --force.
     #[arg(long, default_value = "out/sweep")]
     pub out: PathBuf,
+    /// Remove the files of an earlier sweep in --out first (only the files this tool writes).
+    #[arg(long)]
+    pub force: bool,
     #[arg(long, value_enum, default_value = "kd-scale")]
     pub y: YAxis,
     /// Smallest and largest T_b (s); log-spaced, rounded to multiples of t_m_s.
@@ -49,20 +64,11 @@ pub struct SweepArgs {
     pub jobs: Option<usize>,
 }
 
-#[derive(Serialize)]
-struct SweepOutput {
-    scenario: String,
-    x_label: String,
-    y_label: String,
-    x: Vec<f64>,
-    y: Vec<f64>,
-    pc_off: Vec<SweepCell>,
-    pc_on: Vec<SweepCell>,
-}
-
 fn grid_x(a: &SweepArgs, t_m: f64) -> Result<Vec<f64>> {
     if !(a.tb_min > 0.0 && a.tb_max >= a.tb_min && a.tb_max.is_finite()) || a.x_steps == 0 {
-        bail!("--tb-min/--tb-max/--x-steps: need 0 < tb-min <= tb-max and at least one step");
+        bail!(UsageError(
+            "--tb-min/--tb-max/--x-steps: need 0 < tb-min <= tb-max and at least one step".into()
+        ));
     }
     let mut xs: Vec<f64> = (0..a.x_steps)
         .map(|i| {
@@ -81,13 +87,21 @@ fn grid_x(a: &SweepArgs, t_m: f64) -> Result<Vec<f64>> {
 
 fn grid_y(a: &SweepArgs) -> Result<Vec<f64>> {
     if !(a.y_min.is_finite() && a.y_max >= a.y_min && a.y_max.is_finite()) || a.y_steps == 0 {
-        bail!("--y-min/--y-max/--y-steps: need y-min <= y-max and at least one step");
+        bail!(UsageError(
+            "--y-min/--y-max/--y-steps: need y-min <= y-max and at least one step".into()
+        ));
     }
     if matches!(a.y, YAxis::KdScale) && a.y_min < 0.0 {
-        bail!("--y-min: a damping scale must be >= 0");
+        bail!(UsageError(format!(
+            "--y-min {}: a damping scale must be >= 0",
+            a.y_min
+        )));
     }
     if matches!(a.y, YAxis::BaseDelay) && a.y_min < 0.0 {
-        bail!("--y-min: a delay must be >= 0 ms");
+        bail!(UsageError(format!(
+            "--y-min {}: a delay must be >= 0 ms",
+            a.y_min
+        )));
     }
     let n = a.y_steps;
     let mut ys: Vec<f64> = (0..n)
@@ -105,6 +119,39 @@ fn grid_y(a: &SweepArgs) -> Result<Vec<f64>> {
     Ok(ys)
 }
 
+/// The scenario of one cell: `T_b = x`, the y parameter, the PC on or off.
+fn cell_file(base: &ScenarioFile, axis: YAxis, x: f64, y: f64, pc: bool) -> ScenarioFile {
+    let mut f = base.clone();
+    f.t_b_s = x;
+    f.passivity.enabled = pc;
+    match axis {
+        YAxis::KdScale => f.base.kd.iter_mut().for_each(|k| *k *= y),
+        YAxis::BaseDelay => f.channels.base_to_plant.delay_s = y * 1e-3,
+    }
+    f
+}
+
+/// The worst of the four errors (base and end effector, position and rotation), each over its
+/// floored initial value; `None` if any is not measured.
+fn worst_ratio(
+    s: &sim::Summary,
+    rule: &scenario::VerdictRule,
+    pick: impl Fn(&sim::ErrorSummary) -> [Option<f64>; 2],
+) -> Option<f64> {
+    let mut w: Option<f64> = None;
+    for e in [&s.base_error, &s.ee_error] {
+        let floors = [
+            e.initial_pos.max(rule.floor_pos_m),
+            e.initial_rot.max(rule.floor_rot_rad),
+        ];
+        for (v, i) in pick(e).into_iter().zip(floors) {
+            let v = v? / i;
+            w = Some(w.map_or(v, |w| if v.is_nan() || v > w { v } else { w }));
+        }
+    }
+    w
+}
+
 /// One cell: run the scenario with `T_b = x` and the y parameter, judge it.
 fn cell(
     base: &ScenarioFile,
@@ -114,15 +161,8 @@ fn cell(
     y: f64,
     pc: bool,
 ) -> Result<SweepCell> {
-    let mut f = base.clone();
-    f.t_b_s = x;
-    f.passivity.enabled = pc;
-    match axis {
-        YAxis::KdScale => f.base.kd.iter_mut().for_each(|k| *k *= y),
-        YAxis::BaseDelay => f.channels.base_to_plant.delay_s = y * 1e-3,
-    }
-    let setup = Setup::new(f, path)?;
-    let mut b = SummaryBuilder::new(setup.file.duration_s, setup.file.verdict.settle_window_s);
+    let setup = Setup::new(cell_file(base, axis, x, y, pc), path)?;
+    let mut b = SummaryBuilder::for_setup(&setup);
     let outcome = sim::run(&setup, |t| {
         b.add(t);
         Ok::<(), std::convert::Infallible>(())
@@ -130,38 +170,78 @@ fn cell(
     .unwrap_or_else(|never| match never {});
     let s = b.finish(&setup.file.name, &setup.file.verdict, outcome.trip, 0.0);
     let rule = &setup.file.verdict;
-    let judge = |e: &sim::ErrorSummary, stopped: bool| {
-        let (ip, ir) = (
-            e.initial_pos.max(rule.floor_pos_m),
-            e.initial_rot.max(rule.floor_rot_rad),
-        );
-        if stopped {
-            (e.max_pos / ip).max(e.max_rot / ir)
-        } else {
-            (e.settled_pos / ip).max(e.settled_rot / ir)
-        }
-    };
-    let stopped = s.stopped.is_some();
     Ok(SweepCell {
-        verdict: match s.verdict {
+        x,
+        y,
+        verdict: Some(match s.verdict {
             sim::Verdict::Converged => Verdict::Converged,
             sim::Verdict::Bounded => Verdict::Bounded,
-            sim::Verdict::Diverged => Verdict::Diverged,
-        },
-        final_error: judge(&s.base_error, stopped).max(judge(&s.ee_error, stopped)),
+            // A cell runs on virtual time in this process: no node dies, no signal stops it
+            // (an interrupted sweep lets the cells in flight finish).
+            _ => Verdict::Diverged,
+        }),
+        settled_error_ratio: worst_ratio(&s, rule, |e| [e.settled_pos, e.settled_rot]),
+        max_error_ratio: worst_ratio(&s, rule, |e| [Some(e.max_pos), Some(e.max_rot)]),
     })
 }
 
-pub fn sweep(a: &SweepArgs) -> Result<()> {
-    let setup = Setup::load(&a.scenario)?;
-    let mut file = setup.file.clone();
-    if let Some(d) = a.duration {
-        file.duration_s = d;
+/// `sweep.json`.
+#[derive(Serialize)]
+struct SweepOutput {
+    scenario: String,
+    /// `true` when a signal stopped the sweep: cells not run have `verdict: null`.
+    partial: bool,
+    /// Runs done, of all runs of both maps.
+    runs_done: usize,
+    runs_total: usize,
+    x_label: String,
+    y_label: String,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    /// The order of the cell lists (each cell also carries its own `x` and `y`).
+    order: &'static str,
+    pc_off: Vec<SweepCell>,
+    pc_on: Vec<SweepCell>,
+}
+
+pub fn sweep(a: &SweepArgs) -> Result<ExitCode> {
+    let overrides = Overrides {
+        impair: Vec::new(),
+        duration_s: a.duration,
+    };
+    let setup = Setup::load_with_overrides(&a.scenario, &overrides)?;
+    let file = setup.file.clone();
+    if a.x_steps.saturating_mul(a.y_steps) > MAX_CELLS {
+        bail!(UsageError(format!(
+            "--x-steps {} x --y-steps {}: {} cells per map; at most {MAX_CELLS}",
+            a.x_steps,
+            a.y_steps,
+            a.x_steps as u128 * a.y_steps as u128
+        )));
     }
     let xs = grid_x(a, file.t_m_s)?;
     let ys = grid_y(a)?;
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("{}: cannot create the output folder", a.out.display()))?;
+    let n = xs.len() * ys.len();
+    let y_label = match a.y {
+        YAxis::KdScale => "base kd scale [-]".to_string(),
+        YAxis::BaseDelay => "base command delay [ms]".to_string(),
+    };
+    // Every x and every y of the grid makes a valid scenario (the error names the flag).
+    for &x in &xs {
+        Setup::new(cell_file(&file, a.y, x, ys[0], true), &setup.path)
+            .map_err(|e| UsageError(format!("--tb-min/--tb-max: T_b = {x} s: {e}")))?;
+    }
+    for &y in &ys {
+        Setup::new(cell_file(&file, a.y, xs[0], y, true), &setup.path)
+            .map_err(|e| UsageError(format!("--y-min/--y-max: {y_label} = {y}: {e}")))?;
+    }
+    launcher::out_dir::prepare(
+        Some(&a.out),
+        &file.name,
+        a.force,
+        &launcher::out_dir::SWEEP_FILES,
+    )?;
+    signals::install().context("installing the SIGINT/SIGTERM handler")?;
     let jobs = a
         .jobs
         .unwrap_or_else(|| {
@@ -172,22 +252,39 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
         .max(1);
     let tasks: Vec<(usize, bool)> = [false, true]
         .into_iter()
-        .flat_map(|pc| (0..xs.len() * ys.len()).map(move |i| (i, pc)))
+        .flat_map(|pc| (0..n).map(move |i| (i, pc)))
         .collect();
-    let bar = ProgressBar::new(tasks.len() as u64);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} runs, {elapsed} elapsed, about {eta} left",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    let terminal = std::io::stderr().is_terminal();
+    let bar = if terminal {
+        let bar = ProgressBar::new(tasks.len() as u64);
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} runs, {elapsed} elapsed, about {eta} left",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        launcher::progress::show(&bar);
+        bar
+    } else {
+        ProgressBar::hidden()
+    };
+    tracing::info!(
+        "sweep of {}: {n} cells, {} runs on {jobs} threads, into {}",
+        file.name,
+        tasks.len(),
+        a.out.display()
     );
     let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let busy = AtomicUsize::new(jobs);
     let results: Mutex<Vec<Option<Result<SweepCell>>>> =
         Mutex::new((0..tasks.len()).map(|_| None).collect());
+    let start = Instant::now();
     std::thread::scope(|scope| {
         for _ in 0..jobs {
             scope.spawn(|| {
-                loop {
+                // After a signal the cells in flight finish and no new one starts.
+                while !signals::stopped() {
                     let t = next.fetch_add(1, Ordering::Relaxed);
                     let Some(&(i, pc)) = tasks.get(t) else { break };
                     let (x, y) = (xs[i % xs.len()], ys[i / xs.len()]);
@@ -195,35 +292,67 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
                     if let Ok(mut v) = results.lock() {
                         v[t] = Some(r);
                     }
+                    done.fetch_add(1, Ordering::Relaxed);
                     bar.inc(1);
                 }
+                busy.fetch_sub(1, Ordering::Relaxed);
             });
         }
+        // Without a terminal: a progress line every few seconds.
+        if !terminal {
+            let mut last = Instant::now();
+            while busy.load(Ordering::Relaxed) > 0 {
+                std::thread::sleep(Duration::from_millis(50));
+                if last.elapsed() >= PROGRESS_LINE_EVERY {
+                    last = Instant::now();
+                    tracing::info!(
+                        "sweep: {}/{} runs, {:.0} s elapsed",
+                        done.load(Ordering::Relaxed),
+                        tasks.len(),
+                        start.elapsed().as_secs_f64()
+                    );
+                }
+            }
+        }
     });
-    bar.finish_and_clear();
+    launcher::progress::clear(&bar);
     let results = results
         .into_inner()
         .map_err(|_| anyhow::anyhow!("a sweep worker panicked"))?;
     let mut cells = Vec::with_capacity(results.len());
-    for r in results {
-        cells.push(r.context("a sweep run did not report")??);
+    for (t, r) in results.into_iter().enumerate() {
+        let i = tasks[t].0;
+        cells.push(match r {
+            Some(r) => r?,
+            None => SweepCell::not_run(xs[i % xs.len()], ys[i / xs.len()]),
+        });
     }
-    let n = xs.len() * ys.len();
-    let (x_label, y_label) = (
-        "T_b [s]".to_string(),
-        match a.y {
-            YAxis::KdScale => "base kd scale [-]".to_string(),
-            YAxis::BaseDelay => "base command delay [ms]".to_string(),
-        },
-    );
+    let runs_done = cells.iter().filter(|c| c.verdict.is_some()).count();
+    let partial = runs_done < tasks.len();
+    if partial {
+        tracing::warn!(
+            "interrupted: {runs_done} of {} runs done; writing what is done, marked partial",
+            tasks.len()
+        );
+    }
+    let x_label = "T_b [s]".to_string();
     let out = SweepOutput {
         scenario: file.name.clone(),
+        partial,
+        runs_done,
+        runs_total: tasks.len(),
         x_label: x_label.clone(),
         y_label: y_label.clone(),
         x: xs.clone(),
         y: ys.clone(),
+        order: "row-major: y outer, x inner (cells[j * x.len() + i] is at x[i], y[j])",
         pc_off: cells[..n].to_vec(),
         pc_on: cells[n..].to_vec(),
+    };
+    let note = if partial {
+        format!(" (partial: {runs_done} of {} runs)", tasks.len())
+    } else {
+        String::new()
     };
     for (name, cells, title) in [
         ("sweep_pc_off.png", &out.pc_off, "passivity controller off"),
@@ -237,7 +366,7 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
             cells: cells.clone(),
         };
         let path = a.out.join(name);
-        report::render_sweep(&grid, &format!("{}: {title}", file.name), &path)
+        report::render_sweep(&grid, &format!("{}: {title}{note}", file.name), &path)
             .with_context(|| format!("{}: drawing", path.display()))?;
         println!("{}", path.display());
     }
@@ -245,5 +374,8 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     std::fs::write(&json_path, serde_json::to_string_pretty(&out)?)
         .with_context(|| format!("{}: cannot write", json_path.display()))?;
     println!("{}", json_path.display());
-    Ok(())
+    Ok(match signals::received() {
+        Some(sig) if partial => ExitCode::from((128 + sig.clamp(1, 127)) as u8),
+        _ => ExitCode::SUCCESS,
+    })
 }

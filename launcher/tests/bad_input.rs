@@ -380,7 +380,8 @@ fn bad_arguments_name_the_argument_and_the_choices() {
         assert_refused(&args.join(" "), &o, needles, Some(&prefix));
         assert_eq!(o.status.code(), Some(2), "clap's usage error status");
     }
-    // Impairments are parsed by the launcher itself: a failure exit, the argument named.
+    // Impairments are parsed by the launcher itself: a usage exit, the argument named (not
+    // the scenario file).
     let impair: &[(&str, &[&str])] = &[
         (
             "nowhere:delay_s=1",
@@ -390,7 +391,11 @@ fn bad_arguments_name_the_argument_and_the_choices() {
         ("base:lag_s=1", &["--impair", "`lag_s`", "delay_s"]),
         (
             "base:delay_s=-1",
-            &["`channels.state_to_base.delay_s`", ">= 0"],
+            &[
+                "--impair base:delay_s=-1",
+                "`channels.state_to_base.delay_s`",
+                ">= 0",
+            ],
         ),
     ];
     for (i, (arg, needles)) in impair.iter().enumerate() {
@@ -406,7 +411,11 @@ fn bad_arguments_name_the_argument_and_the_choices() {
                 .output()
                 .unwrap();
             assert_refused(&format!("{cmd} --impair {arg}"), &o, needles, Some(&prefix));
-            assert_eq!(o.status.code(), Some(1), "{cmd} --impair {arg}");
+            assert_eq!(o.status.code(), Some(2), "{cmd} --impair {arg}");
+            assert!(
+                !stderr(&o).contains("paper_passivity.toml:"),
+                "{cmd} --impair {arg} blames the file"
+            );
         }
     }
 }
@@ -452,7 +461,7 @@ fn a_second_launcher_on_a_busy_prefix_is_refused_and_leaves_the_first_alone() {
     // SAFETY: kill(2) on our own child.
     unsafe { libc_kill(first.id() as i32, 15) };
     let o = first.wait_with_output().unwrap();
-    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(143), "{}", stderr(&o));
     assert!(
         wait_for(|| live_nodes(&prefix).is_empty(), Duration::from_secs(2)),
         "{:?}",

@@ -183,10 +183,16 @@ fn sim_interrupted_with_sigint_finishes_its_files() {
     std::thread::sleep(std::time::Duration::from_millis(400));
     // SAFETY: kill(2) on our own child.
     unsafe { libc_kill(child.id() as i32, 2) };
-    assert!(child.wait().expect("wait").success());
+    assert_eq!(
+        child.wait().expect("wait").code(),
+        Some(130),
+        "SIGINT: exit 130"
+    );
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary"))
             .expect("json");
+    assert_eq!(summary["verdict"], "interrupted");
+    assert!(summary["base_error"]["settled_pos"].is_null());
     let ticks = summary["ticks"].as_u64().expect("ticks");
     assert!(
         ticks > 0 && ticks < 60_000,

@@ -62,14 +62,17 @@ fn sigterm_stops_every_node_within_a_second_and_keeps_the_recording() {
     );
     let stopped_in = t0.elapsed();
     let status = child.wait().expect("wait");
-    assert!(
-        status.success(),
-        "an interrupted run that kept its recording exits 0: {status}"
+    assert_eq!(
+        status.code(),
+        Some(143),
+        "an interrupted run exits 128 + SIGTERM: {status}"
     );
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary"))
             .expect("json");
+    assert_eq!(summary["verdict"], "interrupted");
+    assert_eq!(summary["interrupted"]["signal"], "SIGTERM");
     let ticks = summary["ticks"].as_u64().expect("ticks");
     let rows = std::fs::read_to_string(out.join("recording.csv"))
         .expect("csv")
@@ -118,10 +121,12 @@ fn a_run_killed_with_sigkill_does_not_block_the_next() {
         "orphans: {:?}",
         live_nodes(&p)
     );
-    // The next run on the same prefix cleans up and runs.
+    // The next run on the same prefix cleans up and runs (into the same folder, replacing
+    // the killed run's files: --force).
     let mut c = launcher();
     let scenario = short_scenario("paper_continuous", 1.0, &out);
     run_args(&mut c, &scenario.to_string_lossy(), "lockstep", &out, &p);
+    c.arg("--force");
     let r = c.output().expect("second run");
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));

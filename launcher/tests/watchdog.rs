@@ -50,7 +50,11 @@ fn killing_any_node_puts_the_plant_in_its_safe_state_and_fails_the_run_cleanly()
         kill_pid(pid, 9);
         let r = child.wait_with_output().unwrap();
         let stderr = String::from_utf8_lossy(&r.stderr);
-        assert!(!r.status.success(), "{node}: the run must fail");
+        assert_eq!(
+            r.status.code(),
+            Some(1),
+            "{node}: the run must fail: {stderr}"
+        );
         assert!(
             stderr.contains(&format!("node {node} exited")),
             "{node}: {stderr}"
@@ -61,9 +65,16 @@ fn killing_any_node_puts_the_plant_in_its_safe_state_and_fails_the_run_cleanly()
             live_nodes(&p)
         );
         assert!(leftovers(&p).is_empty(), "{node}: {:?}", leftovers(&p));
+        // This run's folder says `failed` and names this node (a killed plant wrote no
+        // summary: the launcher writes one).
+        let s = summary(&out);
+        assert_eq!(s["verdict"], "failed", "{node}: {s}");
+        assert_eq!(s["failure"]["node"], node, "{s}");
+        assert!(s["base_error"]["settled_pos"].is_null(), "{node}: {s}");
+        if input.is_none() {
+            assert_eq!(s["recording_unfinished"], true, "{node}: {s}");
+        }
         if let Some(input) = input {
-            let s = summary(&out);
-            assert_eq!(s["failure"]["node"], node, "{s}");
             let events = s["inputs"]["safe_state"].as_array().unwrap();
             let e = events
                 .iter()
@@ -92,9 +103,9 @@ fn killing_any_node_puts_the_plant_in_its_safe_state_and_fails_the_run_cleanly()
         }
         // The next run on the same prefix starts cleanly.
         let next = run_to_end(
-            &short_scenario("paper_continuous", 0.5, &dir.join("next")),
+            &short_scenario("paper_continuous", 0.5, &dir.join(format!("next_{node}"))),
             "lockstep",
-            &dir.join("next_out"),
+            &dir.join(format!("next_out_{node}")),
             &p,
             &[],
         );

@@ -91,8 +91,8 @@ fn render_demo_sweep(dir: &std::path::Path) -> Result<(), Box<dyn std::error::Er
     let x = vec![0.001, 0.01, 0.1, 1.0, 10.0, 100.0];
     let y = vec![0.5, 1.0, 1.5, 2.0, 2.5];
     let mut cells = Vec::new();
-    for j in 0..y.len() {
-        for i in 0..x.len() {
+    for (j, &yj) in y.iter().enumerate() {
+        for (i, &xi) in x.iter().enumerate() {
             let s = i + j;
             let verdict = match s {
                 0..=3 => Verdict::Converged,
@@ -105,8 +105,11 @@ fn render_demo_sweep(dir: &std::path::Path) -> Result<(), Box<dyn std::error::Er
                 10f64.powi(s as i32 - 6) * (1.0 + 0.3 * i as f64)
             };
             cells.push(SweepCell {
-                verdict,
-                final_error,
+                x: xi,
+                y: yj,
+                verdict: Some(verdict),
+                settled_error_ratio: Some(final_error),
+                max_error_ratio: Some(final_error),
             });
         }
     }

@@ -20,8 +20,8 @@ use crate::error::ReportError;
 ///
 /// # Errors
 /// [`ReportError::Io`], [`ReportError::NoHeader`], [`ReportError::MissingColumn`]
-/// (first missing name), [`ReportError::BadNumber`] and [`ReportError::ShortRow`]
-/// with the 1-based line number (the header is line 1).
+/// (first missing name), [`ReportError::BadNumber`], [`ReportError::ShortRow`] and
+/// [`ReportError::Truncated`] with the 1-based line number (the header is line 1).
 pub fn read_columns<F>(path: &Path, columns: &[&str], mut on_row: F) -> Result<u64, ReportError>
 where
     F: FnMut(&[f64]),
@@ -46,6 +46,7 @@ where
         .map(str::trim)
         .collect();
 
+    let header_len = header.len();
     // slot_of_field[i] = position in `columns` of header field i, if requested.
     let mut field_of_slot = Vec::with_capacity(columns.len());
     for &name in columns {
@@ -74,9 +75,22 @@ where
             break;
         }
         line_no += 1;
+        let unterminated = !line.ends_with('\n');
         let text = line.trim_end_matches(['\r', '\n']);
         if text.trim().is_empty() {
             continue;
+        }
+        // Every row has the header's fields and a line end; anything else is a recording cut
+        // short (or edited), refused rather than drawn in part.
+        let found = text.bytes().filter(|&b| b == b',').count() + 1;
+        if found != header_len || unterminated {
+            return Err(ReportError::Truncated {
+                path: path.to_path_buf(),
+                line: line_no,
+                found,
+                expected: header_len,
+                unterminated,
+            });
         }
         // One pass over the line: commas are ASCII, so every byte index found
         // is a char boundary; only requested fields are parsed.
@@ -241,9 +255,28 @@ mod tests {
         let path = tmp.0.clone();
         let err = read_columns(&path, &["t_s", "b"], |_| {}).unwrap_err();
         assert!(
-            err.to_string().contains("line 3 ends before column `b`"),
+            err.to_string().contains("line 3 of")
+                && err
+                    .to_string()
+                    .contains("has 2 fields where the header has 3"),
             "{err}"
         );
+        // Cut inside the last row (a killed writer): refused, even where the needed fields
+        // would parse.
+        let tmp = temp_file("cut", "t_s,a,b\n0,1,2\n0.001,1,2");
+        let err = read_columns(&tmp.0, &["t_s"], |_| {}).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                ReportError::Truncated {
+                    line: 3,
+                    unterminated: true,
+                    ..
+                }
+            ),
+            "{err:?}"
+        );
+        assert!(err.to_string().contains("no line end"), "{err}");
 
         let tmp = temp_file("empty", "");
         let path = tmp.0.clone();

@@ -9,8 +9,9 @@ use std::path::PathBuf;
 /// Everything that can go wrong while reading a recording or drawing a figure.
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
-    /// The file could not be opened, read or created.
-    #[error("I/O error on {}: {source}", .path.display())]
+    /// The file could not be opened, read or created. (The cause is the `source`, not part
+    /// of the message: a reporter that prints the chain would print it twice.)
+    #[error("{}", .path.display())]
     Io {
         /// File being read or written.
         path: PathBuf,
@@ -53,6 +54,29 @@ pub enum ReportError {
         line: u64,
         /// First needed column that is missing on that line.
         column: String,
+    },
+    /// A data row has more or fewer fields than the header, or the file ends inside a row:
+    /// the recording was cut short (its writer was killed) or edited.
+    #[error(
+        "line {line} of {} has {found} fields where the header has {expected}{}: the recording is truncated or damaged",
+        .path.display(),
+        if *.unterminated { " and no line end" } else { "" }
+    )]
+    Truncated {
+        /// The recording.
+        path: PathBuf,
+        /// 1-based line number (header = line 1).
+        line: u64,
+        found: usize,
+        expected: usize,
+        /// The file ends without a line end.
+        unterminated: bool,
+    },
+    /// The recording has a header and no data row.
+    #[error("{} has a header and no data rows: nothing was recorded", .path.display())]
+    NoRows {
+        /// The recording.
+        path: PathBuf,
     },
     /// The sweep grid is inconsistent (sizes, ordering, non-finite axis values).
     #[error("invalid sweep grid for {}: {reason}", .path.display())]

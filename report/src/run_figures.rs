@@ -161,19 +161,22 @@ pub fn render_run(dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
 ///
 /// Non-finite samples (`NaN`, `±inf`) are **skipped**: the line joins the
 /// neighbouring finite samples, and rows whose `t_s` is non-finite are dropped.
-/// A recording with zero data rows, or a series with no finite value, still
-/// yields the figures, with empty axes (time `0..1`, values `-1..1` when nothing
-/// is finite) marked "no finite data".
+/// A series with no finite value yields empty axes marked "no finite data". A
+/// recording with no data rows, or one cut short inside a row, is refused.
 ///
 /// # Errors
-/// Any CSV problem (missing file, missing column, bad number, short row) or a
-/// drawing/encoding failure; see [`ReportError`].
+/// Any CSV problem (missing file, missing column, bad number, short or
+/// truncated row, no rows) or a drawing/encoding failure; see [`ReportError`].
 pub fn render_run_titled(dir: &Path, title: &str) -> Result<Vec<PathBuf>, ReportError> {
     let columns = required_columns();
     let mut decimator = MinMaxDecimator::new(columns.len() - 1, MAX_BUCKETS);
-    read_columns(&dir.join(RECORDING_FILE), &columns, |row| {
+    let csv = dir.join(RECORDING_FILE);
+    let rows = read_columns(&csv, &columns, |row| {
         decimator.push(row[0], &row[1..]);
     })?;
+    if rows == 0 {
+        return Err(ReportError::NoRows { path: csv });
+    }
     let t_range = match decimator.time_range() {
         None => (0.0, 1.0),
         Some((a, b)) if a == b => (a - 0.5, b + 0.5),

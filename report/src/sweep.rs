@@ -34,15 +34,37 @@ impl std::fmt::Display for Verdict {
     }
 }
 
-/// Result of one run of the sweep.
+/// Result of one run of the sweep (one cell of `sweep.json`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SweepCell {
-    /// Outcome class.
-    pub verdict: Verdict,
-    /// Final error norm; may be non-finite. JSON has no NaN, so `null`
-    /// (what `serde_json` writes for NaN/inf) is read back as NaN.
-    #[serde(deserialize_with = "f64_or_nan")]
-    pub final_error: f64,
+    /// The cell's x and y parameter values.
+    pub x: f64,
+    pub y: f64,
+    /// Outcome class; `None` (JSON `null`) for a cell that was not run (an interrupted sweep).
+    pub verdict: Option<Verdict>,
+    /// The worst settled error relative to its initial value: the largest of the base's and
+    /// the end effector's position and rotation errors over the settle window, each divided by
+    /// its (floored) initial value, as the verdict rule judges it. `None` where not measured
+    /// (the divergence guard stopped the run before its settle window, or the cell was not
+    /// run). JSON has no NaN: a non-finite value is written `null` too.
+    #[serde(deserialize_with = "opt_f64")]
+    pub settled_error_ratio: Option<f64>,
+    /// The worst error over the whole run relative to its initial value, likewise.
+    #[serde(deserialize_with = "opt_f64")]
+    pub max_error_ratio: Option<f64>,
+}
+
+impl SweepCell {
+    /// A cell of an interrupted sweep that was not run.
+    pub fn not_run(x: f64, y: f64) -> Self {
+        SweepCell {
+            x,
+            y,
+            verdict: None,
+            settled_error_ratio: None,
+            max_error_ratio: None,
+        }
+    }
 }
 
 /// A two-parameter sweep: `cells[j * x.len() + i]` is the run at `(x[i], y[j])`
@@ -61,8 +83,8 @@ pub struct SweepGrid {
     pub cells: Vec<SweepCell>,
 }
 
-fn f64_or_nan<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+fn opt_f64<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    Option::<f64>::deserialize(d)
 }
 
 #[cfg(test)]
@@ -70,17 +92,27 @@ mod tests {
     use super::*;
 
     #[test]
-    fn serde_names_and_nan_round_trip() {
+    fn serde_names_and_null_round_trip() {
         let cell = SweepCell {
-            verdict: Verdict::Diverged,
-            final_error: f64::NAN,
+            x: 0.5,
+            y: 2.0,
+            verdict: Some(Verdict::Diverged),
+            settled_error_ratio: None,
+            max_error_ratio: Some(f64::NAN),
         };
         let json = serde_json::to_string(&cell).unwrap();
-        assert_eq!(json, r#"{"verdict":"diverged","final_error":null}"#);
+        assert_eq!(
+            json,
+            r#"{"x":0.5,"y":2.0,"verdict":"diverged","settled_error_ratio":null,"max_error_ratio":null}"#
+        );
         let back: SweepCell = serde_json::from_str(&json).unwrap();
-        assert!(back.final_error.is_nan());
+        assert_eq!(
+            (back.verdict, back.settled_error_ratio),
+            (Some(Verdict::Diverged), None)
+        );
         let v: Vec<Verdict> = serde_json::from_str(r#"["converged","bounded"]"#).unwrap();
         assert_eq!(v, [Verdict::Converged, Verdict::Bounded]);
         assert_eq!(Verdict::Bounded.to_string(), "bounded");
+        assert_eq!(SweepCell::not_run(1.0, 2.0).verdict, None);
     }
 }

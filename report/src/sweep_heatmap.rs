@@ -1,9 +1,11 @@
 //! Heat map of a two-parameter sweep: verdict (discrete colours + legend) on
-//! the left, final error (log colour scale + colour bar) on the right.
+//! the left, the worst settled error relative to its initial value (log colour
+//! scale + colour bar) on the right.
 //!
 //! Both panels share the same cell layout ([`GridAxis`]) so a cell can be read
-//! across; non-finite final errors get their own grey so a blow-up is never
-//! mistaken for a large finite error.
+//! across; cells whose settled error was not measured (the guard stopped the
+//! run) or is non-finite get their own grey, so a blow-up is never mistaken for
+//! a large finite error; cells not run (an interrupted sweep) stay white.
 
 use std::path::Path;
 
@@ -23,17 +25,20 @@ use crate::time_panel::DrawResult;
 
 /// Image size of a sweep heat map.
 pub const SWEEP_SIZE: (u32, u32) = (1600, 700);
-/// Colour of a cell whose final error is NaN or infinite.
+/// Colour of a cell whose settled error is not measured, NaN or infinite.
 const NON_FINITE: RGBColor = RGBColor(185, 185, 185);
+/// Colour of a cell that was not run.
+const NOT_RUN: RGBColor = RGBColor(255, 255, 255);
 /// Width reserved right of each panel for its legend or colour bar.
 const SIDE_WIDTH: u32 = 170;
 const MAX_TICKS: usize = 12;
 
-fn verdict_color(v: Verdict) -> RGBColor {
+fn verdict_color(v: Option<Verdict>) -> RGBColor {
     match v {
-        Verdict::Converged => RGBColor(44, 160, 44),
-        Verdict::Bounded => RGBColor(240, 170, 30),
-        Verdict::Diverged => RGBColor(200, 35, 35),
+        Some(Verdict::Converged) => RGBColor(44, 160, 44),
+        Some(Verdict::Bounded) => RGBColor(240, 170, 30),
+        Some(Verdict::Diverged) => RGBColor(200, 35, 35),
+        None => NOT_RUN,
     }
 }
 
@@ -73,7 +78,8 @@ impl LogScale {
         }
     }
 
-    /// Tick positions (log10 units): whole decades when at least two fit.
+    /// Tick positions (log10 units): whole decades when at least two fit, else five
+    /// evenly spaced ticks.
     fn ticks(&self) -> Vec<f64> {
         let (a, b) = (self.lo.ceil() as i64, self.hi.floor() as i64);
         if b - a >= 1 {
@@ -84,6 +90,34 @@ impl LogScale {
                 .map(|k| self.lo + (self.hi - self.lo) * f64::from(k) / 4.0)
                 .collect()
         }
+    }
+
+    /// The tick labels: values `10^u`, with as many significant digits as it takes for
+    /// neighbouring ticks to read differently (at most 6).
+    fn tick_labels(&self) -> Vec<String> {
+        let ticks = self.ticks();
+        let label = |u: f64, sig: usize| {
+            if (u - u.round()).abs() < 1e-9 {
+                compact(10f64.powf(u.round()), 3)
+            } else {
+                compact(10f64.powf(u), sig)
+            }
+        };
+        (2..=6)
+            .map(|sig| ticks.iter().map(|&u| label(u, sig)).collect::<Vec<_>>())
+            .find(|l| l.windows(2).all(|w| w[0] != w[1]))
+            .unwrap_or_else(|| ticks.iter().map(|&u| label(u, 6)).collect())
+    }
+
+    /// The label of tick `u` (one of [`LogScale::ticks`]).
+    fn label_of(&self, u: f64) -> String {
+        let ticks = self.ticks();
+        let labels = self.tick_labels();
+        ticks
+            .iter()
+            .zip(labels)
+            .min_by(|a, b| (a.0 - u).abs().total_cmp(&(b.0 - u).abs()))
+            .map_or_else(|| compact(10f64.powf(u), 3), |(_, l)| l)
     }
 }
 
@@ -147,12 +181,23 @@ fn draw(
     draw_cells(&verdict_area, "Verdict", &labels, gx, gy, &verdict_of, None)?;
     draw_verdict_legend(&legend_area, grid)?;
 
-    let scale = LogScale::new(grid.cells.iter().map(|c| c.final_error));
-    let error_of = |k: usize| scale.color(grid.cells[k].final_error);
-    let text_of = |k: usize| compact(grid.cells[k].final_error, 2);
+    let ratio = |k: usize| grid.cells[k].settled_error_ratio.unwrap_or(f64::NAN);
+    let scale = LogScale::new((0..grid.cells.len()).map(ratio));
+    let error_of = |k: usize| {
+        if grid.cells[k].verdict.is_none() {
+            NOT_RUN
+        } else {
+            scale.color(ratio(k))
+        }
+    };
+    let text_of = |k: usize| match (grid.cells[k].verdict, grid.cells[k].settled_error_ratio) {
+        (None, _) => String::new(),
+        (Some(_), None) => "-".to_string(),
+        (Some(_), Some(v)) => compact(v, 2),
+    };
     draw_cells(
         &error_area,
-        "Final error",
+        "Worst settled error / initial",
         &labels,
         gx,
         gy,
@@ -264,13 +309,16 @@ fn draw_verdict_legend(area: &DrawingArea<PngBackend<'_>, Shift>, grid: &SweepGr
     let (_, h) = area.dim_in_pixel();
     let top = i32::try_from(h / 2).unwrap_or(0) - 60;
     area.draw(&Text::new("verdict", (8, top), (FAMILY, 16)))?;
-    for (n, v) in Verdict::ALL.into_iter().enumerate() {
+    let not_run = grid.cells.iter().any(|c| c.verdict.is_none());
+    let shown = Verdict::ALL
+        .into_iter()
+        .map(Some)
+        .chain(not_run.then_some(None));
+    for (n, v) in shown.enumerate() {
         let y = top + 30 + 30 * i32::try_from(n).unwrap_or(0);
         let count = grid.cells.iter().filter(|c| c.verdict == v).count();
-        area.draw(&Rectangle::new(
-            [(8, y), (30, y + 20)],
-            verdict_color(v).filled(),
-        ))?;
+        let (color, v) = (verdict_color(v), v.map_or("not run", Verdict::as_str));
+        area.draw(&Rectangle::new([(8, y), (30, y + 20)], color.filled()))?;
         area.draw(&Rectangle::new(
             [(8, y), (30, y + 20)],
             RGBColor(90, 90, 90).stroke_width(1),
@@ -288,7 +336,7 @@ fn draw_color_bar(area: &DrawingArea<PngBackend<'_>, Shift>, scale: &LogScale) -
     let (_, h) = area.dim_in_pixel();
     let (bar, below) = area.split_vertically(h.saturating_sub(110));
     let mut chart = ChartBuilder::on(&bar)
-        .caption("final error", (FAMILY, 15))
+        .caption("settled / initial", (FAMILY, 15))
         .margin_top(40)
         .margin_left(8)
         .margin_right(4)
@@ -297,13 +345,7 @@ fn draw_color_bar(area: &DrawingArea<PngBackend<'_>, Shift>, scale: &LogScale) -
             0.0..1.0,
             TickedRange::new(scale.lo..scale.hi, scale.ticks()),
         )?;
-    let y_fmt = |u: &f64| {
-        if (u - u.round()).abs() < 1e-9 {
-            compact(10f64.powf(u.round()), 3)
-        } else {
-            compact(10f64.powf(*u), 2)
-        }
-    };
+    let y_fmt = |u: &f64| scale.label_of(*u);
     chart
         .configure_mesh()
         .disable_mesh()
@@ -328,7 +370,7 @@ fn draw_color_bar(area: &DrawingArea<PngBackend<'_>, Shift>, scale: &LogScale) -
         [(8, 30), (38, 52)],
         RGBColor(90, 90, 90).stroke_width(1),
     ))?;
-    below.draw(&Text::new("non-finite", (46, 33), (FAMILY, 15)))?;
+    below.draw(&Text::new("not measured", (46, 33), (FAMILY, 15)))?;
     Ok(())
 }
 
@@ -349,5 +391,10 @@ mod tests {
         assert_eq!(flat.ticks().len(), 5);
         let none = LogScale::new(std::iter::empty());
         assert_eq!((none.lo, none.hi), (-1.0, 1.0));
+        // Ratios close together: every tick reads differently (not "0.82" five times).
+        let close = LogScale::new([0.8150, 0.8155, 0.8240].into_iter());
+        let labels = close.tick_labels();
+        assert_eq!(labels.len(), 5);
+        assert!(labels.windows(2).all(|w| w[0] != w[1]), "{labels:?}");
     }
 }

@@ -1,5 +1,6 @@
 //! One panel of a time-history figure: several labelled traces over a shared
-//! time range, with a legend, readable ticks and light grid lines.
+//! time range, with a legend beside the plot (never over the data), readable
+//! ticks and light grid lines.
 //!
 //! Shared by every run figure so that they all look alike.
 
@@ -10,6 +11,9 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use crate::font::FAMILY;
 use crate::png_backend::PngBackend;
 use crate::tick_format::tick_label;
+
+/// Width of the legend strip right of each panel (px).
+const LEGEND_WIDTH: u32 = 76;
 
 /// Error type of drawing calls on a bitmap; converted to `ReportError::Draw` by callers.
 pub(crate) type DrawResult = Result<(), Box<dyn std::error::Error>>;
@@ -43,6 +47,10 @@ pub(crate) fn draw_time_panel(
 ) -> DrawResult {
     let (t0, t1) = t_range;
     let (lo, hi) = value_range(traces);
+    // The legend goes in a strip right of the plot, never over the data.
+    let (w, _) = area.dim_in_pixel();
+    let (plot_area, legend_area) = area.split_horizontally(w.saturating_sub(LEGEND_WIDTH));
+    let area = &plot_area;
     let mut chart = ChartBuilder::on(area)
         .caption(text.caption, (FAMILY, 20))
         .margin(8)
@@ -70,24 +78,24 @@ pub(crate) fn draw_time_panel(
     mesh.draw()?;
 
     for trace in traces {
-        let color = trace.color;
-        chart
-            .draw_series(LineSeries::new(
-                trace.points.iter().copied(),
-                color.stroke_width(2),
-            ))?
-            .label(trace.label)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(3))
-            });
+        chart.draw_series(LineSeries::new(
+            trace.points.iter().copied(),
+            trace.color.stroke_width(2),
+        ))?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(170, 170, 170))
-        .label_font((FAMILY, 15))
-        .draw()?;
+    // Legend: one swatch and label per trace, top of the strip, level with the plot's top.
+    for (n, trace) in traces.iter().enumerate() {
+        let y = 44 + 24 * i32::try_from(n).unwrap_or(0);
+        legend_area.draw(&PathElement::new(
+            vec![(4, y), (26, y)],
+            trace.color.stroke_width(3),
+        ))?;
+        legend_area.draw(&Text::new(
+            trace.label,
+            (32, y - 8),
+            (FAMILY, 15).into_font(),
+        ))?;
+    }
 
     if traces.iter().all(|t| t.points.is_empty()) {
         let style = TextStyle::from((FAMILY, 18).into_font())

@@ -134,20 +134,28 @@ fn renders_the_three_run_figures() {
 }
 
 #[test]
-fn header_only_recording_gives_empty_axes() {
+fn header_only_and_truncated_recordings_are_refused_with_file_and_line() {
     let dir = unique_dir("empty");
     write_recording(&dir, 0, None);
-    let paths = render_run(&dir).unwrap();
-    assert_eq!(paths.len(), 3);
-    for p in &paths {
-        let png = inspect(p);
-        assert!(png.ink > 0.005, "axes and text expected in {}", p.display());
-        assert!(
-            png.coloured < 3_000,
-            "no data lines expected in {}",
-            p.display()
-        );
-    }
+    let err = render_run(&dir).unwrap_err();
+    assert!(matches!(err, ReportError::NoRows { .. }), "{err:?}");
+    assert!(
+        err.to_string()
+            .contains("recording.csv has a header and no data rows"),
+        "{err}"
+    );
+    // A recording cut inside its last row, as a killed plant leaves it.
+    write_recording(&dir, 50, None);
+    let csv = dir.join("recording.csv");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    std::fs::write(&csv, &text[..text.len() - 9]).unwrap();
+    let err = render_run(&dir).unwrap_err();
+    assert!(
+        matches!(err, ReportError::Truncated { line: 51, .. }),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("line 51 of"), "{err}");
+    assert!(!dir.join("fig_errors.png").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -243,8 +251,11 @@ fn demo_grid() -> SweepGrid {
                 _ => 10f64.powi(s as i32 - 6),
             };
             cells.push(SweepCell {
-                verdict,
-                final_error,
+                x: x[i],
+                y: y[j],
+                verdict: Some(verdict),
+                settled_error_ratio: Some(final_error),
+                max_error_ratio: Some(final_error),
             });
         }
     }
@@ -288,7 +299,8 @@ fn sweep_grid_is_validated_and_serialisable() {
     let json = serde_json::to_string(&grid).unwrap();
     let back: SweepGrid = serde_json::from_str(&json).unwrap();
     assert_eq!(back.cells.len(), 30);
-    assert!(back.cells[29].final_error.is_nan());
+    // NaN is written as JSON null: not measured.
+    assert_eq!(back.cells[29].settled_error_ratio, None);
     grid.cells.pop();
     let err = render_sweep(&grid, "", &path).unwrap_err();
     assert!(matches!(err, ReportError::InvalidGrid { .. }), "{err:?}");

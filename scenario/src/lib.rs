@@ -11,9 +11,11 @@
 mod channels;
 mod error;
 mod file;
+mod overrides;
 mod setup;
 
 pub use channels::{BASE_LINKS, CHANNEL_NAMES, Channel, Channels};
 pub use error::ScenarioError;
 pub use file::{Initial, Record, ScenarioFile, VerdictRule, Watchdog};
+pub use overrides::Overrides;
 pub use setup::{MIN_T_M_S, Setup};

@@ -13,6 +13,7 @@ mod mcap_recorder;
 mod mcap_thread;
 mod pose_errors;
 mod recorder;
+mod run_end;
 mod run_files;
 mod schedule;
 mod summary;
@@ -21,8 +22,12 @@ pub use mcap_recorder::{McapRecordError, McapRecorder, mcap_topics};
 pub use mcap_thread::McapThread;
 pub use pose_errors::{PoseErrors, pose_errors};
 pub use recorder::{CSV_HEADER, CsvRecorder};
+pub use run_end::{
+    Failure, Interruption, RunEnd, exit_status, input_node, signal_name, signal_number,
+};
 pub use run_files::RunFiles;
 pub use schedule::{
     GuardTrip, HeldInputs, Outcome, Tick, TickMaker, guard, inputs_report, plant_inputs, run,
+    run_until,
 };
 pub use summary::{ErrorSummary, Summary, SummaryBuilder, Verdict};

@@ -1,7 +1,7 @@
 //! The files of a run: `recording.csv`, `recording.mcap` (unless the scenario turns it off) and
 //! `summary.json` in one folder, the same whichever clock ran it.
 
-use crate::{CsvRecorder, GuardTrip, McapThread, Summary, SummaryBuilder, Tick};
+use crate::{CsvRecorder, McapThread, RunEnd, Summary, SummaryBuilder, Tick};
 use scenario::Setup;
 use std::fs::File;
 use std::io::BufWriter;
@@ -48,7 +48,7 @@ impl RunFiles {
             dir: dir.to_path_buf(),
             recorder,
             mcap,
-            summary: SummaryBuilder::new(setup.file.duration_s, setup.file.verdict.settle_window_s),
+            summary: SummaryBuilder::for_setup(setup),
         })
     }
 
@@ -61,13 +61,24 @@ impl RunFiles {
         self.recorder.record(tick)
     }
 
-    /// Flushes the recording and writes `summary.json`, with `extra` (e.g. timing) merged in.
-    pub fn finish(
+    /// Whether the periods recorded so far are the whole run.
+    pub fn complete(&self) -> bool {
+        self.summary.complete()
+    }
+
+    /// Periods recorded so far.
+    pub fn ticks(&self) -> u64 {
+        self.summary.ticks()
+    }
+
+    /// Flushes the recording and writes `summary.json` (verdict from `end`, see
+    /// [`RunEnd::verdict`]), with the `extra` entries (e.g. timing) merged in.
+    pub fn finish<'a>(
         self,
         setup: &Setup,
-        trip: Option<GuardTrip>,
+        end: impl Into<RunEnd>,
         wall_s: f64,
-        extra: Option<(&str, serde_json::Value)>,
+        extra: impl IntoIterator<Item = (&'a str, serde_json::Value)>,
     ) -> std::io::Result<(Summary, String)> {
         let csv = self.dir.join("recording.csv");
         self.recorder.finish().map_err(io(&csv))?;
@@ -77,10 +88,12 @@ impl RunFiles {
         }
         let summary = self
             .summary
-            .finish(&setup.file.name, &setup.file.verdict, trip, wall_s);
+            .finish(&setup.file.name, &setup.file.verdict, end, wall_s);
         let mut value = serde_json::to_value(&summary).map_err(std::io::Error::other)?;
-        if let (Some((key, v)), Some(obj)) = (extra, value.as_object_mut()) {
-            obj.insert(key.to_string(), v);
+        if let Some(obj) = value.as_object_mut() {
+            for (key, v) in extra {
+                obj.insert(key.to_string(), v);
+            }
         }
         let json = serde_json::to_string_pretty(&value).map_err(std::io::Error::other)?;
         let path = self.dir.join("summary.json");

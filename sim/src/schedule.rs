@@ -196,6 +196,8 @@ pub struct Outcome {
     /// Periods run.
     pub ticks: u64,
     pub trip: Option<GuardTrip>,
+    /// `stop` ended the run before its last period.
+    pub interrupted: bool,
     /// When the plant put an input into its safe state.
     pub safe_events: Vec<SafeEvent>,
     /// What each channel did (sent, delivered, lost, ...), by channel name.
@@ -255,7 +257,17 @@ pub fn guard(setup: &Setup, t: &Tick) -> Option<GuardTrip> {
 /// Messages travel through [`ImpairedChannel`]s on virtual time (one unit = one `T_m`); a unit
 /// publishes only when it computed something new (the arm and the observer on a fresh state,
 /// the base controller on its update ticks), and receivers hold the last message delivered.
-pub fn run<E>(setup: &Setup, mut sink: impl FnMut(&Tick) -> Result<(), E>) -> Result<Outcome, E> {
+pub fn run<E>(setup: &Setup, sink: impl FnMut(&Tick) -> Result<(), E>) -> Result<Outcome, E> {
+    run_until(setup, || false, sink)
+}
+
+/// [`run`] that `stop` can end before the next period (a signal): the periods run so far are
+/// in the outcome, `interrupted` set.
+pub fn run_until<E>(
+    setup: &Setup,
+    stop: impl Fn() -> bool,
+    mut sink: impl FnMut(&Tick) -> Result<(), E>,
+) -> Result<Outcome, E> {
     let clock = Clock::Virtual {
         t_m_s: setup.file.t_m_s,
     };
@@ -283,7 +295,12 @@ pub fn run<E>(setup: &Setup, mut sink: impl FnMut(&Tick) -> Result<(), E>) -> Re
     let mut trip = None;
 
     let mut k = 0;
+    let mut interrupted = false;
     while k < setup.ticks {
+        if stop() {
+            interrupted = true;
+            break;
+        }
         let state = plant.message();
         state_to_arm.offer(state);
         state_to_base.offer(state);
@@ -369,6 +386,7 @@ pub fn run<E>(setup: &Setup, mut sink: impl FnMut(&Tick) -> Result<(), E>) -> Re
     Ok(Outcome {
         ticks: k,
         trip,
+        interrupted,
         safe_events: inputs.events().copied().collect(),
         channels: channels.map(|(c, n)| (c.name(), n)).into_iter().collect(),
     })

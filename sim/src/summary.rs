@@ -1,6 +1,6 @@
 //! `summary.json`: the verdict and the figures of merit of a run.
 
-use crate::{GuardTrip, PoseErrors, Tick};
+use crate::{Failure, GuardTrip, Interruption, PoseErrors, RunEnd, Tick};
 use scenario::VerdictRule;
 use serde::Serialize;
 
@@ -10,6 +10,10 @@ pub enum Verdict {
     Converged,
     Bounded,
     Diverged,
+    /// A signal stopped the run before its last period (its settle window is not complete).
+    Interrupted,
+    /// A node died, or the plant latched an input into its safe state.
+    Failed,
 }
 
 /// Norms of one pose error over a run: position (m) and rotation angle (rad).
@@ -21,9 +25,11 @@ pub struct ErrorSummary {
     pub initial_rot: f64,
     pub final_rot: f64,
     pub max_rot: f64,
-    /// Largest error over the settle window at the end of the run (what the verdict judges).
-    pub settled_pos: f64,
-    pub settled_rot: f64,
+    /// Largest error over the settle window at the end of the run (what the verdict judges);
+    /// `None` (JSON `null`) unless the recording covers the whole window: a run stopped by the
+    /// guard, a signal or a failure before its last period did not measure it.
+    pub settled_pos: Option<f64>,
+    pub settled_rot: Option<f64>,
 }
 
 impl ErrorSummary {
@@ -34,8 +40,8 @@ impl ErrorSummary {
             self.initial_rot = r;
         }
         if settling {
-            self.settled_pos = self.settled_pos.max(p);
-            self.settled_rot = self.settled_rot.max(r);
+            self.settled_pos = Some(self.settled_pos.map_or(p, |s| s.max(p)));
+            self.settled_rot = Some(self.settled_rot.map_or(r, |s| s.max(r)));
         }
         self.final_pos = p;
         self.final_rot = r;
@@ -69,6 +75,11 @@ pub struct Summary {
     pub verdict: Verdict,
     /// Why the run stopped early, if it did.
     pub stopped: Option<GuardTrip>,
+    /// The signal that stopped the run before its last period, if one did.
+    pub interrupted: Option<Interruption>,
+    /// The node that died or the input latched into the safe state, if any.
+    pub failure: Option<Failure>,
+    /// Simulated time covered by the recording: the end of its last period (s).
     pub simulated_s: f64,
     pub ticks: u64,
     pub base_error: ErrorSummary,
@@ -83,6 +94,9 @@ pub struct Summary {
 pub struct SummaryBuilder {
     /// Start of the settle window (s).
     settle_from_s: f64,
+    /// The period `T_m` (s) and the periods of a whole run.
+    t_m_s: f64,
+    run_ticks: u64,
     n: u64,
     base: ErrorSummary,
     ee: ErrorSummary,
@@ -100,12 +114,31 @@ pub struct SummaryBuilder {
 }
 
 impl SummaryBuilder {
-    /// For a run of `duration_s` judged over its last `settle_window_s`.
-    pub fn new(duration_s: f64, settle_window_s: f64) -> Self {
+    /// For a run of `duration_s` in periods of `t_m_s`, judged over its last
+    /// `settle_window_s`.
+    pub fn new(duration_s: f64, settle_window_s: f64, t_m_s: f64) -> Self {
         Self {
             settle_from_s: duration_s - settle_window_s,
+            t_m_s,
+            run_ticks: (duration_s / t_m_s).round() as u64,
             ..Self::default()
         }
+    }
+
+    /// For a run of `setup`.
+    pub fn for_setup(setup: &scenario::Setup) -> Self {
+        let f = &setup.file;
+        Self::new(f.duration_s, f.verdict.settle_window_s, f.t_m_s)
+    }
+
+    /// Periods added so far.
+    pub fn ticks(&self) -> u64 {
+        self.n
+    }
+
+    /// Whether the periods added so far are the whole run (the settle window was measured).
+    pub fn complete(&self) -> bool {
+        self.n >= self.run_ticks
     }
 
     pub fn add(&mut self, t: &Tick) {
@@ -135,37 +168,47 @@ impl SummaryBuilder {
         self.n += 1;
     }
 
-    /// The verdict rule (README, "Verdict"): diverged if the guard stopped the run or any error
-    /// grew past `diverged_ratio` times its initial value (floored); converged if every error,
-    /// at every period of the settle window, is at most `converged_ratio` times its initial
-    /// value (floored); else bounded.
+    /// The verdict (README, "Verdict"): first how the run ended ([`RunEnd::verdict`]: failed,
+    /// diverged by the guard, interrupted); then, for a run that reached its last period, the
+    /// error rule: diverged if any error grew past `diverged_ratio` times its initial value
+    /// (floored); converged if every error, at every period of the settle window, is at most
+    /// `converged_ratio` times its initial value (floored); else bounded.
     pub fn finish(
         &self,
         scenario: &str,
         rule: &VerdictRule,
-        stopped: Option<GuardTrip>,
+        end: impl Into<RunEnd>,
         wall_s: f64,
     ) -> Summary {
+        let end: RunEnd = end.into();
+        let complete = self.complete();
+        let (mut base, mut ee) = (self.base, self.ee);
+        if !complete {
+            for e in [&mut base, &mut ee] {
+                e.settled_pos = None;
+                e.settled_rot = None;
+            }
+        }
         let ratios = |e: &ErrorSummary| {
             let ip = e.initial_pos.max(rule.floor_pos_m);
             let ir = e.initial_rot.max(rule.floor_rot_rad);
+            let settled = |s: Option<f64>, i: f64| s.map_or(f64::NAN, |s| s / i);
             (
                 (e.max_pos / ip).max(e.max_rot / ir),
-                (e.settled_pos / ip).max(e.settled_rot / ir),
+                settled(e.settled_pos, ip).max(settled(e.settled_rot, ir)),
             )
         };
-        let (bmax, bfin) = ratios(&self.base);
-        let (emax, efin) = ratios(&self.ee);
-        let verdict = if stopped.is_some()
-            || bmax.max(emax) > rule.diverged_ratio
-            || !(bfin.max(efin)).is_finite()
-        {
-            Verdict::Diverged
-        } else if bfin.max(efin) <= rule.converged_ratio {
-            Verdict::Converged
-        } else {
-            Verdict::Bounded
-        };
+        let verdict = end.verdict(complete, || {
+            let (bmax, bfin) = ratios(&base);
+            let (emax, efin) = ratios(&ee);
+            if bmax.max(emax) > rule.diverged_ratio || !(bfin.max(efin)).is_finite() {
+                Verdict::Diverged
+            } else if bfin.max(efin) <= rule.converged_ratio {
+                Verdict::Converged
+            } else {
+                Verdict::Bounded
+            }
+        });
         let n = self.n as f64;
         let denom = n * self.stt - self.st * self.st;
         let trend = if denom > 0.0 {
@@ -176,11 +219,17 @@ impl SummaryBuilder {
         Summary {
             scenario: scenario.to_string(),
             verdict,
-            stopped,
-            simulated_s: self.t_last,
+            stopped: end.trip,
+            interrupted: end.interrupted,
+            failure: end.failure,
+            simulated_s: if self.n > 0 {
+                self.t_last + self.t_m_s
+            } else {
+                0.0
+            },
             ticks: self.n,
-            base_error: self.base,
-            ee_error: self.ee,
+            base_error: base,
+            ee_error: ee,
             energy: EnergySummary {
                 min_per_dof: self.e_min,
                 final_per_dof: self.e_final,

@@ -19,7 +19,7 @@ fn run(delay_s: f64, pc: bool) -> Summary {
         imp.drop_probability = 0.01;
     }
     let setup = Setup::new(file, &path).expect("valid");
-    let mut b = SummaryBuilder::new(setup.file.duration_s, setup.file.verdict.settle_window_s);
+    let mut b = SummaryBuilder::for_setup(&setup);
     let outcome = sim::run(&setup, |t| {
         b.add(t);
         Ok::<(), ()>(())

@@ -20,7 +20,7 @@ fn simulate_with(name: &str, change: impl FnOnce(&mut ScenarioFile)) -> Summary 
     let mut file = ScenarioFile::parse(&text, &path).expect("parse");
     change(&mut file);
     let setup = Setup::new(file, &path).expect("scenario loads");
-    let mut b = SummaryBuilder::new(setup.file.duration_s, setup.file.verdict.settle_window_s);
+    let mut b = SummaryBuilder::for_setup(&setup);
     let outcome = sim::run(&setup, |t| {
         b.add(t);
         Ok::<(), ()>(())
@@ -31,8 +31,8 @@ fn simulate_with(name: &str, change: impl FnOnce(&mut ScenarioFile)) -> Summary 
     s
 }
 
-fn ratio(settled: f64, initial: f64) -> f64 {
-    settled / initial
+fn ratio(settled: Option<f64>, initial: f64) -> f64 {
+    settled.expect("a complete run measures its settle window") / initial
 }
 
 #[test]
@@ -51,6 +51,13 @@ fn multirate_control_diverges_and_the_port_is_active() {
     assert_eq!(s.verdict, Verdict::Diverged);
     let grew = s.base_error.max_rot / s.base_error.initial_rot;
     assert!(grew > 10.0 || s.stopped.is_some(), "errors grew {grew}x");
+    // Stopped by the guard before the settle window: nothing settled was measured.
+    if let Some(trip) = &s.stopped {
+        assert!(s.ticks < 60_000 && trip.tick + 1 == s.ticks, "{s:?}");
+        for e in [&s.base_error, &s.ee_error] {
+            assert_eq!((e.settled_pos, e.settled_rot), (None, None));
+        }
+    }
     // Fig. 7: the observed energy trends down, far below zero.
     assert!(
         s.energy.trend_j_per_s < 0.0,
@@ -65,6 +72,8 @@ fn multirate_control_diverges_and_the_port_is_active() {
 fn passivity_controller_restores_convergence() {
     let s = simulate("paper_passivity");
     assert!(s.stopped.is_none());
+    // The end of the last period: 60 000 periods of 1 ms.
+    assert!((s.simulated_s - 60.0).abs() < 1e-9, "{}", s.simulated_s);
     assert_eq!(s.verdict, Verdict::Converged);
     // Passive: E(0) = 0 and the observed energy never goes below it by more than the one
     // period that the controller needs to react (a few mJ).

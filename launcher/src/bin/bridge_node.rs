@@ -382,10 +382,25 @@ fn main() -> Result<()> {
         }
         obj.insert("skipped_periods".into(), skipped_periods.into());
     }
+    // How the run ended, by the same rule as the plant node's (`sim::RunEnd`).
+    let end = sim::RunEnd {
+        interrupted: (!files.complete())
+            .then(|| shell.interruption(files.ticks()))
+            .flatten(),
+        failure: inputs.failure().or_else(|| {
+            silent.then(|| sim::Failure {
+                node: "hardware".into(),
+                reason: "silent".into(),
+                t_s: Some(k as f64 * t_m),
+                status: None,
+            })
+        }),
+        trip,
+    };
     files
         .finish(
             setup,
-            trip,
+            end,
             wall,
             Some(("inputs", {
                 let mut v = inputs.report();
@@ -397,7 +412,8 @@ fn main() -> Result<()> {
             })),
         )
         .with_context(|| format!("{}: writing the run's files", shell.args.out.display()))?;
-    tracing::info!(ticks = k, wall_s = wall, link = ?link.counts(), "done");
+    let link_counts = serde_json::to_string(&link.counts()).unwrap_or_default();
+    tracing::info!(ticks = k, wall_s = wall, link = %link_counts, "done");
     println!("timing {timing}");
     println!("done {k}");
     if silent {

@@ -88,6 +88,8 @@ fn main() -> Result<()> {
                 let mut got = 0;
                 while got & expect != expect && !shell.stopped() {
                     got |= wake.wait_ids(POLL)?;
+                    // A dead controller never answers: its death goes on the record now.
+                    inputs.note_supervision(&state, deadline::now_ns())?;
                     if asked.elapsed() > PEER_TIMEOUT {
                         bail!("no answer from the controllers for {PEER_TIMEOUT:?} at tick {k}");
                     }
@@ -149,8 +151,16 @@ fn main() -> Result<()> {
     }
     inputs.log_safe_events();
     let wall = start.elapsed().as_secs_f64();
+    // How the run ended (`sim::RunEnd`): a signal counts only if it came before the last period.
+    let end = sim::RunEnd {
+        interrupted: (!files.complete())
+            .then(|| shell.interruption(files.ticks()))
+            .flatten(),
+        failure: inputs.failure(),
+        trip,
+    };
     files
-        .finish(setup, trip, wall, Some(("inputs", inputs.report())))
+        .finish(setup, end, wall, Some(("inputs", inputs.report())))
         .with_context(|| format!("{}: writing the run's files", shell.args.out.display()))?;
     tracing::info!(ticks = k, wall_s = wall, "done");
     println!("timing {}", stats.to_json());

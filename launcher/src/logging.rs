@@ -1,0 +1,97 @@
+//! Log lines on stderr as in cargo or uv: through the progress bar when one is shown (the bar is
+//! cleared, the line written, the bar drawn again, so no frame is left in the scrollback), no
+//! colour unless stderr is a terminal and `NO_COLOR` is unset, and `-v` / `-vv` raising this
+//! project's crates only (a dependency's TRACE lines, e.g. the XML parser's, stay out).
+
+use std::io::{IsTerminal, Write};
+use tracing_subscriber::fmt::MakeWriter;
+
+/// This project's crates and binaries (tracing targets).
+const OURS: [&str; 18] = [
+    "launcher",
+    "sim",
+    "scenario",
+    "transport",
+    "bridge",
+    "plant",
+    "model",
+    "arm_ctrl",
+    "base_ctrl",
+    "passivity",
+    "report",
+    "messages",
+    "arm_node",
+    "base_node",
+    "passivity_node",
+    "plant_node",
+    "bridge_node",
+    "emulator_node",
+];
+
+/// The filter for `verbose` (count of `-v`): `info` everywhere, and `debug` (`-v`) or `trace`
+/// (`-vv`) for this project's crates.
+pub fn filter_directives(verbose: u8) -> String {
+    let level = match verbose {
+        0 => return "info".to_string(),
+        1 => "debug",
+        _ => "trace",
+    };
+    let mut s = String::from("info");
+    for c in OURS {
+        s.push_str(&format!(",{c}={level}"));
+    }
+    s
+}
+
+/// Whether log lines on stderr get ANSI colour.
+pub fn colour() -> bool {
+    std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()) && std::io::stderr().is_terminal()
+}
+
+/// Writes each log line to stderr, suspending the progress bar around it.
+#[derive(Clone, Copy, Default)]
+pub struct BarAwareStderr;
+
+impl Write for BarAwareStderr {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        crate::progress::suspend(|| std::io::stderr().write_all(buf))?;
+        Ok(buf.len())
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        std::io::stderr().flush()
+    }
+}
+
+impl<'a> MakeWriter<'a> for BarAwareStderr {
+    type Writer = BarAwareStderr;
+    fn make_writer(&'a self) -> Self::Writer {
+        *self
+    }
+}
+
+/// Sets up logging for a process; `RUST_LOG` overrides the filter.
+pub fn init(verbose: u8) {
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(filter_directives(verbose)));
+    tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(BarAwareStderr)
+        .with_ansi(colour())
+        .with_target(false)
+        .init();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn verbosity_raises_only_our_crates() {
+        assert_eq!(filter_directives(0), "info");
+        let v = filter_directives(2);
+        assert!(v.starts_with("info,") && v.contains(",model=trace") && !v.contains("xml"));
+        // Parses as a filter.
+        tracing_subscriber::EnvFilter::try_new(&v).expect("valid directives");
+    }
+}

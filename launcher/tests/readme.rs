@@ -1,0 +1,146 @@
+//! README.md against behaviour: every `launcher` command in its shell blocks runs (shortened
+//! with `--duration`, into a temporary `--out`) and writes the files README says it writes;
+//! every flag of README's `launcher run` usage line is in `launcher run --help`.
+#![allow(clippy::unwrap_used)]
+
+mod support;
+use std::path::Path;
+use support::*;
+
+fn readme() -> String {
+    std::fs::read_to_string(repo().join("README.md")).unwrap()
+}
+
+/// The `launcher` commands of README's ```sh blocks, as argument lists.
+fn commands(text: &str) -> Vec<Vec<String>> {
+    let mut out = Vec::new();
+    let mut in_sh = false;
+    for line in text.lines() {
+        if line.starts_with("```") {
+            in_sh = line.trim() == "```sh";
+            continue;
+        }
+        if !in_sh {
+            continue;
+        }
+        for marker in [
+            "./target/release/launcher ",
+            "cargo run --release -p launcher -- ",
+        ] {
+            if let Some(i) = line.find(marker) {
+                out.push(
+                    line[i + marker.len()..]
+                        .split_whitespace()
+                        .map(str::to_string)
+                        .collect(),
+                );
+            }
+        }
+    }
+    out
+}
+
+/// The files README's quick start says a run writes: the `{a, b, ...}` list after `out/`.
+fn run_files(text: &str) -> Vec<String> {
+    let i = text
+        .find("out/paper_passivity-<UTC time>/{")
+        .expect("quick start file list");
+    let rest = &text[i..];
+    let (a, b) = (rest.find('{').unwrap(), rest.find('}').unwrap());
+    rest[a + 1..b]
+        .split(',')
+        .map(|f| f.trim().to_string())
+        .collect()
+}
+
+/// Replaces or adds `--flag value`.
+fn set(args: &mut Vec<String>, flag: &str, value: &str) {
+    if let Some(k) = args.iter().position(|a| a == flag) {
+        args[k + 1] = value.to_string();
+    } else {
+        args.extend([flag.to_string(), value.to_string()]);
+    }
+}
+
+#[test]
+fn every_readme_command_runs_and_writes_the_files_readme_names() {
+    let text = readme();
+    let cmds = commands(&text);
+    let files = run_files(&text);
+    assert_eq!(files.len(), 6, "{files:?}");
+    let sweep_files = ["sweep.json", "sweep_pc_off.png", "sweep_pc_on.png"];
+    for f in sweep_files {
+        assert!(text.contains(&format!("`{f}`")), "README does not name {f}");
+    }
+    assert!(cmds.len() >= 6, "{cmds:?}");
+    let base = temp_dir("readme");
+    // One after the other: the real-time runs must not measure each other.
+    for (i, cmd) in cmds.iter().enumerate() {
+        let mut args = cmd.clone();
+        let out = base.join(format!("c{i}"));
+        set(&mut args, "--out", &out.to_string_lossy());
+        let expect: Vec<String> = match args[0].as_str() {
+            "sweep" => {
+                set(&mut args, "--duration", "0.5");
+                set(&mut args, "--x-steps", "2");
+                set(&mut args, "--y-steps", "1");
+                sweep_files.iter().map(|f| f.to_string()).collect()
+            }
+            "run" | "sim" => {
+                set(&mut args, "--duration", "1");
+                if args[0] == "run" {
+                    set(&mut args, "--prefix", &prefix(&format!("rd{i}")));
+                }
+                files.clone()
+            }
+            other => panic!("README command `{other}` not covered"),
+        };
+        let o = launcher().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        let what = cmd.join(" ");
+        if o.status.code() == Some(1) {
+            // A real-time run on a loaded host may latch a stale input (README, "Watchdogs"):
+            // a failed run, said so, with its files written. Anything else is a fault.
+            let s = summary(&out);
+            assert_eq!(s["failure"]["reason"], "stale", "{what}: {err}");
+            eprintln!("{what}: failed on a host stall (stale input), files checked");
+        } else {
+            assert!(o.status.success(), "{what}: {err}");
+        }
+        for f in &expect {
+            assert!(Path::new(&out).join(f).is_file(), "{what}: no {f}");
+        }
+        if args[0] != "sweep" {
+            let s = summary(&out);
+            assert!(s["invocation"]["command_line"].as_str().is_some(), "{what}");
+            assert!(
+                err.contains(&*out.to_string_lossy()),
+                "{what}: does not say where: {err}"
+            );
+        }
+        eprintln!("{what}: ok");
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn every_flag_of_the_readme_usage_line_is_in_help() {
+    let text = readme();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("`launcher run SCENARIO"))
+        .expect("usage line");
+    let help = launcher().args(["run", "--help"]).output().unwrap();
+    let help = String::from_utf8_lossy(&help.stdout);
+    let flags: Vec<&str> = line
+        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '-'))
+        .filter(|w| w.starts_with("--"))
+        .collect();
+    assert!(flags.len() >= 8, "{flags:?}");
+    for f in flags {
+        assert!(
+            help.contains(f),
+            "{f} in README but not in `launcher run --help`"
+        );
+    }
+}

@@ -1,0 +1,477 @@
+//! How runs end (issue 11): SIGINT before the settle window gives `interrupted` with nothing
+//! settled measured and exit 130, in `sim` and in lock-step; a killed node gives `failed` in
+//! that run's folder; an output folder of an earlier run is refused or a fresh one written;
+//! bad usage exits 2 naming the flag.
+#![allow(clippy::unwrap_used)]
+
+mod support;
+use std::io::{Read, Seek, SeekFrom};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Stdio};
+use std::time::{Duration, Instant};
+use support::*;
+
+/// `t_s` of the last complete row of a recording being written, if any.
+fn last_t(csv: &Path) -> Option<f64> {
+    let mut f = std::fs::File::open(csv).ok()?;
+    let len = f.metadata().ok()?.len();
+    f.seek(SeekFrom::Start(len.saturating_sub(16_384))).ok()?;
+    let mut bytes = Vec::new();
+    f.read_to_end(&mut bytes).ok()?;
+    let text = String::from_utf8_lossy(&bytes);
+    let complete = &text[..text.rfind('\n')?];
+    complete
+        .rsplit('\n')
+        .next()?
+        .split(',')
+        .next()?
+        .parse()
+        .ok()
+}
+
+/// Sends SIGINT to `child` once its recording has passed `t_s` of simulated time.
+fn sigint_at(child: &Child, csv: &Path, t_s: f64) -> f64 {
+    let t0 = Instant::now();
+    loop {
+        if let Some(t) = last_t(csv)
+            && t >= t_s
+        {
+            kill(child, 2);
+            return t;
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "never reached {t_s} s"
+        );
+        std::thread::sleep(Duration::from_millis(2));
+    }
+}
+
+fn stderr(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The files of an interrupted run are finished: every recorded period in the CSV (whole
+/// lines), the MCAP file with its summary section, `summary.json` saying what stopped it.
+fn assert_interrupted(what: &str, out: &Path, sent_at: f64) {
+    let s = summary(out);
+    assert_eq!(s["verdict"], "interrupted", "{what}: {s}");
+    assert_eq!(s["interrupted"]["signal"], "SIGINT", "{what}");
+    assert!(
+        s["stopped"].is_null() && s["failure"].is_null(),
+        "{what}: {s}"
+    );
+    let t = s["interrupted"]["t_s"].as_f64().unwrap();
+    assert!(
+        t >= sent_at && t < 55.0,
+        "{what}: stopped at {t} s, signal at {sent_at} s"
+    );
+    for e in ["base_error", "ee_error"] {
+        for k in ["settled_pos", "settled_rot"] {
+            assert!(s[e][k].is_null(), "{what}: {e}.{k} = {}", s[e][k]);
+        }
+        assert!(s[e]["max_pos"].is_f64(), "{what}");
+    }
+    let ticks = s["ticks"].as_u64().unwrap();
+    assert_eq!(s["interrupted"]["ticks"].as_u64(), Some(ticks));
+    assert!(
+        (s["simulated_s"].as_f64().unwrap() - t).abs() < 1e-9,
+        "{what}"
+    );
+    let csv = std::fs::read_to_string(out.join("recording.csv")).unwrap();
+    assert!(csv.ends_with('\n'), "{what}: CSV ends inside a row");
+    assert_eq!(csv.lines().count() as u64, ticks + 1, "{what}");
+    let mcap = std::fs::read(out.join("recording.mcap")).unwrap();
+    let m = mcap::read::Summary::read(&mcap)
+        .unwrap()
+        .unwrap_or_else(|| panic!("{what}: MCAP not finished"));
+    assert_eq!(m.stats.unwrap().message_count, 5 * ticks, "{what}");
+    assert!(s["invocation"]["command_line"].is_string(), "{what}");
+    assert!(s["invocation"]["scenario_sha1"].is_string(), "{what}");
+}
+
+#[test]
+fn sigint_before_the_settle_window_gives_interrupted_with_nothing_settled_and_exit_130() {
+    let base = temp_dir("sigint");
+    let mut cases = Vec::new();
+    for scenario in ["paper_multirate", "paper_passivity"] {
+        for at in [2.0, 9.5] {
+            for mode in ["sim", "lockstep"] {
+                cases.push((scenario, at, mode));
+            }
+        }
+    }
+    // Independent runs, all at once (each lock-step run on its own prefix).
+    let handles: Vec<_> = cases
+        .into_iter()
+        .enumerate()
+        .map(|(i, (scenario, at, mode))| {
+            let out = base.join(format!("{scenario}-{at}-{mode}"));
+            let p = prefix(&format!("si{i}"));
+            std::thread::spawn(move || {
+                let path = format!("scenarios/{scenario}.toml");
+                let mut c = launcher();
+                if mode == "sim" {
+                    c.args(["sim", &path, "--no-figures", "--out"]).arg(&out);
+                } else {
+                    run_args(&mut c, &path, "lockstep", &out, &p);
+                }
+                let child = c
+                    .stdout(Stdio::null())
+                    .stderr(Stdio::piped())
+                    .spawn()
+                    .unwrap();
+                let sent = sigint_at(&child, &out.join("recording.csv"), at);
+                let o = child.wait_with_output().unwrap();
+                let what = format!("{mode} {scenario} at {at} s");
+                assert_eq!(o.status.code(), Some(130), "{what}: {}", stderr(&o));
+                assert!(stderr(&o).contains("interrupted by SIGINT"), "{what}");
+                assert_interrupted(&what, &out, sent);
+                if mode == "lockstep" {
+                    assert!(
+                        live_nodes(&p).is_empty() && leftovers(&p).is_empty(),
+                        "{what}"
+                    );
+                }
+                // The figures of an interrupted run can be drawn; their title says so.
+                let r = launcher().arg("report").arg(&out).output().unwrap();
+                assert!(r.status.success(), "{what}: report: {}", stderr(&r));
+                what
+            })
+        })
+        .collect();
+    for h in handles {
+        let what = h.join().unwrap();
+        eprintln!("{what}: interrupted, exit 130, files finished");
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn a_killed_controller_in_lock_step_fails_the_run_with_the_node_named() {
+    // In lock-step the plant waits for the arm's answer: the dead arm must still be on the
+    // record (it was not, issue 11), and the run fails with exit 1.
+    let (out, p) = (temp_dir("lskill"), prefix("lk"));
+    let mut c = launcher();
+    run_args(
+        &mut c,
+        "scenarios/paper_passivity.toml",
+        "lockstep",
+        &out,
+        &p,
+    );
+    let child = c
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    assert!(wait_for(
+        || last_t(&out.join("recording.csv")).is_some_and(|t| t > 1.0),
+        Duration::from_secs(60)
+    ));
+    kill_pid(node_pid(&p, "arm_node").unwrap(), 9);
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("failed: node arm_ctrl exited"),
+        "{}",
+        stderr(&o)
+    );
+    let s = summary(&out);
+    assert_eq!(s["verdict"], "failed");
+    assert_eq!(s["failure"]["node"], "arm_ctrl");
+    assert!(
+        s["failure"]["status"].as_str().unwrap().contains('9'),
+        "{s}"
+    );
+    assert!(s["failure"]["t_s"].as_f64().is_some_and(|t| t > 1.0), "{s}");
+    let events = s["inputs"]["safe_state"].as_array().unwrap();
+    assert!(
+        events
+            .iter()
+            .any(|e| e["input"] == "arm" && e["reason"] == "dead"),
+        "{events:?}"
+    );
+    for e in ["base_error", "ee_error"] {
+        assert!(s[e]["settled_pos"].is_null());
+    }
+    assert!(live_nodes(&p).is_empty() && leftovers(&p).is_empty());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+fn sim(args: &[&str], out: Option<&Path>) -> std::process::Output {
+    let mut c = launcher();
+    c.arg("sim").args(args);
+    if let Some(out) = out {
+        c.arg("--out").arg(out);
+    }
+    c.output().unwrap()
+}
+
+#[test]
+fn a_folder_of_an_earlier_run_is_refused_or_replaced_never_mixed() {
+    let dir = temp_dir("reuse");
+    let out = dir.join("run");
+    let short = ["scenarios/paper_continuous.toml", "--duration", "0.2"];
+    let first = sim(&short, Some(&out));
+    assert!(first.status.success(), "{}", stderr(&first));
+    let before = std::fs::read(out.join("summary.json")).unwrap();
+    for f in ["recording.csv", "recording.mcap", "fig_errors.png"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    // Again into the same folder: refused, naming it, nothing touched.
+    let again = sim(&short, Some(&out));
+    assert_eq!(again.status.code(), Some(2), "{}", stderr(&again));
+    let e = stderr(&again);
+    assert!(
+        e.contains(&*out.to_string_lossy()) && e.contains("earlier run") && e.contains("--force"),
+        "{e}"
+    );
+    assert_eq!(std::fs::read(out.join("summary.json")).unwrap(), before);
+    // `run` refuses it too, before any node starts.
+    let p = prefix("ru");
+    let mut c = launcher();
+    run_args(
+        &mut c,
+        "scenarios/paper_continuous.toml",
+        "lockstep",
+        &out,
+        &p,
+    );
+    let r = c.output().unwrap();
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    assert!(stderr(&r).contains("earlier run"));
+    assert!(live_nodes(&p).is_empty() && leftovers(&p).is_empty());
+    assert_eq!(std::fs::read(out.join("summary.json")).unwrap(), before);
+    // --force with `mcap = false` and no figures: none of the earlier run's files is left.
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let no_mcap = edited_scenario("paper_continuous", &dir.join("no_mcap.toml"), |t| {
+        t.replace("mcap = true", "mcap = false")
+    });
+    let forced = sim(
+        &[
+            &*no_mcap.to_string_lossy(),
+            "--duration",
+            "0.1",
+            "--no-figures",
+            "--force",
+        ],
+        Some(&out),
+    );
+    assert!(forced.status.success(), "{}", stderr(&forced));
+    for f in [
+        "recording.mcap",
+        "fig_errors.png",
+        "fig_energy.png",
+        "fig_pc.png",
+    ] {
+        assert!(
+            !out.join(f).exists(),
+            "{f} of the earlier run left beside the new one"
+        );
+    }
+    assert_eq!(summary(&out)["ticks"], 100);
+    assert!(
+        out.join("notes.txt").exists(),
+        "--force removed a file it did not write"
+    );
+    // Without --out: a fresh folder per run under out/, said where.
+    let cwd = dir.join("cwd");
+    std::fs::create_dir_all(&cwd).unwrap();
+    let scenario = repo().join("scenarios/paper_continuous.toml");
+    let mut folders = Vec::new();
+    for _ in 0..2 {
+        let o = launcher()
+            .current_dir(&cwd)
+            .arg("sim")
+            .arg(&scenario)
+            .args(["--duration", "0.05", "--no-figures"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        let made: Vec<PathBuf> = std::fs::read_dir(cwd.join("out"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| !folders.contains(p))
+            .collect();
+        assert_eq!(made.len(), 1, "{made:?}");
+        let name = made[0].file_name().unwrap().to_string_lossy().into_owned();
+        assert!(name.starts_with("paper_continuous-20"), "{name}");
+        assert!(stderr(&o).contains(&name), "where it went: {}", stderr(&o));
+        assert!(made[0].join("summary.json").exists());
+        folders.push(made[0].clone());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_usage_exits_2_and_names_the_flag_not_the_file() {
+    let paper = "scenarios/paper_passivity.toml";
+    let cases: &[(&[&str], &[&str])] = &[
+        (
+            &["run", paper, "--link-delay-ms", "5"],
+            &["--link-delay-ms", "--plant bridge"],
+        ),
+        (
+            &["run", paper, "--trigger", "state"],
+            &["--trigger state", "--mode realtime"],
+        ),
+        (&["run", paper, "--cpu", "99"], &["--cpu 99", "allowed"]),
+        (
+            &["sim", paper, "--duration", "-1"],
+            &["--duration -1", "duration_s"],
+        ),
+        (
+            &["sim", paper, "--impair", "base:delay_s=-1"],
+            &["--impair base:delay_s=-1", ">= 0"],
+        ),
+        (
+            &["run", paper, "--impair", "all:drop_probability=2"],
+            &["--impair all:drop_probability=2"],
+        ),
+        (
+            &["sweep", paper, "--x-steps", "100000", "--y-steps", "100000"],
+            &["--x-steps 100000", "at most 4096"],
+        ),
+        (
+            &["sweep", paper, "--y", "base-delay", "--y-max", "5000"],
+            &["--y-min/--y-max", "5000"],
+        ),
+        (&["sweep", paper, "--duration", "-2"], &["--duration -2"]),
+    ];
+    for (i, (args, needles)) in cases.iter().enumerate() {
+        let p = prefix(&format!("us{i}"));
+        let mut c = launcher();
+        c.args(*args);
+        if args[0] == "run" {
+            c.args(["--prefix", &p]);
+        }
+        let o = c.output().unwrap();
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        for n in *needles {
+            assert!(e.contains(n), "{args:?}: lacks `{n}`: {e}");
+        }
+        if args
+            .iter()
+            .any(|a| a.starts_with("--impair") || a.starts_with("--duration"))
+        {
+            assert!(
+                !e.contains("paper_passivity.toml:"),
+                "{args:?} blames the file: {e}"
+            );
+        }
+        assert!(
+            live_nodes(&p).is_empty() && leftovers(&p).is_empty(),
+            "{args:?}"
+        );
+    }
+}
+
+#[test]
+fn report_names_a_missing_folder_once_with_a_hint_and_refuses_cut_recordings() {
+    let dir = temp_dir("rep");
+    let o = launcher()
+        .arg("report")
+        .arg(dir.join("nowhere"))
+        .output()
+        .unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("no such folder") && e.contains("launcher sim"),
+        "{e}"
+    );
+    assert_eq!(e.matches("os error").count(), 0, "{e}");
+    // A recording cut inside a row, as a killed plant leaves it.
+    let out = dir.join("run");
+    let r = sim(
+        &[
+            "scenarios/paper_continuous.toml",
+            "--duration",
+            "0.1",
+            "--no-figures",
+        ],
+        Some(&out),
+    );
+    assert!(r.status.success(), "{}", stderr(&r));
+    let csv = out.join("recording.csv");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    std::fs::write(&csv, &text[..text.len() - 20]).unwrap();
+    let o = launcher().arg("report").arg(&out).output().unwrap();
+    let e = stderr(&o);
+    assert!(!o.status.success());
+    assert!(
+        e.contains(&*csv.to_string_lossy()) && e.contains("line 101") && e.contains("truncated"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_interrupted_sweep_writes_what_is_done_marked_partial_and_exits_130() {
+    let out = temp_dir("sweepint");
+    let child = launcher()
+        .args([
+            "sweep",
+            "scenarios/paper_multirate.toml",
+            "--duration",
+            "5",
+            "--x-steps",
+            "10",
+            "--y-steps",
+            "10",
+            "--jobs",
+            "2",
+            "--out",
+        ])
+        .arg(&out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Past the first progress line (every 5 s without a terminal).
+    std::thread::sleep(Duration::from_millis(5600));
+    kill(&child, 2);
+    let o = child.wait_with_output().unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(130), "{e}");
+    assert!(
+        e.contains("sweep: ") && e.contains(" runs, "),
+        "no progress line: {e}"
+    );
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("sweep.json")).unwrap()).unwrap();
+    assert_eq!(s["partial"], true);
+    let (done, total) = (
+        s["runs_done"].as_u64().unwrap(),
+        s["runs_total"].as_u64().unwrap(),
+    );
+    assert!(done > 0 && done < total, "{done} of {total}");
+    let cells: Vec<&serde_json::Value> = s["pc_off"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .chain(s["pc_on"].as_array().unwrap())
+        .collect();
+    assert_eq!(cells.len() as u64, total);
+    let (xs, ys) = (s["x"].as_array().unwrap(), s["y"].as_array().unwrap());
+    for (k, c) in s["pc_off"].as_array().unwrap().iter().enumerate() {
+        assert_eq!(c["x"], xs[k % xs.len()], "cell {k}");
+        assert_eq!(c["y"], ys[k / xs.len()], "cell {k}");
+    }
+    let run: Vec<_> = cells.iter().filter(|c| !c["verdict"].is_null()).collect();
+    assert_eq!(run.len() as u64, done);
+    assert!(run.iter().all(|c| c["max_error_ratio"].is_f64()));
+    // A cell that ran to its end measured its settled error (only a guard stop leaves it
+    // null, and that is a diverged cell).
+    for c in &run {
+        if c["verdict"] != "diverged" {
+            assert!(c["settled_error_ratio"].is_f64(), "{c}");
+        }
+    }
+    for f in ["sweep_pc_off.png", "sweep_pc_on.png"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
