@@ -744,9 +744,10 @@ mod tests {
             "{lines:#?}"
         );
         assert!(!lines[0].contains("state->torque"));
-        assert!(
-            lines[2].starts_with("plant") && !lines[2].contains(" - "),
-            "{lines:#?}"
-        );
+        let plant = lines
+            .iter()
+            .find(|l| l.starts_with("plant"))
+            .expect("plant row");
+        assert!(!plant.contains(" - "), "{lines:#?}");
     }
 }

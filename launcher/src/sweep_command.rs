@@ -229,11 +229,11 @@ pub fn sweep(a: &SweepArgs) -> Result<ExitCode> {
     // Every x and every y of the grid makes a valid scenario (the error names the flag).
     for &x in &xs {
         Setup::new(cell_file(&file, a.y, x, ys[0], true), &setup.path)
-            .map_err(|e| UsageError(format!("--tb-min/--tb-max: T_b = {x} s: {e}")))?;
+            .map_err(|e| e.blame_flag(format!("--tb-min/--tb-max: T_b = {x} s")))?;
     }
     for &y in &ys {
         Setup::new(cell_file(&file, a.y, xs[0], y, true), &setup.path)
-            .map_err(|e| UsageError(format!("--y-min/--y-max: {y_label} = {y}: {e}")))?;
+            .map_err(|e| e.blame_flag(format!("--y-min/--y-max: {y_label} = {y}")))?;
     }
     launcher::out_dir::prepare(
         Some(&a.out),

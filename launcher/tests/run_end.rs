@@ -318,7 +318,7 @@ fn bad_usage_exits_2_and_names_the_flag_not_the_file() {
         ),
         (&["run", paper, "--cpu", "99"], &["--cpu 99", "allowed"]),
         (
-            &["sim", paper, "--duration", "-1"],
+            &["sim", paper, "--duration=-1"],
             &["--duration -1", "duration_s"],
         ),
         (
@@ -335,9 +335,9 @@ fn bad_usage_exits_2_and_names_the_flag_not_the_file() {
         ),
         (
             &["sweep", paper, "--y", "base-delay", "--y-max", "5000"],
-            &["--y-min/--y-max", "5000"],
+            &["--y-min/--y-max", "base command delay", "delay_s"],
         ),
-        (&["sweep", paper, "--duration", "-2"], &["--duration -2"]),
+        (&["sweep", paper, "--duration=-2"], &["--duration -2"]),
     ];
     for (i, (args, needles)) in cases.iter().enumerate() {
         let p = prefix(&format!("us{i}"));

@@ -21,12 +21,23 @@ impl Overrides {
 
 /// An error of the scenario as changed by `flag`, told as the flag's.
 fn blame(flag: String, e: ScenarioError) -> ScenarioError {
-    let message = match e {
-        ScenarioError::Invalid { key, message, .. } => format!("`{key}`: {message}"),
-        ScenarioError::Argument { message, .. } => message,
-        other => other.to_string(),
-    };
-    ScenarioError::Argument { arg: flag, message }
+    e.blame_flag(flag)
+}
+
+impl ScenarioError {
+    /// This error, caused by a command-line value: told as `flag`'s, with the key but not the
+    /// file (the file as written is valid).
+    pub fn blame_flag(self, flag: impl Into<String>) -> ScenarioError {
+        let message = match self {
+            ScenarioError::Invalid { key, message, .. } => format!("`{key}`: {message}"),
+            ScenarioError::Argument { message, .. } => message,
+            other => other.to_string(),
+        };
+        ScenarioError::Argument {
+            arg: flag.into(),
+            message,
+        }
+    }
 }
 
 impl Setup {
