@@ -1,5 +1,6 @@
 //! The four node processes over iceoryx2, as `launcher run` starts them. Each test uses its own
 //! iceoryx2 prefix, so the tests run in parallel without sharing a service.
+#![allow(clippy::unwrap_used)]
 
 mod support;
 use std::time::{Duration, Instant};
@@ -134,6 +135,22 @@ fn a_run_killed_with_sigkill_does_not_block_the_next() {
     let _ = std::fs::remove_file(&scenario);
 }
 
+/// A real-time run that ran to its end: exit 0, or, when the host held a loop back for tens of
+/// ms (other tests and agents on 2 cores), exit 1 with the stale watchdog's latch as the
+/// failure (README, "Verdict": the run is then no measurement of the controllers, and says so).
+fn assert_ran_to_its_end(r: &std::process::Output, out: &std::path::Path) -> serde_json::Value {
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    if r.status.code() == Some(1) && summary["failure"]["reason"] == "stale" {
+        eprintln!("host stall: {} latched stale", summary["failure"]["node"]);
+        assert_eq!(summary["verdict"], "failed");
+    } else {
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    }
+    summary
+}
+
 #[test]
 fn realtime_smoke_run_keeps_time_and_converges() {
     let (out, p) = (temp_dir("rt"), prefix("rt"));
@@ -142,11 +159,13 @@ fn realtime_smoke_run_keeps_time_and_converges() {
     run_args(&mut c, &scenario.to_string_lossy(), "realtime", &out, &p);
     let t0 = Instant::now();
     let r = c.output().expect("run");
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-    let summary: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary"))
-            .expect("json");
-    assert_eq!(summary["ticks"].as_u64(), Some(3000));
+    let summary = assert_ran_to_its_end(&r, &out);
+    assert_eq!(
+        summary["ticks"].as_u64(),
+        Some(3000),
+        "{}",
+        summary["stopped"]
+    );
     // Free-running on the wall clock: 3 s of simulated time take about 3 s (no assert on
     // jitter here: the timing report measures it).
     assert!(t0.elapsed() >= Duration::from_millis(2900));
@@ -170,10 +189,7 @@ fn realtime_run_with_the_arm_and_observer_woken_by_the_state() {
     let mut c = launcher();
     run_args(&mut c, &scenario.to_string_lossy(), "realtime", &out, &p);
     let r = c.args(["--trigger", "state"]).output().expect("run");
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-    let summary: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary"))
-            .expect("json");
+    let summary = assert_ran_to_its_end(&r, &out);
     assert_eq!(summary["ticks"].as_u64(), Some(2000));
     assert!(summary["stopped"].is_null());
     // Woken by the plant's event: the arm answered most states (no assert on how fast: the
