@@ -43,9 +43,21 @@ pub fn filter_directives(verbose: u8) -> String {
     s
 }
 
-/// Whether log lines on stderr get ANSI colour.
+/// Set by the launcher for its nodes, whose stderr is a pipe to it: `1` when the launcher's
+/// own stderr gets colour, `0` when not.
+pub const COLOUR_ENV: &str = "SATBOT_LOG_COLOUR";
+
+/// Whether log lines on stderr get ANSI colour: never with `NO_COLOR` set; in a node, as the
+/// launcher says ([`COLOUR_ENV`]); else when stderr is a terminal.
 pub fn colour() -> bool {
-    std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()) && std::io::stderr().is_terminal()
+    if std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty()) {
+        return false;
+    }
+    match std::env::var(COLOUR_ENV).as_deref() {
+        Ok("1") => true,
+        Ok("0") => false,
+        _ => std::io::stderr().is_terminal(),
+    }
 }
 
 /// Writes each log line to stderr, suspending the progress bar around it.

@@ -114,6 +114,17 @@ fn main() -> ExitCode {
             )
         };
     }
+    // SAFETY: as above; the nodes log through the launcher's stderr, coloured as its own.
+    unsafe {
+        std::env::set_var(
+            launcher::logging::COLOUR_ENV,
+            if launcher::logging::colour() {
+                "1"
+            } else {
+                "0"
+            },
+        )
+    };
     launcher::logging::init(cli.verbose);
     match run(cli.command) {
         Ok(code) => code,

@@ -130,13 +130,12 @@ impl NodeShell {
     }
 
     /// What stopped the run, for its summary: the signal, if one came before the run's last
-    /// period (`ticks` periods recorded).
-    pub fn interruption(&self, ticks: u64) -> Option<sim::Interruption> {
-        crate::signals::received().map(|sig| sim::Interruption {
-            signal: sim::signal_name(sig),
-            ticks,
-            t_s: ticks as f64 * self.setup.file.t_m_s,
-        })
+    /// period (`files` has not recorded it).
+    pub fn interruption(&self, files: &sim::RunFiles) -> Option<sim::Interruption> {
+        if files.complete() {
+            return None;
+        }
+        crate::signals::received().map(|sig| files.interruption(sig))
     }
 
     /// The clock the node's channels run on: periods in lock-step, nanoseconds in real time.

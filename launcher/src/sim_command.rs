@@ -3,7 +3,7 @@
 use anyhow::{Context, Result};
 use launcher::out_dir;
 use scenario::{Overrides, Setup};
-use sim::{Failure, Interruption, RunEnd, RunFiles};
+use sim::{Failure, RunEnd, RunFiles};
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -41,14 +41,11 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
     let start = Instant::now();
     let outcome = sim::run_until(&setup, launcher::signals::stopped, |tick| files.add(tick))?;
     let wall = start.elapsed().as_secs_f64();
-    let ticks = files.ticks();
     let end = RunEnd {
         trip: outcome.trip.clone(),
-        interrupted: outcome.interrupted.then(|| Interruption {
-            signal: sim::signal_name(launcher::signals::received().unwrap_or(libc::SIGINT)),
-            ticks,
-            t_s: ticks as f64 * setup.file.t_m_s,
-        }),
+        interrupted: outcome
+            .interrupted
+            .then(|| files.interruption(launcher::signals::received().unwrap_or(libc::SIGINT))),
         failure: Failure::from_safe_events(&outcome.safe_events),
     };
     if let Some(trip) = &end.trip {

@@ -108,8 +108,18 @@ fn an_outage_of_the_arm_commands_puts_the_arm_in_its_safe_state() {
             "arm_to_plant:outage_start_s=1.0,outage_duration_s=0.2",
         ],
     );
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    // A latched safe state fails the run (README, "Verdict"): exit 1, the input named.
+    assert_eq!(
+        r.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&r.stderr)
+    );
     let s = summary(&out);
+    assert_eq!(s["verdict"], "failed", "{s}");
+    assert_eq!(s["failure"]["node"], "arm_ctrl");
+    assert_eq!(s["failure"]["reason"], "stale");
+    assert_eq!(s["failure"]["t_s"], 1.02);
     let events = s["inputs"]["safe_state"].as_array().unwrap();
     assert_eq!(events.len(), 1, "{events:?}");
     let e = &events[0];
@@ -137,7 +147,6 @@ fn an_outage_of_the_arm_commands_puts_the_arm_in_its_safe_state() {
     assert_eq!(rows[1020][mask], "1");
     assert_eq!(rows[1019][age], "20");
     assert_eq!(rows.last().unwrap()[mask], "1", "latched");
-    assert!(s["verdict"] != "diverged");
     let _ = std::fs::remove_dir_all(&out);
 }
 

@@ -215,6 +215,8 @@ fn a_folder_of_an_earlier_run_is_refused_or_replaced_never_mixed() {
     let short = ["scenarios/paper_continuous.toml", "--duration", "0.2"];
     let first = sim(&short, Some(&out));
     assert!(first.status.success(), "{}", stderr(&first));
+    // stderr is a pipe here: no colour codes in it.
+    assert!(!stderr(&first).contains('\x1b'), "{}", stderr(&first));
     let before = std::fs::read(out.join("summary.json")).unwrap();
     for f in ["recording.csv", "recording.mcap", "fig_errors.png"] {
         assert!(out.join(f).exists(), "{f}");

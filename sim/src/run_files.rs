@@ -71,6 +71,16 @@ impl RunFiles {
         self.summary.ticks()
     }
 
+    /// What a signal that stops the run now interrupts: `signal` (a number), with the periods
+    /// recorded and the simulated time they cover.
+    pub fn interruption(&self, signal: i32) -> crate::Interruption {
+        crate::Interruption {
+            signal: crate::signal_name(signal),
+            ticks: self.summary.ticks(),
+            t_s: self.summary.simulated_s(),
+        }
+    }
+
     /// Flushes the recording and writes `summary.json` (verdict from `end`, see
     /// [`RunEnd::verdict`]), with the `extra` entries (e.g. timing) merged in.
     pub fn finish<'a>(

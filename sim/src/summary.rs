@@ -97,6 +97,8 @@ pub struct SummaryBuilder {
     /// The period `T_m` (s) and the periods of a whole run.
     t_m_s: f64,
     run_ticks: u64,
+    /// Number of the last period added.
+    last_tick: Option<u64>,
     n: u64,
     base: ErrorSummary,
     ee: ErrorSummary,
@@ -131,14 +133,25 @@ impl SummaryBuilder {
         Self::new(f.duration_s, f.verdict.settle_window_s, f.t_m_s)
     }
 
+    /// Simulated time covered so far: the end of the last period added (s).
+    pub fn simulated_s(&self) -> f64 {
+        if self.n > 0 {
+            self.t_last + self.t_m_s
+        } else {
+            0.0
+        }
+    }
+
     /// Periods added so far.
     pub fn ticks(&self) -> u64 {
         self.n
     }
 
-    /// Whether the periods added so far are the whole run (the settle window was measured).
+    /// Whether the periods added so far reach the run's last period (the settle window was
+    /// measured). By the last period's number, not by a count: the hardware bridge records the
+    /// states that arrived, and a lost one does not make a finished run unfinished.
     pub fn complete(&self) -> bool {
-        self.n >= self.run_ticks
+        self.last_tick.is_some_and(|k| k + 1 >= self.run_ticks)
     }
 
     pub fn add(&mut self, t: &Tick) {
@@ -165,6 +178,7 @@ impl SummaryBuilder {
             self.active += 1;
         }
         self.t_last = time;
+        self.last_tick = Some(t.state.tick);
         self.n += 1;
     }
 
@@ -222,11 +236,7 @@ impl SummaryBuilder {
             stopped: end.trip,
             interrupted: end.interrupted,
             failure: end.failure,
-            simulated_s: if self.n > 0 {
-                self.t_last + self.t_m_s
-            } else {
-                0.0
-            },
+            simulated_s: self.simulated_s(),
             ticks: self.n,
             base_error: base,
             ee_error: ee,

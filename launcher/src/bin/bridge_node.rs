@@ -384,9 +384,7 @@ fn main() -> Result<()> {
     }
     // How the run ended, by the same rule as the plant node's (`sim::RunEnd`).
     let end = sim::RunEnd {
-        interrupted: (!files.complete())
-            .then(|| shell.interruption(files.ticks()))
-            .flatten(),
+        interrupted: shell.interruption(&files),
         failure: inputs.failure().or_else(|| {
             silent.then(|| sim::Failure {
                 node: "hardware".into(),

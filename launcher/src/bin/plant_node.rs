@@ -153,9 +153,7 @@ fn main() -> Result<()> {
     let wall = start.elapsed().as_secs_f64();
     // How the run ended (`sim::RunEnd`): a signal counts only if it came before the last period.
     let end = sim::RunEnd {
-        interrupted: (!files.complete())
-            .then(|| shell.interruption(files.ticks()))
-            .flatten(),
+        interrupted: shell.interruption(&files),
         failure: inputs.failure(),
         trip,
     };
