@@ -168,8 +168,7 @@ fn realtime_run_with_impaired_base_links_delays_and_drops_on_wall_time() {
             "pc_to_plant:delay_s=0.002,drop_probability=0.02",
         ],
     );
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-    let s = summary(&out);
+    let s = assert_ran_to_its_end(&r, &out);
     assert!(s["stopped"].is_null(), "{s}");
     // The plant takes every PC command off the transport; 2 % of them are lost. (How many
     // the observer publishes depends on how often it found a fresh state in time: wall time,

@@ -135,22 +135,6 @@ fn a_run_killed_with_sigkill_does_not_block_the_next() {
     let _ = std::fs::remove_file(&scenario);
 }
 
-/// A real-time run that ran to its end: exit 0, or, when the host held a loop back for tens of
-/// ms (other tests and agents on 2 cores), exit 1 with the stale watchdog's latch as the
-/// failure (README, "Verdict": the run is then no measurement of the controllers, and says so).
-fn assert_ran_to_its_end(r: &std::process::Output, out: &std::path::Path) -> serde_json::Value {
-    let summary: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary"))
-            .expect("json");
-    if r.status.code() == Some(1) && summary["failure"]["reason"] == "stale" {
-        eprintln!("host stall: {} latched stale", summary["failure"]["node"]);
-        assert_eq!(summary["verdict"], "failed");
-    } else {
-        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-    }
-    summary
-}
-
 #[test]
 fn realtime_smoke_run_keeps_time_and_converges() {
     let (out, p) = (temp_dir("rt"), prefix("rt"));

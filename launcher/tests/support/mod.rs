@@ -185,3 +185,19 @@ pub fn node_pid(prefix: &str, bin: &str) -> Option<u32> {
             .unwrap_or(false)
     })
 }
+
+/// A real-time run that ran to its end: exit 0, or, when the host held a loop back for tens of
+/// ms (other tests and agents on 2 cores), exit 1 with the stale watchdog's latch as the
+/// failure (README, "Verdict": the run is then no measurement of the controllers, and says so).
+pub fn assert_ran_to_its_end(r: &std::process::Output, out: &std::path::Path) -> serde_json::Value {
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    if r.status.code() == Some(1) && summary["failure"]["reason"] == "stale" {
+        eprintln!("host stall: {} latched stale", summary["failure"]["node"]);
+        assert_eq!(summary["verdict"], "failed");
+    } else {
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    }
+    summary
+}
