@@ -239,9 +239,18 @@ fn a_frozen_bridge_puts_the_robot_into_its_safe_state_until_commands_resume() {
     // SAFETY: as above.
     unsafe { libc::kill(bridge, libc::SIGCONT) };
     let o = child.wait_with_output().unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    // Frozen, the bridge saw no command for longer than the stale limit: its input watchdog
+    // latched the safe state, so the run is `failed` (README, "Verdict"), exit 1.
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(summary["verdict"], "failed", "{summary:#}");
+    assert_eq!(summary["failure"]["reason"], "stale", "{summary:#}");
     let emu = &summary["timing"]["emulator"];
     assert!(emu["watchdog_trips"].as_u64().unwrap() >= 1, "{summary:#}");
     // 300 ms frozen, less the 20 periods of the timeout: about 280 periods of safe state.
