@@ -477,3 +477,40 @@ fn an_interrupted_sweep_writes_what_is_done_marked_partial_and_exits_130() {
     }
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn verbose_logging_raises_this_project_only() {
+    let dir = temp_dir("vv");
+    let run = |env: Option<&str>, v: bool, out: &str| {
+        let mut c = launcher();
+        c.env_remove("RUST_LOG");
+        if let Some(e) = env {
+            c.env("RUST_LOG", e);
+        }
+        if v {
+            c.arg("-vv");
+        }
+        let o = c
+            .args([
+                "sim",
+                "scenarios/paper_continuous.toml",
+                "--duration",
+                "0.01",
+                "--no-figures",
+                "--out",
+            ])
+            .arg(dir.join(out))
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        stderr(&o).lines().count()
+    };
+    // Everything at trace: the URDF parser's lines by the hundred. `-vv`: ours only.
+    let all = run(Some("trace"), false, "a");
+    let ours = run(None, true, "b");
+    assert!(
+        all > 100 && ours < 20,
+        "RUST_LOG=trace: {all} lines, -vv: {ours}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
