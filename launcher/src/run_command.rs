@@ -200,6 +200,9 @@ fn forward_stderr(stderr: ChildStderr) -> std::thread::JoinHandle<()> {
     })
 }
 
+/// The period of the plant's last progress report.
+static LAST_REPORT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
 /// Reads a node's stdout lines into a channel (ready and done reports); the plant's progress
 /// reports move `bar` instead.
 fn forward(
@@ -212,6 +215,8 @@ fn forward(
         for line in BufReader::new(stdout).lines() {
             let Ok(line) = line else { break };
             if launcher::progress::update(&bar, t_m_s, &line) {
+                // The bar's position is the plant's last report (periods).
+                LAST_REPORT.store(bar.position(), Ordering::Relaxed);
                 continue;
             }
             if tx.send((name, line)).is_err() {
@@ -568,6 +573,9 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
                     "status": status,
                     "t_s": t_s,
                     "wall_s": wall_s,
+                    // Where the plant had got to by its last progress report (every 1000
+                    // periods): a lower bound of the simulated time when no input records it.
+                    "last_reported_t_s": LAST_REPORT.load(Ordering::Relaxed) as f64 * setup.file.t_m_s,
                 });
             }
             summary["verdict"] = json!("failed");
