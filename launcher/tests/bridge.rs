@@ -207,6 +207,10 @@ fn lockstep_through_the_wire_records_exactly_what_the_simulation_records() {
         a == b,
         "the recording through the wire differs from the simulation's"
     );
+    // The bridge is named as itself in the timing report, not as the plant.
+    let summary = support::summary(&run_out);
+    assert!(summary["timing"]["bridge"]["cycles"].is_u64(), "{summary:#}");
+    assert!(summary["timing"]["plant"].is_null(), "{summary:#}");
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     assert!(node_pids("_node", &p).is_empty());
     let _ = std::fs::remove_dir_all(&sim_out);
