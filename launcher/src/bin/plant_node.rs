@@ -87,9 +87,13 @@ fn main() -> Result<()> {
                 let asked = Instant::now();
                 let mut got = 0;
                 while got & expect != expect && !shell.stopped() {
+                    let before = got;
                     got |= wake.wait_ids(POLL)?;
-                    // A dead controller never answers: its death goes on the record now.
-                    inputs.note_supervision(&state, deadline::now_ns())?;
+                    // Nothing for a whole POLL: a dead controller never answers, so its
+                    // death goes on the record now (not on the hot path of a normal period).
+                    if got == before {
+                        inputs.note_supervision(&state, deadline::now_ns())?;
+                    }
                     if asked.elapsed() > PEER_TIMEOUT {
                         bail!("no answer from the controllers for {PEER_TIMEOUT:?} at tick {k}");
                     }
