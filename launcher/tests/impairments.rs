@@ -47,6 +47,7 @@ fn settled_ratio(s: &serde_json::Value) -> (f64, f64) {
 
 #[test]
 fn with_the_pc_base_link_delays_of_0_10_and_50_ms_and_1_percent_losses_converge() {
+    let _machine = beside_others();
     let runs: Vec<_> = [0.0, 0.010, 0.050]
         .into_iter()
         .enumerate()
@@ -74,6 +75,7 @@ fn with_the_pc_base_link_delays_of_0_10_and_50_ms_and_1_percent_losses_converge(
 /// same delay diverges. The delay margin is measured in `sim/tests/delay_margin.rs`.
 #[test]
 fn at_100_ms_the_pc_keeps_the_loop_bounded_and_without_it_the_loop_diverges() {
+    let _machine = beside_others();
     let with = std::thread::spawn(|| base_links("pc100", true, 0.100));
     let without = base_links("nopc100", false, 0.100);
     let with = with.join().unwrap();
@@ -94,6 +96,7 @@ fn at_100_ms_the_pc_keeps_the_loop_bounded_and_without_it_the_loop_diverges() {
 
 #[test]
 fn an_outage_of_the_arm_commands_puts_the_arm_in_its_safe_state() {
+    let _machine = beside_others();
     let out = temp_dir("outage");
     std::fs::create_dir_all(&out).unwrap();
     let scenario = short_scenario("paper_passivity", 2.0, &out.join("s"));
@@ -152,6 +155,7 @@ fn an_outage_of_the_arm_commands_puts_the_arm_in_its_safe_state() {
 
 #[test]
 fn realtime_run_with_impaired_base_links_delays_and_drops_on_wall_time() {
+    let _machine = realtime_alone();
     let out = temp_dir("rtimp");
     std::fs::create_dir_all(&out).unwrap();
     let scenario = short_scenario("paper_passivity", 3.0, &out.join("s"));
@@ -207,6 +211,7 @@ fn realtime_run_with_impaired_base_links_delays_and_drops_on_wall_time() {
 /// is a hash of (seed, channel, message), not a random stream consumed in some order.
 #[test]
 fn impaired_lockstep_run_records_exactly_what_the_impaired_simulation_records() {
+    let _machine = beside_others();
     let (sim_out, run_out, p) = (temp_dir("isim"), temp_dir("ilock"), prefix("il"));
     std::fs::create_dir_all(&run_out).unwrap();
     let scenario = short_scenario("paper_passivity", 10.0, &run_out.join("s"));

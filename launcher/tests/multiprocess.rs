@@ -8,6 +8,7 @@ use support::*;
 
 #[test]
 fn lockstep_run_records_exactly_what_the_simulation_records() {
+    let _machine = beside_others();
     let (sim_out, run_out, p) = (temp_dir("sim"), temp_dir("lock"), prefix("ls"));
     let scenario = "scenarios/paper_passivity.toml";
     let s = launcher()
@@ -50,6 +51,7 @@ fn lockstep_run_records_exactly_what_the_simulation_records() {
 
 #[test]
 fn sigterm_stops_every_node_within_a_second_and_keeps_the_recording() {
+    let _machine = beside_others();
     let (out, p) = (temp_dir("term"), prefix("tm"));
     let mut child = start_lockstep_run(&out, &p);
     // Let it run a little, so there is something to record.
@@ -111,6 +113,7 @@ fn sigterm_stops_every_node_within_a_second_and_keeps_the_recording() {
 
 #[test]
 fn a_run_killed_with_sigkill_does_not_block_the_next() {
+    let _machine = beside_others();
     let (out, p) = (temp_dir("kill"), prefix("kl"));
     let mut child = start_lockstep_run(&out, &p);
     std::thread::sleep(Duration::from_millis(300));
@@ -137,6 +140,7 @@ fn a_run_killed_with_sigkill_does_not_block_the_next() {
 
 #[test]
 fn realtime_smoke_run_keeps_time_and_converges() {
+    let _machine = realtime_alone();
     let (out, p) = (temp_dir("rt"), prefix("rt"));
     let scenario = short_scenario("paper_continuous", 3.0, &out);
     let mut c = launcher();
@@ -168,6 +172,7 @@ fn realtime_smoke_run_keeps_time_and_converges() {
 
 #[test]
 fn realtime_run_with_the_arm_and_observer_woken_by_the_state() {
+    let _machine = realtime_alone();
     let (out, p) = (temp_dir("rtst"), prefix("rs"));
     let scenario = short_scenario("paper_continuous", 2.0, &out);
     let mut c = launcher();

@@ -201,3 +201,17 @@ pub fn assert_ran_to_its_end(r: &std::process::Output, out: &std::path::Path) ->
     }
     summary
 }
+
+/// Real-time runs measure wall time: within one test binary they run alone, the other runs
+/// (lock-step, which hogs its CPU) beside each other.
+static MACHINE: std::sync::RwLock<()> = std::sync::RwLock::new(());
+
+/// Held by a real-time test: no other run of this test binary meanwhile.
+pub fn realtime_alone() -> std::sync::RwLockWriteGuard<'static, ()> {
+    MACHINE.write().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Held by any other test that runs the nodes.
+pub fn beside_others() -> std::sync::RwLockReadGuard<'static, ()> {
+    MACHINE.read().unwrap_or_else(|e| e.into_inner())
+}
