@@ -514,3 +514,74 @@ fn verbose_logging_raises_this_project_only() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The log lines written over a bar frame: in the raw terminal stream, a bar glyph stands
+/// between the last line clearing (`ESC [2K`) and the line's level (`INFO`, `DEBUG`, `WARN`).
+fn torn_lines(stream: &str) -> Vec<String> {
+    let mut torn = Vec::new();
+    for level in ["INFO", "DEBUG", "WARN"] {
+        for (at, _) in stream.match_indices(level) {
+            let before = &stream[..at];
+            let line_start = before.rfind('\n').map_or(0, |n| n + 1);
+            let glyph = before.rfind(['░', '█']);
+            let clear = before.rfind("\x1b[2K");
+            if let Some(g) = glyph
+                && clear.is_none_or(|c| c < g)
+            {
+                let end = stream[at..].find('\n').map_or(stream.len(), |e| at + e);
+                torn.push(stream[line_start.max(g)..end].to_string());
+            }
+        }
+    }
+    torn
+}
+
+#[test]
+fn on_a_terminal_log_lines_and_the_progress_bar_do_not_tear() {
+    // A pseudo-terminal from util-linux `script`; without it there is no terminal to test on.
+    if std::process::Command::new("script")
+        .arg("--version")
+        .output()
+        .is_err()
+    {
+        eprintln!("`script` not installed: no pseudo-terminal, not tested");
+        return;
+    }
+    let (out, p) = (temp_dir("pty"), prefix("pt"));
+    let cmd = format!(
+        "{} -v run scenarios/paper_passivity.toml --duration 3 --no-figures --prefix {p} --out {} > /dev/null",
+        env!("CARGO_BIN_EXE_launcher"),
+        out.display()
+    );
+    let o = std::process::Command::new("script")
+        .args(["-qec", &cmd, "/dev/null"])
+        .current_dir(repo())
+        .env_remove("NO_COLOR")
+        .env("COLUMNS", "160")
+        .output()
+        .unwrap();
+    let stream = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(o.status.success(), "{stream}");
+    // The bar was drawn, the nodes' and the launcher's log lines went around it.
+    assert!(
+        stream.contains('░') || stream.contains('█'),
+        "no bar drawn: {stream}"
+    );
+    assert!(stream.contains("ready"), "no node log lines: {stream}");
+    let torn = torn_lines(&stream);
+    assert!(
+        torn.is_empty(),
+        "log lines written over a bar frame: {torn:#?}"
+    );
+    assert!(live_nodes(&p).is_empty() && leftovers(&p).is_empty());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn a_log_line_after_a_bar_frame_without_its_clearing_is_seen_as_torn() {
+    assert_eq!(
+        torn_lines("░░░ 1.0/3.0 s\r2026-12-15T08:00:00Z  INFO x\n").len(),
+        1
+    );
+    assert!(torn_lines("░░░ 1.0/3.0 s\x1b[1A\r\x1b[2K2026-12-15T08:00:00Z  INFO x\n").is_empty());
+}
