@@ -99,7 +99,8 @@ enum Command {
     },
     /// Draw the figures of a recording again.
     Report { dir: PathBuf },
-    /// Stability map: verdict and final error over T_b and a second parameter, PC off and on.
+    /// Stability map: verdict and worst settled error over T_b and a second parameter, PC off and
+    /// on (at most 4096 cells per map; Ctrl-C writes what is done).
     Sweep(sweep_command::SweepArgs),
 }
 

@@ -47,6 +47,7 @@ pub struct SweepArgs {
     pub tb_min: f64,
     #[arg(long, default_value_t = 1.0)]
     pub tb_max: f64,
+    /// Number of T_b values (x-steps times y-steps at most 4096).
     #[arg(long, default_value_t = 8)]
     pub x_steps: usize,
     /// Range of the y parameter (kd scale, or delay in ms); linear.
@@ -54,6 +55,7 @@ pub struct SweepArgs {
     pub y_min: f64,
     #[arg(long, default_value_t = 2.0)]
     pub y_max: f64,
+    /// Number of y values.
     #[arg(long, default_value_t = 8)]
     pub y_steps: usize,
     /// Simulated time per run (s); default: the scenario's.
