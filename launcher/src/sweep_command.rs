@@ -178,9 +178,11 @@ fn cell(
         verdict: Some(match s.verdict {
             sim::Verdict::Converged => Verdict::Converged,
             sim::Verdict::Bounded => Verdict::Bounded,
-            // A cell runs on virtual time in this process: no node dies, no signal stops it
-            // (an interrupted sweep lets the cells in flight finish).
-            _ => Verdict::Diverged,
+            sim::Verdict::Diverged => Verdict::Diverged,
+            // A cell runs to its end on virtual time in this process (an interrupted sweep
+            // lets the cells in flight finish); a latched input would be a failed cell, which
+            // the map has no colour for: said, not drawn as something else.
+            other => bail!("sweep cell T_b = {x} s, y = {y}: verdict {other:?}"),
         }),
         settled_error_ratio: worst_ratio(&s, rule, |e| [e.settled_pos, e.settled_rot]),
         max_error_ratio: worst_ratio(&s, rule, |e| [Some(e.max_pos), Some(e.max_rot)]),
