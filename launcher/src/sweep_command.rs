@@ -170,7 +170,11 @@ fn cell(
         Ok::<(), std::convert::Infallible>(())
     })
     .unwrap_or_else(|never| match never {});
-    let s = b.finish(&setup.file.name, &setup.file.verdict, outcome.trip, 0.0);
+    let end = sim::RunEnd {
+        failure: sim::Failure::from_safe_events(&outcome.safe_events),
+        ..sim::RunEnd::from(outcome.trip)
+    };
+    let s = b.finish(&setup.file.name, &setup.file.verdict, end, 0.0);
     let rule = &setup.file.verdict;
     Ok(SweepCell {
         x,
