@@ -1,5 +1,6 @@
 //! The four node processes over iceoryx2, as `launcher run` starts them. Each test uses its own
 //! iceoryx2 prefix, so the tests run in parallel without sharing a service.
+#![allow(clippy::unwrap_used)]
 
 mod support;
 use std::time::{Duration, Instant};
@@ -7,6 +8,7 @@ use support::*;
 
 #[test]
 fn lockstep_run_records_exactly_what_the_simulation_records() {
+    let _machine = beside_others();
     let (sim_out, run_out, p) = (temp_dir("sim"), temp_dir("lock"), prefix("ls"));
     let scenario = "scenarios/paper_passivity.toml";
     let s = launcher()
@@ -49,6 +51,7 @@ fn lockstep_run_records_exactly_what_the_simulation_records() {
 
 #[test]
 fn sigterm_stops_every_node_within_a_second_and_keeps_the_recording() {
+    let _machine = beside_others();
     let (out, p) = (temp_dir("term"), prefix("tm"));
     let mut child = start_lockstep_run(&out, &p);
     // Let it run a little, so there is something to record.
@@ -62,14 +65,17 @@ fn sigterm_stops_every_node_within_a_second_and_keeps_the_recording() {
     );
     let stopped_in = t0.elapsed();
     let status = child.wait().expect("wait");
-    assert!(
-        status.success(),
-        "an interrupted run that kept its recording exits 0: {status}"
+    assert_eq!(
+        status.code(),
+        Some(143),
+        "an interrupted run exits 128 + SIGTERM: {status}"
     );
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary"))
             .expect("json");
+    assert_eq!(summary["verdict"], "interrupted");
+    assert_eq!(summary["interrupted"]["signal"], "SIGTERM");
     let ticks = summary["ticks"].as_u64().expect("ticks");
     let rows = std::fs::read_to_string(out.join("recording.csv"))
         .expect("csv")
@@ -107,6 +113,7 @@ fn sigterm_stops_every_node_within_a_second_and_keeps_the_recording() {
 
 #[test]
 fn a_run_killed_with_sigkill_does_not_block_the_next() {
+    let _machine = beside_others();
     let (out, p) = (temp_dir("kill"), prefix("kl"));
     let mut child = start_lockstep_run(&out, &p);
     std::thread::sleep(Duration::from_millis(300));
@@ -118,10 +125,12 @@ fn a_run_killed_with_sigkill_does_not_block_the_next() {
         "orphans: {:?}",
         live_nodes(&p)
     );
-    // The next run on the same prefix cleans up and runs.
+    // The next run on the same prefix cleans up and runs (into the same folder, replacing
+    // the killed run's files: --force).
     let mut c = launcher();
     let scenario = short_scenario("paper_continuous", 1.0, &out);
     run_args(&mut c, &scenario.to_string_lossy(), "lockstep", &out, &p);
+    c.arg("--force");
     let r = c.output().expect("second run");
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
@@ -131,17 +140,20 @@ fn a_run_killed_with_sigkill_does_not_block_the_next() {
 
 #[test]
 fn realtime_smoke_run_keeps_time_and_converges() {
+    let _machine = realtime_alone();
     let (out, p) = (temp_dir("rt"), prefix("rt"));
     let scenario = short_scenario("paper_continuous", 3.0, &out);
     let mut c = launcher();
     run_args(&mut c, &scenario.to_string_lossy(), "realtime", &out, &p);
     let t0 = Instant::now();
     let r = c.output().expect("run");
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-    let summary: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary"))
-            .expect("json");
-    assert_eq!(summary["ticks"].as_u64(), Some(3000));
+    let summary = assert_ran_to_its_end(&r, &out);
+    assert_eq!(
+        summary["ticks"].as_u64(),
+        Some(3000),
+        "{}",
+        summary["stopped"]
+    );
     // Free-running on the wall clock: 3 s of simulated time take about 3 s (no assert on
     // jitter here: the timing report measures it).
     assert!(t0.elapsed() >= Duration::from_millis(2900));
@@ -160,15 +172,13 @@ fn realtime_smoke_run_keeps_time_and_converges() {
 
 #[test]
 fn realtime_run_with_the_arm_and_observer_woken_by_the_state() {
+    let _machine = realtime_alone();
     let (out, p) = (temp_dir("rtst"), prefix("rs"));
     let scenario = short_scenario("paper_continuous", 2.0, &out);
     let mut c = launcher();
     run_args(&mut c, &scenario.to_string_lossy(), "realtime", &out, &p);
     let r = c.args(["--trigger", "state"]).output().expect("run");
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-    let summary: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary"))
-            .expect("json");
+    let summary = assert_ran_to_its_end(&r, &out);
     assert_eq!(summary["ticks"].as_u64(), Some(2000));
     assert!(summary["stopped"].is_null());
     // Woken by the plant's event: the arm answered most states (no assert on how fast: the

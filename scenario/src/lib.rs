@@ -13,10 +13,12 @@ mod arm_loop;
 mod channels;
 mod error;
 mod file;
+mod overrides;
 mod setup;
 
 pub use arm_loop::{ArmLoopReport, analyse as analyse_arm_loop};
 pub use channels::{BASE_LINKS, CHANNEL_NAMES, Channel, Channels};
 pub use error::ScenarioError;
 pub use file::{Initial, Record, ScenarioFile, VerdictRule, Watchdog};
+pub use overrides::Overrides;
 pub use setup::{MIN_T_M_S, Setup};

@@ -17,7 +17,7 @@ fn run(total_ms: u32) -> Summary {
         file.channels.by_name_mut(link).expect("channel").delay_s = half;
     }
     let setup = Setup::new(file, &path).expect("valid");
-    let mut b = SummaryBuilder::new(setup.file.duration_s, setup.file.verdict.settle_window_s);
+    let mut b = SummaryBuilder::for_setup(&setup);
     let outcome = sim::run(&setup, |t| {
         b.add(t);
         Ok::<(), ()>(())
