@@ -4,3 +4,4 @@
 pub mod node;
 pub mod plant_inputs;
 pub mod progress;
+pub mod rt_sched;

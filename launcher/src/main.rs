@@ -63,6 +63,18 @@ enum Command {
         /// overrides the scenario's `bridge.link_delay_s`.
         #[arg(long)]
         link_delay_ms: Option<f64>,
+        /// Real time: no real-time scheduling (the default scheduler, no memory locking, no
+        /// CPU placement). By default every loop gets SCHED_FIFO at a rate-monotonic priority
+        /// and mlockall where permitted (README, "Real-time scheduling").
+        #[arg(long, conflicts_with = "rt_priority")]
+        no_rt: bool,
+        /// Real time: SCHED_FIFO at this one priority (1-99) for every loop instead of the
+        /// rate-monotonic ones (ros2_control's default is 50); for comparison.
+        #[arg(long, value_parser = clap::value_parser!(i32).range(1..=99))]
+        rt_priority: Option<i32>,
+        /// Real time: where the loops run (with real-time scheduling on).
+        #[arg(long, value_enum, default_value = "fast-last")]
+        placement: launcher::rt_sched::Placement,
     },
     /// Run a scenario in one process on virtual time (same schedule as the nodes).
     Sim {
@@ -129,6 +141,9 @@ fn run(command: Command) -> Result<ExitCode> {
             plant,
             link_delay_ms,
             cpu,
+            no_rt,
+            rt_priority,
+            placement,
         } => {
             if let Some(ms) = link_delay_ms {
                 if !(ms.is_finite() && (0.0..=1000.0).contains(&ms)) {
@@ -146,6 +161,12 @@ fn run(command: Command) -> Result<ExitCode> {
                 impair: &impair,
                 trigger,
                 plant,
+                rt: match (no_rt, rt_priority) {
+                    (true, _) => launcher::rt_sched::Policy::Off,
+                    (false, Some(p)) => launcher::rt_sched::Policy::Uniform(p),
+                    (false, None) => launcher::rt_sched::Policy::RateMonotonic,
+                },
+                placement,
                 cpu: match mode {
                     launcher::node::Mode::Lockstep => cpu.or_else(launcher::node::last_allowed_cpu),
                     launcher::node::Mode::Realtime => None,

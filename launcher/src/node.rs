@@ -204,39 +204,13 @@ pub fn last_allowed_cpu() -> Option<usize> {
     }
 }
 
-/// Real-time settings for a node's loop, each where the system permits it and with a warning
-/// where it does not: 1 ns timer slack; with `SATBOT_RT_PRIORITY=N` (1-99) in the environment,
-/// SCHED_FIFO at priority N and memory locked (mlockall), so that page faults and ordinary
-/// processes cannot delay a period. Off by default: four FIFO loops can starve a 2-core desktop
-/// if one misbehaves.
+/// Real-time settings for a node's loop: 1 ns timer slack, and the scheduling the launcher
+/// planned for it ([`crate::rt_sched`]: SCHED_FIFO at a rate-monotonic priority, memory
+/// locked, a CPU placement), handed over in the environment. Call it from the thread that runs
+/// the loop: priority and CPUs are per thread.
 pub fn realtime_setup(node: &str) {
     transport::deadline::tighten_timer_slack();
-    let Some(prio) = std::env::var("SATBOT_RT_PRIORITY")
-        .ok()
-        .and_then(|v| v.parse::<i32>().ok())
-    else {
-        return;
-    };
-    let param = libc::sched_param {
-        sched_priority: prio.clamp(1, 99),
-    };
-    // SAFETY: plain syscalls on this process with valid arguments.
-    unsafe {
-        if libc::sched_setscheduler(0, libc::SCHED_FIFO, &param) != 0 {
-            tracing::warn!(
-                node,
-                "SCHED_FIFO not permitted here ({}); running with the default scheduler",
-                std::io::Error::last_os_error()
-            );
-        }
-        if libc::mlockall(libc::MCL_CURRENT | libc::MCL_FUTURE) != 0 {
-            tracing::warn!(
-                node,
-                "mlockall not permitted here ({})",
-                std::io::Error::last_os_error()
-            );
-        }
-    }
+    crate::rt_sched::apply_from_env(node);
 }
 
 /// A node's closing report (its `timing` line): loop timing, what its input channels did, and
@@ -258,6 +232,7 @@ pub fn report(
             .map(|s| (s.input.to_string(), s.stale_spells.into()))
             .collect();
         obj.insert("stale_spells".into(), spells.into());
+        obj.insert("sched".into(), crate::rt_sched::describe());
     }
     v
 }

@@ -2,6 +2,7 @@
 
 use anyhow::{Context, Result, anyhow, bail};
 use launcher::node::Mode;
+use launcher::rt_sched::{self, Permission, Placement, Plan, Policy, plan};
 use scenario::Setup;
 use std::io::{BufRead, BufReader};
 use std::os::unix::process::CommandExt;
@@ -113,7 +114,12 @@ fn node_binary(bin: &str) -> Result<PathBuf> {
 }
 
 /// Starts one node; it dies with the launcher (PR_SET_PDEATHSIG), whatever kills the launcher.
-fn spawn(name: &'static str, bin: &str, o: &RunOptions) -> Result<(Running, ChildStdout)> {
+fn spawn(
+    name: &'static str,
+    bin: &str,
+    o: &RunOptions,
+    rt: Option<&Permission>,
+) -> Result<(Running, ChildStdout)> {
     let RunOptions {
         scenario,
         mode,
@@ -145,6 +151,14 @@ fn spawn(name: &'static str, bin: &str, o: &RunOptions) -> Result<(Running, Chil
         launcher::node::Trigger::Deadline => "deadline",
         launcher::node::Trigger::State => "state",
     });
+    // Its scheduling plan (real time only), or none: whatever the launcher's environment says.
+    let plan = rt.map_or_else(Plan::default, |perm| plan(name, o.rt, o.placement, perm));
+    for (key, value) in rt_sched::env_of(&plan) {
+        match value {
+            Some(v) => cmd.env(key, v),
+            None => cmd.env_remove(key),
+        };
+    }
     cmd.stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::inherit());
@@ -251,6 +265,71 @@ pub struct RunOptions<'a> {
     pub plant: PlantSide,
     /// Lock-step: the CPU every node runs on.
     pub cpu: Option<usize>,
+    /// Real time: how the loops are scheduled, and where they run.
+    pub rt: Policy,
+    pub placement: Placement,
+}
+
+/// Real time with scheduling on: what the system permits, found once; one warning naming what
+/// is missing and how to grant it, then the run goes on with what is permitted.
+fn probe_realtime(o: &RunOptions) -> Option<Permission> {
+    if o.mode != Mode::Realtime || o.rt == Policy::Off {
+        return None;
+    }
+    let perm = rt_sched::probe();
+    if !perm.missing.is_empty() {
+        tracing::warn!(
+            node = "launcher",
+            "real-time scheduling not fully permitted here, running without what is missing \
+             (--no-rt silences this): {}",
+            perm.missing.join("; ")
+        );
+    }
+    Some(perm)
+}
+
+/// The `"scheduling"` entry of `summary.json`: what was asked, what was permitted, the host.
+fn scheduling_report(o: &RunOptions, perm: Option<&Permission>) -> serde_json::Value {
+    let policy = match (o.mode, o.rt) {
+        (Mode::Lockstep, _) | (_, Policy::Off) => "off".to_string(),
+        (_, Policy::RateMonotonic) => "rate_monotonic".to_string(),
+        (_, Policy::Uniform(p)) => format!("uniform_{p}"),
+    };
+    serde_json::json!({
+        "policy": policy,
+        "placement": match o.placement {
+            Placement::FastLast => "fast_last",
+            Placement::Free => "free",
+        },
+        "max_priority": perm.map(|p| p.max_priority),
+        "mlock_permitted": perm.map(|p| p.mlock),
+        "missing": perm.map(|p| p.missing.clone()).unwrap_or_default(),
+        "host": rt_sched::host(),
+    })
+}
+
+/// A run in which the plant latched the safe state failed, whatever the errors did: the
+/// controllers did not control it to the end. The words name the inputs, why, and when.
+fn safe_state_failure(summary: &serde_json::Value) -> Option<String> {
+    let events = summary["inputs"]["safe_state"].as_array()?;
+    if events.is_empty() {
+        return None;
+    }
+    let what: Vec<String> = events
+        .iter()
+        .map(|e| {
+            format!(
+                "{} ({}) at t = {:.3} s",
+                e["input"].as_str().unwrap_or("?"),
+                e["reason"].as_str().unwrap_or("?"),
+                e["t_s"].as_f64().unwrap_or(f64::NAN)
+            )
+        })
+        .collect();
+    Some(format!(
+        "the plant latched the safe state: {}",
+        what.join(", ")
+    ))
 }
 
 pub fn run(o: &RunOptions) -> Result<ExitCode> {
@@ -293,20 +372,33 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
     // A bare loop on absolute 1 ms deadlines beside the nodes, like cyclictest: what the
     // operating system gives, to compare the stack's figures with.
     let baseline_stop = Arc::new(AtomicBool::new(false));
+    let perm = probe_realtime(o);
     let baseline = (mode == Mode::Realtime).then(|| {
         let stop = baseline_stop.clone();
         let period = (setup.file.t_m_s * 1e9) as u64;
+        let plan = perm
+            .as_ref()
+            .map_or_else(Plan::default, |p| plan("baseline", o.rt, o.placement, p));
         std::thread::spawn(move || -> Option<serde_json::Value> {
             let mut stats = transport::LoopStats::new("baseline").ok()?;
-            launcher::node::realtime_setup("baseline");
+            transport::deadline::tighten_timer_slack();
+            rt_sched::apply("baseline", &plan);
+            let sched = rt_sched::describe();
             let mut next = transport::deadline::now_ns() + period;
             while !stop.load(Ordering::Relaxed) {
                 transport::deadline::sleep_until(next);
                 let woke = transport::deadline::now_ns();
-                stats.cycle(next, woke, transport::deadline::now_ns(), period);
-                next += period;
+                let done = transport::deadline::now_ns();
+                stats.cycle(next, woke, done, period);
+                let skipped;
+                (next, skipped) = transport::deadline::skip_missed(next + period, period, done);
+                stats.skip(skipped);
             }
-            Some(stats.to_json())
+            let mut v = stats.to_json();
+            if let Some(obj) = v.as_object_mut() {
+                obj.insert("sched".into(), sched);
+            }
+            Some(v)
         })
     });
     let (tx, rx) = mpsc::channel();
@@ -319,7 +411,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
     let failure = &mut failure;
     let result = (|| -> Result<()> {
         for (name, bin) in node_list(o.plant) {
-            let (running, stdout) = spawn(name, bin, o)?;
+            let (running, stdout) = spawn(name, bin, o, perm.as_ref())?;
             nodes.push(running);
             forward(name, stdout, tx.clone(), (bar.clone(), setup.file.t_m_s));
             // Wait for this node's ready report before the next (the plant last).
@@ -426,6 +518,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
             serde_json::json!(format!("{mode:?}").to_lowercase()),
         );
         obj.insert("timing".into(), serde_json::Value::Object(timing.clone()));
+        obj.insert("scheduling".into(), scheduling_report(o, perm.as_ref()));
     }
     let json = serde_json::to_string_pretty(&summary)?;
     std::fs::write(&summary_path, &json)
@@ -436,6 +529,9 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
             .with_context(|| format!("{}: drawing the figures", out.display()))?;
     }
     println!("{json}");
+    if let Some(why) = safe_state_failure(&summary) {
+        bail!("{why}");
+    }
     Ok(ExitCode::SUCCESS)
 }
 
@@ -448,14 +544,23 @@ fn print_timing(timing: &serde_json::Map<String, serde_json::Value>) {
             .unwrap_or_else(|| "        -".into())
     };
     eprintln!(
-        "{:<10} {:>8} {:>7} | wake p50   p99      max | compute p50  p99      max | state->torque p50  p99   max",
-        "loop", "cycles", "misses"
+        "{:<10} {:>8} {:>7} {:>7} {:>9} | wake p50   p99      max | compute p50  p99      max | state->torque p50  p99   max",
+        "loop", "cycles", "misses", "skipped", "sched"
     );
     for (name, v) in timing {
+        let sched = match (
+            v["sched"]["policy"].as_str(),
+            v["sched"]["priority"].as_i64(),
+        ) {
+            (Some("fifo"), Some(p)) => format!("fifo {p}"),
+            (Some(p), _) => p.to_string(),
+            _ => "-".to_string(),
+        };
         eprintln!(
-            "{name:<10} {:>8} {:>7} | {}{}{} | {}{}{} | {}{}{}",
+            "{name:<10} {:>8} {:>7} {:>7} {sched:>9} | {}{}{} | {}{}{} | {}{}{}",
             v["cycles"].as_u64().unwrap_or(0),
             v["deadline_misses"].as_u64().unwrap_or(0),
+            v["skipped_periods"].as_u64().unwrap_or(0),
             f(v, "wake_latency", "p50_us"),
             f(v, "wake_latency", "p99_us"),
             f(v, "wake_latency", "max_us"),

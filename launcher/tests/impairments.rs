@@ -108,16 +108,22 @@ fn an_outage_of_the_arm_commands_puts_the_arm_in_its_safe_state() {
             "arm_to_plant:outage_start_s=1.0,outage_duration_s=0.2",
         ],
     );
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    // A latched safe state fails the run, with the input named.
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert!(!r.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("latched the safe state: arm (stale)"),
+        "{stderr}"
+    );
     let s = summary(&out);
     let events = s["inputs"]["safe_state"].as_array().unwrap();
     assert_eq!(events.len(), 1, "{events:?}");
     let e = &events[0];
     assert_eq!(e["input"], "arm");
     assert_eq!(e["reason"], "stale");
-    // The last message before the outage was sent in period 999; stale after 20 periods
-    // without news: the safe state acts from period 1020.
-    assert_eq!(e["tick"], 1020);
+    // The last message before the outage was sent in period 999; stale after 50 periods
+    // without news: the safe state acts from period 1050.
+    assert_eq!(e["tick"], 1050);
     assert_eq!(
         s["inputs"]["channels"]["arm_to_plant"]["in_outage"].as_u64(),
         Some(200)
@@ -133,9 +139,9 @@ fn an_outage_of_the_arm_commands_puts_the_arm_in_its_safe_state() {
         .skip(1)
         .map(|l| l.split(',').collect())
         .collect();
-    assert_eq!(rows[1019][mask], "0");
-    assert_eq!(rows[1020][mask], "1");
-    assert_eq!(rows[1019][age], "20");
+    assert_eq!(rows[1049][mask], "0");
+    assert_eq!(rows[1050][mask], "1");
+    assert_eq!(rows[1049][age], "50");
     assert_eq!(rows.last().unwrap()[mask], "1", "latched");
     assert!(s["verdict"] != "diverged");
     let _ = std::fs::remove_dir_all(&out);

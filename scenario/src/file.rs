@@ -87,12 +87,18 @@ pub struct Initial {
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Watchdog {
-    /// An input is stale after this many periods without a fresh message, counted in the
-    /// sender's periods, on top of the channels' configured delay and jitter (so a 2 Hz base
-    /// command is stale after `stale_periods * T_b`). 20 by default: this 2-core VM has shown
-    /// single wake-ups 13 ms late, and a real-time run should not trip on those. A node that
-    /// dies is caught faster, by the launcher's supervision, whatever this says.
+    /// The arm's and the observer's commands (sent every `T_m`) are stale after this many
+    /// periods `T_m` without a fresh message, on top of the channels' configured delay and
+    /// jitter. 50 by default: a node stalled for 20 ms leaves a gap of about 22 periods (the
+    /// stall, then its next period and the plant's), which must not latch, with 28 ms to spare
+    /// for the single wake-ups 13 ms late this 2-core VM has shown; a 100 ms stall leaves
+    /// about 102 and must latch. A node that dies is caught faster, by the launcher's
+    /// supervision, whatever this says.
     pub stale_periods: u32,
+    /// The base controller's command (sent every `T_b`) is stale after this many periods
+    /// `T_b` without a fresh one (20: 10 s at 2 Hz), so that a lost message or a late update
+    /// is held, not latched.
+    pub base_stale_periods: u32,
     /// What replaces a stale or dead input (latched until the end of the run).
     pub safe_state: SafeState,
 }
@@ -100,7 +106,8 @@ pub struct Watchdog {
 impl Default for Watchdog {
     fn default() -> Self {
         Self {
-            stale_periods: 20,
+            stale_periods: 50,
+            base_stale_periods: 20,
             safe_state: SafeState::default(),
         }
     }

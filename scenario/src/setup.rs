@@ -245,6 +245,13 @@ impl Setup {
         if file.watchdog.stale_periods == 0 {
             return Err(invalid(p, "watchdog.stale_periods", "must be at least 1"));
         }
+        if file.watchdog.base_stale_periods == 0 {
+            return Err(invalid(
+                p,
+                "watchdog.base_stale_periods",
+                "must be at least 1",
+            ));
+        }
         file.watchdog.safe_state.validate().map_err(|e| {
             let (key, what) = prefixed("watchdog.safe_state", e);
             invalid(p, &key, what)
@@ -395,16 +402,18 @@ impl Setup {
             .max(0.0) as u64
     }
 
-    /// The plant's input watchdog: an input is stale after `stale_periods` of its sender's
-    /// periods without a fresh message, plus the longest the channels before it can hold the
-    /// first message back (a delayed state delays the first command too).
+    /// The plant's input watchdog: an input is stale after `stale_periods` (the base:
+    /// `base_stale_periods`) of its sender's periods without a fresh message, plus the longest
+    /// the channels before it can hold the first message back (a delayed state delays the
+    /// first command too).
     pub fn input_guard(&self) -> InputGuard {
         let n = u64::from(self.file.watchdog.stale_periods);
+        let n_b = u64::from(self.file.watchdog.base_stale_periods);
         let lat = |c| self.latency_ticks(c);
         let r = u64::from(self.ratio);
         let arm = n + lat(Channel::StateToArm) + lat(Channel::ArmToPlant);
         // The first base command waits for the first update tick after its state arrives.
-        let base = n * r + lat(Channel::StateToBase).div_ceil(r) * r + lat(Channel::BaseToPlant);
+        let base = n_b * r + lat(Channel::StateToBase).div_ceil(r) * r + lat(Channel::BaseToPlant);
         let pc = n + lat(Channel::StateToPassivity) + lat(Channel::PcToPlant);
         InputGuard::new(
             self.file.watchdog.safe_state,

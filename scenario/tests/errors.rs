@@ -131,9 +131,14 @@ fn table_of_broken_scenarios() {
             &["state_to_moon"],
         ),
         (
-            "stale_periods = 20",
-            "stale_periods = 0",
+            "\nstale_periods = 50",
+            "\nstale_periods = 0",
             &["watchdog.stale_periods", "at least 1"],
+        ),
+        (
+            "base_stale_periods = 20",
+            "base_stale_periods = 0",
+            &["watchdog.base_stale_periods", "at least 1"],
         ),
         (
             "t_m_s = 0.001",

@@ -51,3 +51,36 @@ pub fn aligned_start(period_ns: u64, phase_ns: u64) -> u64 {
     let now = now_ns();
     (now / period_ns + 2) * period_ns + phase_ns
 }
+
+/// Overrun policy of every periodic loop: `next` is the deadline of the loop's next period and
+/// `now` the clock after its last one. A deadline passed by less than a period still runs (late,
+/// at once); deadlines passed by a whole period or more are skipped, not replayed back to back:
+/// a replayed period would act on an input that is no longer the newest and push every later
+/// period off its grid. Returns the deadline to sleep until and how many periods were skipped.
+pub fn skip_missed(next: u64, period_ns: u64, now: u64) -> (u64, u64) {
+    let late = now.saturating_sub(next);
+    if period_ns == 0 || late < period_ns {
+        return (next, 0);
+    }
+    let missed = late / period_ns;
+    (next + missed * period_ns, missed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn on_time_and_slightly_late_periods_run_whole_missed_periods_are_skipped() {
+        let t = 1_000_000;
+        // Ahead of the deadline, or late by less than a period: nothing skipped.
+        assert_eq!(skip_missed(10 * t, t, 9 * t), (10 * t, 0));
+        assert_eq!(skip_missed(10 * t, t, 10 * t + t - 1), (10 * t, 0));
+        // One whole period late: that deadline is gone, the next one is 1 ns away.
+        assert_eq!(skip_missed(10 * t, t, 11 * t), (11 * t, 1));
+        // A 100 ms stall of a 1 kHz loop: 100 periods skipped, the grid kept.
+        let (next, skipped) = skip_missed(10 * t, t, 110 * t + t / 3);
+        assert_eq!((next, skipped), (110 * t, 100));
+        assert_eq!(next % t, 0);
+    }
+}

@@ -12,6 +12,9 @@ pub struct LoopStats {
     latency: Histogram<u64>,
     cycles: u64,
     misses: u64,
+    /// Periods not run at all: the loop woke a whole period or more late and went on from the
+    /// current period ([`crate::deadline::skip_missed`]).
+    skipped: u64,
 }
 
 fn histogram() -> Result<Histogram<u64>, crate::TransportError> {
@@ -28,6 +31,7 @@ impl LoopStats {
             latency: histogram()?,
             cycles: 0,
             misses: 0,
+            skipped: 0,
         })
     }
 
@@ -48,6 +52,15 @@ impl LoopStats {
         self.misses += 1;
     }
 
+    /// `n` periods skipped after an overrun or a stall (not replayed).
+    pub fn skip(&mut self, n: u64) {
+        self.skipped += n;
+    }
+
+    pub fn skipped(&self) -> u64 {
+        self.skipped
+    }
+
     /// Compute time only (lock-step loops have no deadline).
     pub fn work(&mut self, start_ns: u64, done_ns: u64) {
         self.cycles += 1;
@@ -59,8 +72,10 @@ impl LoopStats {
         let _ = self.latency.record(ns.max(1));
     }
 
-    /// The report: cycles, misses, and p50 / p99 / max in microseconds.
+    /// The report: cycles, misses, skipped periods, and p50 / p99 / max in microseconds. The
+    /// on-time fraction counts a skipped period as a period not on time.
     pub fn to_json(&self) -> serde_json::Value {
+        let periods = self.cycles + self.skipped;
         let q = |h: &Histogram<u64>| {
             if h.is_empty() {
                 serde_json::Value::Null
@@ -77,10 +92,32 @@ impl LoopStats {
             "node": self.name,
             "cycles": self.cycles,
             "deadline_misses": self.misses,
-            "on_time_fraction": if self.cycles > 0 { 1.0 - self.misses as f64 / self.cycles as f64 } else { 1.0 },
+            "skipped_periods": self.skipped,
+            "on_time_fraction": if periods > 0 { 1.0 - (self.misses + self.skipped) as f64 / periods as f64 } else { 1.0 },
             "wake_latency": q(&self.wake),
             "compute": q(&self.compute),
             "state_to_torque_latency": q(&self.latency),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn skipped_periods_count_against_the_on_time_fraction() {
+        let mut s = LoopStats::new("t").unwrap();
+        let t = 1_000_000;
+        for k in 0..8 {
+            s.cycle(k * t, k * t + 10, k * t + 20, t);
+        }
+        s.cycle(8 * t, 8 * t + 10, 9 * t + 1, t); // overran into the next period
+        s.skip(1);
+        let j = s.to_json();
+        assert_eq!(j["cycles"], 9);
+        assert_eq!(j["deadline_misses"], 1);
+        assert_eq!(j["skipped_periods"], 1);
+        assert!((j["on_time_fraction"].as_f64().unwrap() - 0.8).abs() < 1e-12);
     }
 }

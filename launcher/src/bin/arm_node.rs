@@ -64,6 +64,8 @@ fn main() -> Result<()> {
             shell.ready("arm_ctrl");
             let mut next =
                 deadline::aligned_start(period, launcher::node::ARM_PHASE * period / 100);
+            // The plant period last answered (`--trigger state`).
+            let mut answered: Option<u64> = None;
             while !shell.stopped() {
                 // The reference a wake-up is measured against: the deadline, or the plant's
                 // stamp of the state that woke it (none: a wake-up without news).
@@ -86,16 +88,29 @@ fn main() -> Result<()> {
                     }
                     state_ch.offer(s);
                 })?;
+                // Only the newest delivered state is answered; older ones are not replayed.
                 let fresh = state_ch.poll(woke);
                 if let Some(s) = fresh {
                     let mut cmd = unit.step(&s);
                     cmd.tick = tick;
                     cmd.stamp_ns = deadline::now_ns();
                     out.send(&cmd)?;
+                    // Woken by the state: the plant's periods it did not answer are skipped.
+                    if wake.is_some() {
+                        if let Some(last) = answered {
+                            stats.skip(s.tick.saturating_sub(last + 1));
+                        }
+                        answered = Some(s.tick);
+                    }
                 }
                 stale.period(fresh.is_some(), "arm_ctrl");
-                stats.cycle(reference.min(woke), woke, deadline::now_ns(), period);
-                next += period;
+                let done = deadline::now_ns();
+                stats.cycle(reference.min(woke), woke, done, period);
+                let skipped;
+                (next, skipped) = deadline::skip_missed(next + period, period, done);
+                if wake.is_none() {
+                    stats.skip(skipped);
+                }
             }
         }
     }

@@ -57,7 +57,7 @@ fn main() -> Result<()> {
     };
     let out = bus.publisher::<BaseCommand>()?;
     let mut unit = setup.base_unit();
-    let stale_periods = u64::from(setup.file.watchdog.stale_periods);
+    let stale_periods = u64::from(setup.file.watchdog.base_stale_periods);
     let mut stats = LoopStats::new("base_ctrl")?;
     let mut stale;
     match shell.args.mode {
@@ -115,8 +115,11 @@ fn main() -> Result<()> {
                     cmd.stamp_ns = deadline::now_ns();
                     out.send(&cmd)?;
                 }
-                stats.cycle(next, woke, deadline::now_ns(), period);
-                next += period;
+                let done = deadline::now_ns();
+                stats.cycle(next, woke, done, period);
+                let skipped;
+                (next, skipped) = deadline::skip_missed(next + period, period, done);
+                stats.skip(skipped);
             }
         }
     }

@@ -105,6 +105,8 @@ fn main() -> Result<()> {
             shell.ready("passivity");
             let mut next =
                 deadline::aligned_start(t_m, launcher::node::PASSIVITY_PHASE * t_m / 100);
+            // A state has been seen (`--trigger state` counts skips between states).
+            let mut seen = false;
             while !shell.stopped() {
                 match &wake {
                     Some(w) => {
@@ -117,14 +119,29 @@ fn main() -> Result<()> {
                     None => deadline::sleep_until(next),
                 }
                 let woke = deadline::now_ns();
+                let before = node.tick;
                 node.period(Some(woke))?;
                 let reference = if wake.is_some() {
                     node.state_stamp
                 } else {
                     next
                 };
-                stats.cycle(reference, woke, deadline::now_ns(), t_m);
-                next += t_m;
+                let done = deadline::now_ns();
+                stats.cycle(reference, woke, done, t_m);
+                let skipped;
+                (next, skipped) = deadline::skip_missed(next + t_m, t_m, done);
+                // Woken by the state: the plant's periods it did not answer are skipped; on
+                // deadlines, the deadlines it did not meet by a whole period.
+                match &wake {
+                    Some(_) if node.tick > before => {
+                        if seen {
+                            stats.skip(node.tick - before - 1);
+                        }
+                        seen = true;
+                    }
+                    Some(_) => {}
+                    None => stats.skip(skipped),
+                }
             }
         }
     }

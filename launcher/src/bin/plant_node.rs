@@ -63,6 +63,7 @@ fn main() -> Result<()> {
     let mut stats = LoopStats::new("plant")?;
     let start = Instant::now();
     let mut k = 0;
+    let mut sched = None;
     match shell.args.mode {
         Mode::Lockstep => {
             shell.pin_lockstep("plant");
@@ -110,6 +111,7 @@ fn main() -> Result<()> {
         }
         Mode::Realtime => {
             launcher::node::realtime_setup("plant");
+            sched = Some(launcher::rt_sched::describe());
             // With `--trigger state` the arm and the observer answer the plant's event.
             let wake = match shell.args.trigger {
                 Trigger::State => Some((bus.notifier(Wake::Arm)?, bus.notifier(Wake::Passivity)?)),
@@ -141,6 +143,32 @@ fn main() -> Result<()> {
                 }
                 stats.cycle(next, woke, deadline::now_ns(), period);
                 report_progress(k);
+                // Woken a whole period or more late (the host or this process stalled): the
+                // robot did not wait. Each period whose window has gone by is integrated under
+                // what the plant holds, through the watchdog (which replaces a command held
+                // past its limit by the safe state), and recorded, but not published: no
+                // controller could answer it any more. Then the loop goes on from the current
+                // period, on its grid.
+                loop {
+                    let now = deadline::now_ns();
+                    if k >= setup.ticks || now < next + period {
+                        break;
+                    }
+                    next += period;
+                    let state = plant.message();
+                    let taken = inputs.take(&state, now, &mut stats)?;
+                    k += 1;
+                    trip = close_period(
+                        setup, &mut plant, &mut maker, &mut files, state, &inputs, &taken,
+                    )?;
+                    stats.skip(1);
+                    if trip.is_some() {
+                        break;
+                    }
+                }
+                if trip.is_some() {
+                    break;
+                }
             }
         }
     }
@@ -153,7 +181,11 @@ fn main() -> Result<()> {
         .finish(setup, trip, wall, Some(("inputs", inputs.report())))
         .with_context(|| format!("{}: writing the run's files", shell.args.out.display()))?;
     tracing::info!(ticks = k, wall_s = wall, "done");
-    println!("timing {}", stats.to_json());
+    let mut timing = stats.to_json();
+    if let (Some(obj), Some(sched)) = (timing.as_object_mut(), sched) {
+        obj.insert("sched".into(), sched);
+    }
+    println!("timing {timing}");
     println!("done {k}");
     Ok(())
 }

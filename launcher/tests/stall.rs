@@ -1,0 +1,270 @@
+//! Stalls (issue 10, item 4): each node of a real-time run of the paper scenario is stopped
+//! with SIGSTOP for 5, 20 and 100 ms and resumed with SIGCONT, about 1.5 s into a 4 s run.
+//!
+//! * Up to 20 ms the run must go on as if nothing much happened: no safe state, exit 0, and at
+//!   the end each of the four errors within 1 % of its initial value (the verdict's band of
+//!   convergence, `converged_ratio`) of what `launcher sim` of the same scenario ends with. A
+//!   run of 4 s does not converge in the verdict's sense (its settle window is 5 s), so
+//!   "converges" here means: what the stall left behind is below what the verdict can resolve.
+//! * At 100 ms the plant's watchdog (`[watchdog] stale_periods` = 50 periods) must latch the
+//!   stalled input's safe state, `summary.json` must say so (`inputs.safe_state`) and the
+//!   launcher must exit non-zero. The plant stalled is the same to its inputs: the robot moved
+//!   on under the held commands, which the plant integrates when it resumes, watchdog included.
+//!   The base controller is the exception, by design: its command is due every `T_b` = 0.5 s
+//!   and a 100 ms late update is held (`base_stale_periods` = 20 `T_b`), not latched.
+//! * Every stall is centred on an update instant of the base controller (a multiple of `T_b`
+//!   on the shared monotonic grid), so the base's stall does delay an update.
+//! * A stalled loop skips the periods it missed, counted in its timing (`skipped_periods`).
+//!
+//! Prints the table node x stall -> outcome (README, "Stalls and overruns").
+#![allow(clippy::unwrap_used)]
+
+mod support;
+use std::process::Stdio;
+use std::time::Duration;
+use support::*;
+
+const T_B_NS: u64 = 500_000_000;
+/// The base controller's phase on its grid (`launcher::node::BASE_PHASE` % of `T_m`).
+const BASE_PHASE_NS: u64 = 400_000;
+const STALLS_MS: [u64; 3] = [5, 20, 100];
+/// (binary, node, the plant input it feeds)
+const NODES: [(&str, &str, &str); 4] = [
+    ("arm_node", "arm_ctrl", "arm"),
+    ("base_node", "base_ctrl", "base"),
+    ("passivity_node", "passivity", "passivity"),
+    ("plant_node", "plant", "-"),
+];
+
+fn sleep_until(ns: u64) {
+    let ts = libc::timespec {
+        tv_sec: (ns / 1_000_000_000) as libc::time_t,
+        tv_nsec: (ns % 1_000_000_000) as libc::c_long,
+    };
+    // SAFETY: valid timespec; absolute sleep on the monotonic clock.
+    unsafe {
+        libc::clock_nanosleep(
+            libc::CLOCK_MONOTONIC,
+            libc::TIMER_ABSTIME,
+            &ts,
+            std::ptr::null_mut(),
+        )
+    };
+}
+
+/// Stops `pid` for `stall_ns` centred on the first base update at least `after_ns` from now;
+/// returns how long it really was stopped (between the two signals). The stopping thread runs
+/// SCHED_FIFO 90 where permitted (above the stack's loops), so the stall lasts what it says.
+fn stall(pid: u32, stall_ns: u64, after_ns: u64) -> u64 {
+    let p = libc::sched_param { sched_priority: 90 };
+    // SAFETY: on the calling thread; a refusal leaves it on the default scheduler.
+    unsafe { libc::sched_setscheduler(0, libc::SCHED_FIFO, &p) };
+    let update = (now_ns() + after_ns).div_ceil(T_B_NS) * T_B_NS + BASE_PHASE_NS;
+    sleep_until(update - stall_ns / 2);
+    let stopped = now_ns();
+    kill_pid(pid, libc::SIGSTOP);
+    sleep_until(stopped + stall_ns);
+    kill_pid(pid, libc::SIGCONT);
+    now_ns() - stopped
+}
+
+struct Case {
+    node: &'static str,
+    stall_ms: u64,
+}
+
+struct Outcome {
+    success: bool,
+    stderr: String,
+    summary: serde_json::Value,
+    stalled_ns: u64,
+}
+
+fn run_case(c: &Case, scenario: &std::path::Path, dir: &std::path::Path) -> Outcome {
+    let bin = NODES.iter().find(|n| n.1 == c.node).unwrap().0;
+    let out = dir.join(format!("{}_{}", c.node, c.stall_ms));
+    let p = prefix(&format!("st{}{}", &c.node[..2], c.stall_ms));
+    let mut cmd = launcher();
+    run_args(&mut cmd, &scenario.to_string_lossy(), "realtime", &out, &p);
+    let child = cmd
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    assert!(
+        wait_for(|| live_nodes(&p).len() == 4, Duration::from_secs(30)),
+        "{}: nodes did not start",
+        c.node
+    );
+    let pid = node_pid(&p, bin).unwrap();
+    // The plant starts last; about a second into the run.
+    let stalled_ns = stall(pid, c.stall_ms * 1_000_000, 1_200_000_000);
+    let r = child.wait_with_output().unwrap();
+    assert!(
+        wait_for(|| live_nodes(&p).is_empty(), Duration::from_secs(2)),
+        "{}: orphans",
+        c.node
+    );
+    assert!(leftovers(&p).is_empty(), "{}: {:?}", c.node, leftovers(&p));
+    Outcome {
+        success: r.status.success(),
+        stderr: String::from_utf8_lossy(&r.stderr).into_owned(),
+        summary: summary(&out),
+        stalled_ns,
+    }
+}
+
+/// The largest end-of-run deviation from the simulation over the four error norms, each in
+/// units of its initial error (raised to the verdict's floors).
+fn deviation(run: &serde_json::Value, sim: &serde_json::Value, floors: (f64, f64)) -> f64 {
+    let mut worst: f64 = 0.0;
+    for e in ["base_error", "ee_error"] {
+        for (k, floor) in [("pos", floors.0), ("rot", floors.1)] {
+            let initial = sim[e][format!("initial_{k}")]
+                .as_f64()
+                .unwrap()
+                .max(floor)
+                .max(1e-3);
+            let a = run[e][format!("final_{k}")].as_f64().unwrap();
+            let b = sim[e][format!("final_{k}")].as_f64().unwrap();
+            worst = worst.max((a - b).abs() / initial);
+        }
+    }
+    worst
+}
+
+#[test]
+fn stalls_up_to_20_ms_are_ridden_out_and_100_ms_latch_the_safe_state() {
+    let dir = temp_dir("stall");
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenario = short_scenario("paper_passivity", 4.0, &dir.join("s"));
+    let sim_out = dir.join("sim");
+    let s = launcher()
+        .args(["sim", &scenario.to_string_lossy(), "--no-figures", "--out"])
+        .arg(&sim_out)
+        .output()
+        .unwrap();
+    assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
+    let sim = summary(&sim_out);
+    // The verdict's band (scenario `[verdict]`): 1 % of the initial error, floors 1 mm / 1 mrad.
+    let band = 0.01;
+    let floors = (1e-3, 1e-3);
+
+    let mut table = Vec::new();
+    let mut failures = Vec::new();
+    // The three stalls of one node run side by side (about 12 % of a CPU each); the nodes one
+    // after the other.
+    for &(_, node, input) in &NODES {
+        let outcomes: Vec<(u64, Outcome)> = std::thread::scope(|sc| {
+            let handles: Vec<_> = STALLS_MS
+                .iter()
+                .map(|&stall_ms| {
+                    let (scenario, dir) = (&scenario, &dir);
+                    sc.spawn(move || {
+                        let c = Case { node, stall_ms };
+                        (stall_ms, run_case(&c, scenario, dir))
+                    })
+                })
+                .collect();
+            handles.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        for (stall_ms, o) in outcomes {
+            let s = &o.summary;
+            let events = s["inputs"]["safe_state"]
+                .as_array()
+                .cloned()
+                .unwrap_or_default();
+            let latched: Vec<String> = events
+                .iter()
+                .map(|e| {
+                    format!(
+                        "{} {} t={:.3}s",
+                        e["input"].as_str().unwrap_or("?"),
+                        e["reason"].as_str().unwrap_or("?"),
+                        e["t_s"].as_f64().unwrap_or(f64::NAN)
+                    )
+                })
+                .collect();
+            let dev = deviation(s, &sim, floors);
+            let skipped = s["timing"][node]["skipped_periods"].as_u64();
+            let stalled_ms = o.stalled_ns as f64 * 1e-6;
+            table.push(format!(
+                "| {node} | {stall_ms} ms ({stalled_ms:.1}) | {} | {} | {} | {:.2} % | {} |",
+                if o.success { "0" } else { "non-zero" },
+                if latched.is_empty() {
+                    "none".to_string()
+                } else {
+                    latched.join(", ")
+                },
+                s["verdict"].as_str().unwrap_or("?"),
+                dev * 100.0,
+                skipped.map_or("-".into(), |n| n.to_string()),
+            ));
+            let mut fail = |why: String| failures.push(format!("{node} {stall_ms} ms: {why}"));
+            // The stall must have been what it says (the stopping thread is SCHED_FIFO 90).
+            if o.stalled_ns > (stall_ms + 10) * 1_000_000 {
+                fail(format!("the stall lasted {stalled_ms:.1} ms"));
+                continue;
+            }
+            let latches = stall_ms == 100 && node != "base_ctrl";
+            if latches {
+                // The stalled node's input (the plant's: every 1 kHz input) is latched stale.
+                let expect: &[&str] = if node == "plant" {
+                    &["arm", "passivity"]
+                } else {
+                    &[input]
+                };
+                for want in expect {
+                    if !events
+                        .iter()
+                        .any(|e| e["input"] == *want && e["reason"] == "stale")
+                    {
+                        fail(format!("no stale safe state of `{want}`: {events:?}"));
+                    }
+                }
+                if o.success {
+                    fail("the launcher exited 0 with the safe state latched".into());
+                }
+                if !o.stderr.contains("latched the safe state") {
+                    fail(format!("not said: {}", o.stderr));
+                }
+            } else {
+                if !events.is_empty() {
+                    fail(format!("safe state latched: {events:?}"));
+                }
+                if !o.success {
+                    fail(format!("the run failed: {}", o.stderr));
+                }
+                if s["verdict"] == "diverged" {
+                    fail("diverged".into());
+                }
+                if dev > band {
+                    fail(format!(
+                        "end errors {:.2} % of the initial away from the simulation's (band {} %)",
+                        dev * 100.0,
+                        band * 100.0
+                    ));
+                }
+            }
+            // Missed periods are skipped and counted, not replayed: a 1 kHz loop stopped for
+            // S ms skips about S periods (the base's 0.5 s period is not missed).
+            if node != "base_ctrl" && stall_ms >= 20 {
+                match skipped {
+                    Some(n) if n + 3 >= stall_ms => {}
+                    other => fail(format!(
+                        "skipped periods {other:?}, expected about {stall_ms}"
+                    )),
+                }
+            }
+        }
+    }
+    eprintln!(
+        "| node | stall (measured ms) | exit | safe state | verdict (4 s) | end error vs sim (% of initial) | skipped periods |"
+    );
+    eprintln!("|---|---|---|---|---|---|---|");
+    for row in &table {
+        eprintln!("{row}");
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
