@@ -47,9 +47,10 @@ enum Command {
         /// Repeatable; applied on top of the scenario's `[channels]`.
         #[arg(long, value_name = "CHANNEL:KEY=VALUE,...")]
         impair: Vec<String>,
-        /// Real time only: what starts the arm's and the observer's periods, their own
-        /// deadlines (free-running) or the plant's event as it publishes a state.
-        #[arg(long, value_enum, default_value = "deadline")]
+        /// Real time only: what starts the arm's and the observer's periods, the plant's event
+        /// as it publishes a state (the default: measured to meet the latency targets, README
+        /// "The multi-process stack"), or their own deadlines (free-running).
+        #[arg(long, value_enum, default_value = "state")]
         trigger: launcher::node::Trigger,
         /// Lock-step: the CPU all nodes run on (default: the last one this process may use;
         /// their periods hand over one to the next, and same-CPU wake-ups are the cheap ones).

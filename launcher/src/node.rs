@@ -47,7 +47,7 @@ pub struct NodeArgs {
     #[arg(long)]
     pub impair: Vec<String>,
     /// Real time only: what starts the arm's and the observer's periods.
-    #[arg(long, value_enum, default_value = "deadline")]
+    #[arg(long, value_enum, default_value = "state")]
     pub trigger: Trigger,
     /// Lock-step only: the CPU every node's loop runs on (the launcher picks one).
     #[arg(long)]

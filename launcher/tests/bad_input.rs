@@ -137,7 +137,7 @@ const CASES: &[Case] = &[
     },
     Case {
         name: "zero stale periods",
-        input: Input::Edit("\nstale_periods = 50", "\nstale_periods = 0"),
+        input: Input::Edit("\nstale_periods = 80", "\nstale_periods = 0"),
         expect: &["`watchdog.stale_periods`", "at least 1"],
     },
     Case {

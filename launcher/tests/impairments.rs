@@ -121,9 +121,9 @@ fn an_outage_of_the_arm_commands_puts_the_arm_in_its_safe_state() {
     let e = &events[0];
     assert_eq!(e["input"], "arm");
     assert_eq!(e["reason"], "stale");
-    // The last message before the outage was sent in period 999; stale after 50 periods
-    // without news: the safe state acts from period 1050.
-    assert_eq!(e["tick"], 1050);
+    // The last message before the outage was sent in period 999; stale after 80 periods
+    // without news: the safe state acts from period 1080.
+    assert_eq!(e["tick"], 1080);
     assert_eq!(
         s["inputs"]["channels"]["arm_to_plant"]["in_outage"].as_u64(),
         Some(200)
@@ -139,9 +139,9 @@ fn an_outage_of_the_arm_commands_puts_the_arm_in_its_safe_state() {
         .skip(1)
         .map(|l| l.split(',').collect())
         .collect();
-    assert_eq!(rows[1049][mask], "0");
-    assert_eq!(rows[1050][mask], "1");
-    assert_eq!(rows[1049][age], "50");
+    assert_eq!(rows[1079][mask], "0");
+    assert_eq!(rows[1080][mask], "1");
+    assert_eq!(rows[1079][age], "80");
     assert_eq!(rows.last().unwrap()[mask], "1", "latched");
     assert!(s["verdict"] != "diverged");
     let _ = std::fs::remove_dir_all(&out);

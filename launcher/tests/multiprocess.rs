@@ -135,6 +135,8 @@ fn realtime_smoke_run_keeps_time_and_converges() {
     let scenario = short_scenario("paper_continuous", 3.0, &out);
     let mut c = launcher();
     run_args(&mut c, &scenario.to_string_lossy(), "realtime", &out, &p);
+    // The free-running design (the default trigger is the state: the next test).
+    c.args(["--trigger", "deadline"]);
     let t0 = Instant::now();
     let r = c.output().expect("run");
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));

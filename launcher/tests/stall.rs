@@ -6,7 +6,7 @@
 //!   convergence, `converged_ratio`) of what `launcher sim` of the same scenario ends with. A
 //!   run of 4 s does not converge in the verdict's sense (its settle window is 5 s), so
 //!   "converges" here means: what the stall left behind is below what the verdict can resolve.
-//! * At 100 ms the plant's watchdog (`[watchdog] stale_periods` = 50 periods) must latch the
+//! * At 100 ms the plant's watchdog (`[watchdog] stale_periods` = 80 periods) must latch the
 //!   stalled input's safe state, `summary.json` must say so (`inputs.safe_state`) and the
 //!   launcher must exit non-zero. The plant stalled is the same to its inputs: the robot moved
 //!   on under the held commands, which the plant integrates when it resumes, watchdog included.

@@ -22,7 +22,7 @@ fn killing_any_node_puts_the_plant_in_its_safe_state_and_fails_the_run_cleanly()
     // would rightly catch first).
     let scenario = edited_scenario("paper_passivity", &dir.join("s.toml"), |t| {
         t.replace("duration_s = 60.0", "duration_s = 20.0")
-            .replace("\nstale_periods = 50", "\nstale_periods = 2000")
+            .replace("\nstale_periods = 80", "\nstale_periods = 2000")
     });
     let mut report = Vec::new();
     for (bin, node, input) in [

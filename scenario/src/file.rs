@@ -89,11 +89,13 @@ pub struct Initial {
 pub struct Watchdog {
     /// The arm's and the observer's commands (sent every `T_m`) are stale after this many
     /// periods `T_m` without a fresh message, on top of the channels' configured delay and
-    /// jitter. 50 by default: a node stalled for 20 ms leaves a gap of about 22 periods (the
-    /// stall, then its next period and the plant's), which must not latch, with 28 ms to spare
-    /// for the single wake-ups 13 ms late this 2-core VM has shown; a 100 ms stall leaves
-    /// about 102 and must latch. A node that dies is caught faster, by the launcher's
-    /// supervision, whatever this says.
+    /// jitter. 80 by default: a node stalled for 20 ms leaves the plant about 22 periods
+    /// without its command (the stall, then its next period and the plant's), which must not
+    /// latch, with 58 ms to spare for host stalls (this loaded 2-core VM has shown single
+    /// stalls of 30 to 130 ms); a stall of 100 ms leaves at least 100 and always latches. A
+    /// hold of that length is harmless in itself (`launcher sim` with 200 ms outages of the arm
+    /// or the PC commands ends where it ends without them): the limit is there to catch a hung
+    /// node. A node that dies is caught faster, by the launcher's supervision.
     pub stale_periods: u32,
     /// The base controller's command (sent every `T_b`) is stale after this many periods
     /// `T_b` without a fresh one (20: 10 s at 2 Hz), so that a lost message or a late update
@@ -106,7 +108,7 @@ pub struct Watchdog {
 impl Default for Watchdog {
     fn default() -> Self {
         Self {
-            stale_periods: 50,
+            stale_periods: 80,
             base_stale_periods: 20,
             safe_state: SafeState::default(),
         }

@@ -131,7 +131,7 @@ fn table_of_broken_scenarios() {
             &["state_to_moon"],
         ),
         (
-            "\nstale_periods = 50",
+            "\nstale_periods = 80",
             "\nstale_periods = 0",
             &["watchdog.stale_periods", "at least 1"],
         ),
