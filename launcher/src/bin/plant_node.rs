@@ -119,7 +119,11 @@ fn main() -> Result<()> {
             };
             shell.ready("plant");
             let period = (setup.file.t_m_s * 1e9) as u64;
-            let mut next = deadline::aligned_start(period, 0) - period;
+            // Period 0 starts on the base controller's grid (a multiple of T_b of the
+            // monotonic clock), so that its updates fall on periods 0, n, 2n, ... as in
+            // `launcher sim`, not at whatever phase the run happened to start.
+            let t_b = (setup.file.t_b_s * 1e9) as u64;
+            let mut next = deadline::aligned_start(t_b, 0) - period;
             deadline::sleep_until(next);
             while k < setup.ticks && !shell.stopped() {
                 let mut state = plant.message();
