@@ -118,8 +118,14 @@ pub fn probe() -> Permission {
         (rtprio.min(TOP_PRIORITY as libc::rlim_t)) as i32
     };
     let max_priority = if limit < 1 {
+        // SAFETY: geteuid cannot fail.
+        let who = if unsafe { libc::geteuid() } == 0 {
+            "root, but without CAP_SYS_NICE (a container or a bounding set dropped it)"
+        } else {
+            "no CAP_SYS_NICE"
+        };
         missing.push(format!(
-            "SCHED_FIFO: no CAP_SYS_NICE and an rtprio limit of {rtprio} (grant one: run as root, \
+            "SCHED_FIFO: {who} and an rtprio limit of {rtprio} (grant one: run as root, \
              `setcap cap_sys_nice,cap_ipc_lock+ep` on the launcher and target/release/*_node, \
              an `@realtime - rtprio 99` line in /etc/security/limits.conf for your group, or \
              `docker run --cap-add=sys_nice --ulimit rtprio=99`)"
