@@ -141,6 +141,11 @@ const CASES: &[Case] = &[
         expect: &["`watchdog.stale_periods`", "at least 1"],
     },
     Case {
+        name: "zero base stale periods",
+        input: Input::Edit("base_stale_periods = 20", "base_stale_periods = 0"),
+        expect: &["`watchdog.base_stale_periods`", "at least 1"],
+    },
+    Case {
         name: "period below a microsecond",
         input: Input::Edit("t_m_s = 0.001", "t_m_s = 1e-12"),
         expect: &["`t_m_s`", "at least"],
