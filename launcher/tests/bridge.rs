@@ -239,7 +239,18 @@ fn a_frozen_bridge_puts_the_robot_into_its_safe_state_until_commands_resume() {
     // SAFETY: as above.
     unsafe { libc::kill(bridge, libc::SIGCONT) };
     let o = child.wait_with_output().unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The bus side latched the controllers' inputs too (no command for 300 ms): a latched safe
+    // state fails the run (README, "Stalls and overruns").
+    assert!(
+        !o.status.success(),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("latched the safe state: arm (stale)"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let emu = &summary["timing"]["emulator"];
