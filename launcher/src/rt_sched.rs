@@ -7,7 +7,8 @@
 //!   order follows a period's data flow: the plant (it stands for the hardware clock and starts
 //!   every period), then the arm (its torque is what keeps the arm stable), then the observer.
 //!   The launcher's baseline loop, the cyclictest-like reference, runs at the arm's priority and
-//!   on the arm's CPUs, so the comparison of their wake-ups is fair.
+//!   on the arm's CPUs, so the comparison of their wake-ups is fair. The launcher's supervision
+//!   (it tells the plant a node died) runs with the base controller.
 //! * The launcher decides and probes once, warns once where the system does not permit it, and
 //!   hands each node its plan in the environment ([`PRIORITY_ENV`], [`CPUS_ENV`], [`MLOCK_ENV`]);
 //!   a node applies it in [`apply_from_env`] and reports what the kernel says it got
@@ -189,15 +190,19 @@ pub fn rate_monotonic(node: &str, top: i32) -> i32 {
         "plant" | "bridge" | "emulator" => 0,
         "arm_ctrl" | "baseline" => 1,
         "passivity" => 2,
-        // 2 Hz, the longest period: the lowest.
+        // 2 Hz, the longest period, and the launcher's supervision: the lowest.
         _ => 20,
     };
     (top - below).max(1)
 }
 
-/// Whether `node` runs at the fast rate (1 kHz): everything but the base controller.
+/// Whether `node` runs at the fast rate (1 kHz): not the base controller, nor the launcher's
+/// supervision.
 fn fast(node: &str) -> bool {
-    node != "base_ctrl"
+    matches!(
+        node,
+        "plant" | "bridge" | "emulator" | "arm_ctrl" | "baseline" | "passivity"
+    )
 }
 
 /// The CPUs this process may run on.
@@ -327,6 +332,22 @@ pub fn apply(node: &str, plan: &Plan) {
                 std::io::Error::last_os_error()
             );
         }
+    }
+}
+
+/// Back to the default scheduler and every permitted CPU, for the calling thread (memory
+/// stays locked).
+pub fn reset() {
+    let p = libc::sched_param { sched_priority: 0 };
+    // SAFETY: sched_setscheduler and sched_setaffinity on the calling thread with valid
+    // arguments; lowering the policy needs no permission.
+    unsafe {
+        libc::sched_setscheduler(0, libc::SCHED_OTHER, &p);
+        let mut set: libc::cpu_set_t = std::mem::zeroed();
+        for c in 0..libc::CPU_SETSIZE as usize {
+            libc::CPU_SET(c, &mut set);
+        }
+        libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set);
     }
 }
 

@@ -438,6 +438,13 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
             tracing::debug!(node = name, "ready");
         }
         tracing::info!(node = "launcher", scenario = %setup.file.name, ?mode, "all nodes ready, running");
+        // The supervision below is on the dead-node path (the plant's safe state waits for
+        // it): under SCHED_FIFO, at the base controller's priority and on its CPUs, for as
+        // long as it runs (threads started before keep their scheduling; the figures after
+        // are drawn on the default scheduler).
+        if let Some(p) = perm.as_ref() {
+            rt_sched::apply("launcher", &plan("launcher", o.rt, o.placement, p));
+        }
         loop {
             if stop.load(Ordering::Relaxed) {
                 tracing::warn!(node = "launcher", "interrupted: stopping the nodes");
@@ -472,6 +479,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
             wait_any(&nodes, Duration::from_millis(50));
         }
     })();
+    rt_sched::reset();
     // The plant stops itself on an interrupt and finishes the recording; give it a moment.
     stop_all(&mut nodes, Duration::from_millis(900));
     bar.finish_and_clear();

@@ -166,6 +166,7 @@ fn main() -> Result<()> {
                         setup, &mut plant, &mut maker, &mut files, state, &inputs, &taken,
                     )?;
                     stats.skip(1);
+                    report_progress(k);
                     if trip.is_some() {
                         break;
                     }
