@@ -10,3 +10,4 @@ pub mod provenance;
 pub mod signals;
 pub mod usage;
 pub mod verdict_text;
+pub mod rt_sched;

@@ -57,8 +57,9 @@ enum Command {
         /// Repeatable; applied on top of the scenario's `[channels]`.
         #[arg(long, value_name = "CHANNEL:KEY=VALUE,...")]
         impair: Vec<String>,
-        /// Real time only: what starts the arm's and the observer's periods, their own
-        /// deadlines (free-running, the default) or the plant's event as it publishes a state.
+        /// Real time only: what starts the arm's and the observer's periods, the plant's event
+        /// as it publishes a state (the default: measured to meet the latency targets, README
+        /// "The multi-process stack"), or their own deadlines (free-running).
         #[arg(long, value_enum)]
         trigger: Option<launcher::node::Trigger>,
         /// Lock-step only: the CPU all nodes run on (default: the last one this process may
@@ -74,6 +75,18 @@ enum Command {
         /// overrides the scenario's `bridge.link_delay_s`.
         #[arg(long)]
         link_delay_ms: Option<f64>,
+        /// Real time: no real-time scheduling (the default scheduler, no memory locking, no
+        /// CPU placement). By default every loop gets SCHED_FIFO at a rate-monotonic priority
+        /// and mlockall where permitted (README, "Real-time scheduling").
+        #[arg(long, conflicts_with = "rt_priority")]
+        no_rt: bool,
+        /// Real time: SCHED_FIFO at this one priority (1-99) for every loop instead of the
+        /// rate-monotonic ones (ros2_control's default is 50); for comparison.
+        #[arg(long, value_parser = clap::value_parser!(i32).range(1..=99))]
+        rt_priority: Option<i32>,
+        /// Real time: where the loops run (with real-time scheduling on).
+        #[arg(long, value_enum, default_value = "fast-last")]
+        placement: launcher::rt_sched::Placement,
     },
     /// Run a scenario in one process on virtual time (same schedule as the nodes).
     Sim {
@@ -172,6 +185,9 @@ fn run(command: Command) -> Result<ExitCode> {
             plant,
             link_delay_ms,
             cpu,
+            no_rt,
+            rt_priority,
+            placement,
         } => {
             use launcher::node::{Mode, Trigger};
             if let Some(ms) = link_delay_ms {
@@ -225,9 +241,15 @@ fn run(command: Command) -> Result<ExitCode> {
                     impair,
                     duration_s: duration,
                 },
-                trigger: trigger.unwrap_or(Trigger::Deadline),
+                trigger: trigger.unwrap_or(Trigger::State),
                 plant,
                 link_delay_ms,
+                rt: match (no_rt, rt_priority) {
+                    (true, _) => launcher::rt_sched::Policy::Off,
+                    (false, Some(p)) => launcher::rt_sched::Policy::Uniform(p),
+                    (false, None) => launcher::rt_sched::Policy::RateMonotonic,
+                },
+                placement,
                 cpu: match mode {
                     Mode::Lockstep => cpu.or_else(launcher::node::last_allowed_cpu),
                     Mode::Realtime => None,

@@ -2,6 +2,7 @@
 
 use anyhow::{Context, Result, anyhow, bail};
 use launcher::node::Mode;
+use launcher::rt_sched::{self, Permission, Placement, Plan, Policy, plan};
 use launcher::signals;
 use scenario::{Overrides, Setup};
 use serde_json::{Value, json};
@@ -123,6 +124,7 @@ fn spawn(
     bin: &str,
     o: &RunOptions,
     out: &Path,
+    rt: Option<&Permission>,
 ) -> Result<(Running, ChildStdout, ChildStderr)> {
     let RunOptions {
         scenario,
@@ -156,6 +158,14 @@ fn spawn(
         launcher::node::Trigger::Deadline => "deadline",
         launcher::node::Trigger::State => "state",
     });
+    // Its scheduling plan (real time only), or none: whatever the launcher's environment says.
+    let plan = rt.map_or_else(Plan::default, |perm| plan(name, o.rt, o.placement, perm));
+    for (key, value) in rt_sched::env_of(&plan) {
+        match value {
+            Some(v) => cmd.env(key, v),
+            None => cmd.env_remove(key),
+        };
+    }
     // Stderr through the launcher: its log lines go around the progress bar.
     cmd.stdin(Stdio::null())
         .stdout(Stdio::piped())
@@ -278,6 +288,9 @@ pub struct RunOptions<'a> {
     pub link_delay_ms: Option<f64>,
     /// Lock-step: the CPU every node runs on.
     pub cpu: Option<usize>,
+    /// Real time: how the loops are scheduled, and where they run.
+    pub rt: Policy,
+    pub placement: Placement,
 }
 
 /// How the supervision of a run ended.
@@ -323,7 +336,13 @@ fn verdict_of(summary: &Value) -> sim::Verdict {
 
 /// The supervised part of a run: the nodes started (the plant last, each once the one before
 /// reported ready) and watched until the plant finishes, a node dies or a signal comes.
-fn supervise(o: &RunOptions, out: &Path, setup: &Setup, w: &mut Watch) -> Result<Supervised> {
+fn supervise(
+    o: &RunOptions,
+    out: &Path,
+    setup: &Setup,
+    w: &mut Watch,
+    perm: Option<&Permission>,
+) -> Result<Supervised> {
     let Watch {
         nodes,
         logs,
@@ -335,7 +354,7 @@ fn supervise(o: &RunOptions, out: &Path, setup: &Setup, w: &mut Watch) -> Result
     } = w;
     let start = *start;
     for (name, bin) in node_list(o.plant) {
-        let (running, stdout, stderr) = spawn(name, bin, o, out)?;
+        let (running, stdout, stderr) = spawn(name, bin, o, out, perm)?;
         nodes.push(running);
         forward(name, stdout, tx.clone(), (bar.clone(), setup.file.t_m_s));
         logs.push(forward_stderr(stderr));
@@ -364,6 +383,13 @@ fn supervise(o: &RunOptions, out: &Path, setup: &Setup, w: &mut Watch) -> Result
         tracing::debug!(node = name, "ready");
     }
     tracing::info!(node = "launcher", scenario = %setup.file.name, mode = ?o.mode, "all nodes ready, running");
+    // The supervision below is on the dead-node path (the plant's safe state waits for it):
+    // under SCHED_FIFO, at the base controller's priority and on its CPUs, for as long as it
+    // runs (threads started before keep their scheduling; the figures after are drawn on the
+    // default scheduler).
+    if let Some(p) = perm {
+        rt_sched::apply("launcher", &plan("launcher", o.rt, o.placement, p));
+    }
     loop {
         if signals::stopped() {
             tracing::warn!(node = "launcher", "interrupted: stopping the nodes");
@@ -399,6 +425,44 @@ fn supervise(o: &RunOptions, out: &Path, setup: &Setup, w: &mut Watch) -> Result
         }
         wait_any(nodes, Duration::from_millis(50));
     }
+}
+
+/// Real time with scheduling on: what the system permits, found once; one warning naming what
+/// is missing and how to grant it, then the run goes on with what is permitted.
+fn probe_realtime(o: &RunOptions) -> Option<Permission> {
+    if o.mode != Mode::Realtime || o.rt == Policy::Off {
+        return None;
+    }
+    let perm = rt_sched::probe();
+    if !perm.missing.is_empty() {
+        tracing::warn!(
+            node = "launcher",
+            "real-time scheduling not fully permitted here, running without what is missing \
+             (--no-rt silences this): {}",
+            perm.missing.join("; ")
+        );
+    }
+    Some(perm)
+}
+
+/// The `"scheduling"` entry of `summary.json`: what was asked, what was permitted, the host.
+fn scheduling_report(o: &RunOptions, perm: Option<&Permission>) -> Value {
+    let policy = match (o.mode, o.rt) {
+        (Mode::Lockstep, _) | (_, Policy::Off) => "off".to_string(),
+        (_, Policy::RateMonotonic) => "rate_monotonic".to_string(),
+        (_, Policy::Uniform(p)) => format!("uniform_{p}"),
+    };
+    json!({
+        "policy": policy,
+        "placement": match o.placement {
+            Placement::FastLast => "fast_last",
+            Placement::Free => "free",
+        },
+        "max_priority": perm.map(|p| p.max_priority),
+        "mlock_permitted": perm.map(|p| p.mlock),
+        "missing": perm.map(|p| p.missing.clone()).unwrap_or_default(),
+        "host": rt_sched::host(),
+    })
 }
 
 pub fn run(o: &RunOptions) -> Result<ExitCode> {
@@ -438,20 +502,33 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
     // A bare loop on absolute 1 ms deadlines beside the nodes, like cyclictest: what the
     // operating system gives, to compare the stack's figures with.
     let baseline_stop = Arc::new(AtomicBool::new(false));
+    let perm = probe_realtime(o);
     let baseline = (o.mode == Mode::Realtime).then(|| {
         let stop = baseline_stop.clone();
         let period = (setup.file.t_m_s * 1e9) as u64;
+        let plan = perm
+            .as_ref()
+            .map_or_else(Plan::default, |p| plan("baseline", o.rt, o.placement, p));
         std::thread::spawn(move || -> Option<serde_json::Value> {
             let mut stats = transport::LoopStats::new("baseline").ok()?;
-            launcher::node::realtime_setup("baseline");
+            transport::deadline::tighten_timer_slack();
+            rt_sched::apply("baseline", &plan);
+            let sched = rt_sched::describe();
             let mut next = transport::deadline::now_ns() + period;
             while !stop.load(Ordering::Relaxed) {
                 transport::deadline::sleep_until(next);
                 let woke = transport::deadline::now_ns();
-                stats.cycle(next, woke, transport::deadline::now_ns(), period);
-                next += period;
+                let done = transport::deadline::now_ns();
+                stats.cycle(next, woke, done, period);
+                let skipped;
+                (next, skipped) = transport::deadline::skip_missed(next + period, period, done);
+                stats.skip(skipped);
             }
-            Some(stats.to_json())
+            let mut v = stats.to_json();
+            if let Some(obj) = v.as_object_mut() {
+                obj.insert("sched".into(), sched);
+            }
+            Some(v)
         })
     });
     let (tx, rx) = mpsc::channel();
@@ -465,7 +542,8 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
         supervision: bus.publisher::<messages::Supervision>()?,
         start: Instant::now(),
     };
-    let result = supervise(o, out, &setup, &mut w);
+    let result = supervise(o, out, &setup, &mut w, perm.as_ref());
+    rt_sched::reset();
     let Watch {
         mut nodes,
         logs,
@@ -612,6 +690,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
     if let Some(obj) = summary.as_object_mut() {
         obj.insert("mode".into(), json!(format!("{:?}", o.mode).to_lowercase()));
         obj.insert("timing".into(), Value::Object(timing.clone()));
+        obj.insert("scheduling".into(), scheduling_report(o, perm.as_ref()));
         obj.insert(
             "invocation".into(),
             launcher::provenance::invocation(
@@ -673,8 +752,8 @@ fn timing_table(timing: &serde_json::Map<String, Value>) -> Vec<String> {
     let mut head = format!("{:<10} {:>8}", "loop", "cycles");
     let mut sub = format!("{:<10} {:>8}", "", "");
     if deadlines {
-        head.push_str(&format!(" {:>7}", "misses"));
-        sub.push_str(&format!(" {:>7}", ""));
+        head.push_str(&format!(" {:>7} {:>7}", "misses", "skipped"));
+        sub.push_str(&format!(" {:>7} {:>7}", "", ""));
     }
     for (_, title) in &groups {
         head.push_str(&format!(" | {:<20}", format!("{title} (us)")));
@@ -696,8 +775,9 @@ fn timing_table(timing: &serde_json::Map<String, Value>) -> Vec<String> {
         let mut row = format!("{name:<10} {:>8}", v["cycles"].as_u64().unwrap_or(0));
         if deadlines {
             row.push_str(&format!(
-                " {:>7}",
-                v["deadline_misses"].as_u64().unwrap_or(0)
+                " {:>7} {:>7}",
+                v["deadline_misses"].as_u64().unwrap_or(0),
+                v["skipped_periods"].as_u64().unwrap_or(0)
             ));
         }
         for (key, _) in &groups {

@@ -137,8 +137,13 @@ const CASES: &[Case] = &[
     },
     Case {
         name: "zero stale periods",
-        input: Input::Edit("stale_periods = 20", "stale_periods = 0"),
+        input: Input::Edit("\nstale_periods = 80", "\nstale_periods = 0"),
         expect: &["`watchdog.stale_periods`", "at least 1"],
+    },
+    Case {
+        name: "zero base stale periods",
+        input: Input::Edit("base_stale_periods = 20", "base_stale_periods = 0"),
+        expect: &["`watchdog.base_stale_periods`", "at least 1"],
     },
     Case {
         name: "period below a microsecond",

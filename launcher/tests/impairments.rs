@@ -128,9 +128,9 @@ fn an_outage_of_the_arm_commands_puts_the_arm_in_its_safe_state() {
     let e = &events[0];
     assert_eq!(e["input"], "arm");
     assert_eq!(e["reason"], "stale");
-    // The last message before the outage was sent in period 999; stale after 20 periods
-    // without news: the safe state acts from period 1020.
-    assert_eq!(e["tick"], 1020);
+    // The last message before the outage was sent in period 999; stale after 80 periods
+    // without news: the safe state acts from period 1080.
+    assert_eq!(e["tick"], 1080);
     assert_eq!(
         s["inputs"]["channels"]["arm_to_plant"]["in_outage"].as_u64(),
         Some(200)
@@ -146,9 +146,9 @@ fn an_outage_of_the_arm_commands_puts_the_arm_in_its_safe_state() {
         .skip(1)
         .map(|l| l.split(',').collect())
         .collect();
-    assert_eq!(rows[1019][mask], "0");
-    assert_eq!(rows[1020][mask], "1");
-    assert_eq!(rows[1019][age], "20");
+    assert_eq!(rows[1079][mask], "0");
+    assert_eq!(rows[1080][mask], "1");
+    assert_eq!(rows[1079][age], "80");
     assert_eq!(rows.last().unwrap()[mask], "1", "latched");
     let _ = std::fs::remove_dir_all(&out);
 }

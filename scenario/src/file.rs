@@ -88,12 +88,20 @@ pub struct Initial {
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Watchdog {
-    /// An input is stale after this many periods without a fresh message, counted in the
-    /// sender's periods, on top of the channels' configured delay and jitter (so a 2 Hz base
-    /// command is stale after `stale_periods * T_b`). 20 by default: this 2-core VM has shown
-    /// single wake-ups 13 ms late, and a real-time run should not trip on those. A node that
-    /// dies is caught faster, by the launcher's supervision, whatever this says.
+    /// The arm's and the observer's commands (sent every `T_m`) are stale after this many
+    /// periods `T_m` without a fresh message, on top of the channels' configured delay and
+    /// jitter. 80 by default: a node stalled for 20 ms leaves the plant about 22 periods
+    /// without its command (the stall, then its next period and the plant's), which must not
+    /// latch, with 58 ms to spare for host stalls (this loaded 2-core VM has shown single
+    /// stalls of 30 to 130 ms); a stall of 100 ms leaves at least 100 and always latches. A
+    /// hold of that length is harmless in itself (`launcher sim` with 200 ms outages of the arm
+    /// or the PC commands ends where it ends without them): the limit is there to catch a hung
+    /// node. A node that dies is caught faster, by the launcher's supervision.
     pub stale_periods: u32,
+    /// The base controller's command (sent every `T_b`) is stale after this many periods
+    /// `T_b` without a fresh one (20: 10 s at 2 Hz), so that a lost message or a late update
+    /// is held, not latched.
+    pub base_stale_periods: u32,
     /// What replaces a stale or dead input (latched until the end of the run).
     pub safe_state: SafeState,
 }
@@ -101,7 +109,8 @@ pub struct Watchdog {
 impl Default for Watchdog {
     fn default() -> Self {
         Self {
-            stale_periods: 20,
+            stale_periods: 80,
+            base_stale_periods: 20,
             safe_state: SafeState::default(),
         }
     }

@@ -63,6 +63,7 @@ fn main() -> Result<()> {
     let mut stats = LoopStats::new("plant")?;
     let start = Instant::now();
     let mut k = 0;
+    let mut sched = None;
     match shell.args.mode {
         Mode::Lockstep => {
             shell.pin_lockstep("plant");
@@ -116,6 +117,7 @@ fn main() -> Result<()> {
         }
         Mode::Realtime => {
             launcher::node::realtime_setup("plant");
+            sched = Some(launcher::rt_sched::describe());
             // With `--trigger state` the arm and the observer answer the plant's event.
             let wake = match shell.args.trigger {
                 Trigger::State => Some((bus.notifier(Wake::Arm)?, bus.notifier(Wake::Passivity)?)),
@@ -123,7 +125,11 @@ fn main() -> Result<()> {
             };
             shell.ready("plant");
             let period = (setup.file.t_m_s * 1e9) as u64;
-            let mut next = deadline::aligned_start(period, 0) - period;
+            // Period 0 starts on the base controller's grid (a multiple of T_b of the
+            // monotonic clock), so that its updates fall on periods 0, n, 2n, ... as in
+            // `launcher sim`, not at whatever phase the run happened to start.
+            let t_b = (setup.file.t_b_s * 1e9) as u64;
+            let mut next = deadline::aligned_start(t_b, 0) - period;
             deadline::sleep_until(next);
             while k < setup.ticks && !shell.stopped() {
                 let mut state = plant.message();
@@ -147,6 +153,33 @@ fn main() -> Result<()> {
                 }
                 stats.cycle(next, woke, deadline::now_ns(), period);
                 report_progress(k);
+                // Woken a whole period or more late (the host or this process stalled): the
+                // robot did not wait. Each period whose window has gone by is integrated under
+                // what the plant holds, through the watchdog (which replaces a command held
+                // past its limit by the safe state), and recorded, but not published: no
+                // controller could answer it any more. Then the loop goes on from the current
+                // period, on its grid.
+                loop {
+                    let now = deadline::now_ns();
+                    if k >= setup.ticks || now < next + period {
+                        break;
+                    }
+                    next += period;
+                    let state = plant.message();
+                    let taken = inputs.take(&state, now, &mut stats)?;
+                    k += 1;
+                    trip = close_period(
+                        setup, &mut plant, &mut maker, &mut files, state, &inputs, &taken,
+                    )?;
+                    stats.skip(1);
+                    report_progress(k);
+                    if trip.is_some() {
+                        break;
+                    }
+                }
+                if trip.is_some() {
+                    break;
+                }
             }
         }
     }
@@ -165,7 +198,11 @@ fn main() -> Result<()> {
         .finish(setup, end, wall, Some(("inputs", inputs.report())))
         .with_context(|| format!("{}: writing the run's files", shell.args.out.display()))?;
     tracing::info!(ticks = k, wall_s = wall, "done");
-    println!("timing {}", stats.to_json());
+    let mut timing = stats.to_json();
+    if let (Some(obj), Some(sched)) = (timing.as_object_mut(), sched) {
+        obj.insert("sched".into(), sched);
+    }
+    println!("timing {timing}");
     println!("done {k}");
     Ok(())
 }
