@@ -74,7 +74,11 @@ fn bench(c: &mut Criterion) {
 
     // One prediction per period: ten RK4 steps of the paper robot under the commands in flight.
     let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/satellite_lwr.urdf");
-    let model = model::Model::from_urdf_file(urdf, &model::ModelOptions::default()).unwrap();
+    let model = model::Model::from_urdf_file(
+        urdf,
+        &model::ModelOptions::accepting(&[model::PAPER_LINK_4]),
+    )
+    .unwrap();
     let mut measured =
         plant::PlantUnit::new(model.clone(), plant::PlantState::rest(&model), 1e-3, true).message();
     measured.q = [0.0, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0];

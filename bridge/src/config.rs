@@ -32,6 +32,15 @@ pub struct BridgeConfig {
     /// as the scenario's model, which the controllers and the predictor use: a model error to
     /// test the prediction against. 1 in normal use.
     pub emulator_mass_scale: f64,
+    /// How long the bridge waits for the robot's first state (s) before it gives up (the
+    /// launcher waits 20 s for every node to report ready).
+    pub startup_timeout_s: f64,
+    /// How far the robot's first state may be from the scenario's `[initial]`: joint angles and
+    /// the base's rotation angle (rad), base position (m), every rate (rad/s or m/s). Beyond, the
+    /// bridge stops the robot and refuses to start, naming each difference.
+    pub start_tolerance_rad: f64,
+    pub start_tolerance_m: f64,
+    pub start_tolerance_rate: f64,
 }
 
 /// The bridge's delay compensation ([`BridgeConfig::prediction`]).
@@ -55,6 +64,10 @@ impl Default for BridgeConfig {
             prediction: Prediction::Model,
             max_prediction_periods: 50,
             emulator_mass_scale: 1.0,
+            startup_timeout_s: 10.0,
+            start_tolerance_rad: 0.01,
+            start_tolerance_m: 0.01,
+            start_tolerance_rate: 0.01,
         }
     }
 }
@@ -96,6 +109,21 @@ impl BridgeConfig {
         if !(k.is_finite() && k > 0.0) {
             return Err(format!("`emulator_mass_scale` must be positive, got {k}"));
         }
+        let s = self.startup_timeout_s;
+        if !(s.is_finite() && s > 0.0 && s <= 15.0) {
+            return Err(format!(
+                "`startup_timeout_s` must be within 0 and 15 s (the launcher waits 20 s for the bridge), got {s}"
+            ));
+        }
+        for (key, v) in [
+            ("start_tolerance_rad", self.start_tolerance_rad),
+            ("start_tolerance_m", self.start_tolerance_m),
+            ("start_tolerance_rate", self.start_tolerance_rate),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("`{key}` must be finite and >= 0, got {v}"));
+            }
+        }
         if self.bridge_addr == self.hardware_addr {
             return Err("`hardware_addr` must differ from `bridge_addr`".into());
         }
@@ -111,6 +139,15 @@ impl BridgeConfig {
         match ms {
             Some(ms) => (ms * 1e6) as u64,
             None => (self.link_delay_s * 1e9) as u64,
+        }
+    }
+
+    /// The start-state tolerances ([`crate::StartTolerance`]).
+    pub fn start_tolerance(&self) -> crate::StartTolerance {
+        crate::StartTolerance {
+            angle_rad: self.start_tolerance_rad,
+            position_m: self.start_tolerance_m,
+            rate: self.start_tolerance_rate,
         }
     }
 

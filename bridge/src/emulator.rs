@@ -5,10 +5,11 @@
 //! Until the first command arrives it holds still (powered, brakes on: no time passes for the
 //! dynamics, so the run starts where the scenario says whenever the bridge comes up). When
 //! commands stop for the configured number of periods, the link watchdog hands the actuators
-//! to the plant's [`SafeState`] (joint damping, base damping hold) until commands resume.
+//! to the plant's [`SafeState`] (joint damping, base damping hold) until commands resume. A stop
+//! packet hands them to the safe state at once and for good (until the emulator restarts).
 
 use crate::link_watchdog::{LinkHealth, LinkWatchdog};
-use crate::wire::{CommandMsg, STATUS_SAFE, STATUS_WAITING, StateMsg};
+use crate::wire::{CommandMsg, STATUS_SAFE, STATUS_STOPPED, STATUS_WAITING, StateMsg, StopMsg};
 use messages::{ArmCommand, BaseCommand, PcCommand};
 use plant::{PlantUnit, SafeState};
 
@@ -19,6 +20,10 @@ pub struct Emulator {
     held: CommandMsg,
     /// What the actuators applied over the last period.
     applied: CommandMsg,
+    /// The stop packet obeyed, if one came, and the robot's tick when it came.
+    stopped: Option<(StopMsg, u64)>,
+    /// Largest joint torque applied, per joint (N m).
+    max_abs_tau: [f64; 7],
 }
 
 impl Emulator {
@@ -37,29 +42,55 @@ impl Emulator {
             watchdog: LinkWatchdog::new(command_timeout_periods),
             held: CommandMsg::default(),
             applied: CommandMsg::default(),
+            stopped: None,
+            max_abs_tau: [0.0; 7],
         }
+    }
+
+    /// A stop packet: the safe state from the next period on, for good; commands that come
+    /// later are ignored. A second stop changes nothing.
+    pub fn stop(&mut self, msg: &StopMsg) {
+        if self.stopped.is_none() {
+            self.stopped = Some((*msg, self.plant.tick()));
+        }
+    }
+
+    /// The stop obeyed, if any, with the tick it came at.
+    pub fn stopped(&self) -> Option<(StopMsg, u64)> {
+        self.stopped
+    }
+
+    /// Largest joint torque applied so far, per joint (N m).
+    pub fn max_abs_tau(&self) -> [f64; 7] {
+        self.max_abs_tau
     }
 
     /// The state to report now.
     pub fn state(&self) -> StateMsg {
-        let status = match self.watchdog.health() {
-            LinkHealth::Waiting => STATUS_WAITING,
-            LinkHealth::Alive => 0,
-            LinkHealth::Lost => STATUS_SAFE,
+        let status = match (self.watchdog.health(), self.stopped) {
+            (LinkHealth::Waiting, None) => STATUS_WAITING,
+            (LinkHealth::Waiting, Some(_)) => STATUS_WAITING | STATUS_STOPPED,
+            (_, Some(_)) => STATUS_SAFE | STATUS_STOPPED,
+            (LinkHealth::Alive, None) => 0,
+            (LinkHealth::Lost, None) => STATUS_SAFE,
         };
         StateMsg::from_plant(&self.plant.message(), status)
     }
 
-    /// One period: `newest` is the newest valid command that arrived in it, if any.
+    /// One period: `newest` is the newest valid command that arrived in it, if any. Stopped,
+    /// the robot ignores it: the safe state acts (or, stopped before its first command, it
+    /// keeps holding still).
     pub fn period(&mut self, newest: Option<&CommandMsg>) -> LinkHealth {
+        let newest = if self.stopped.is_some() { None } else { newest };
         if let Some(c) = newest {
             self.held = *c;
         }
         let health = self.watchdog.observe(newest.is_some());
+        let safe = self.stopped.is_some() || health == LinkHealth::Lost;
         let cmd = match health {
             LinkHealth::Waiting => return health,
-            LinkHealth::Alive => self.held,
-            LinkHealth::Lost => {
+            LinkHealth::Alive if !safe => self.held,
+            _ => {
                 let s = self.plant.message();
                 CommandMsg {
                     arm_state_tick: s.tick,
@@ -71,6 +102,9 @@ impl Emulator {
             }
         };
         actuate(&mut self.plant, &cmd);
+        for (m, t) in self.max_abs_tau.iter_mut().zip(&cmd.tau) {
+            *m = m.max(t.abs());
+        }
         self.applied = cmd;
         self.plant.step();
         health

@@ -12,20 +12,26 @@
 mod config;
 mod delay_queue;
 mod emulator;
+mod limits;
 mod link;
 mod link_watchdog;
 mod predictor;
+mod robot_phase;
 mod sequence;
+mod start_pose;
 pub mod wire;
 
 pub use config::{BridgeConfig, LINK_DELAY_ENV, Prediction};
 pub use delay_queue::DelayQueue;
 pub use emulator::Emulator;
+pub use limits::{LimitCounts, Limits};
 pub use link::{Gate, Link, LinkCounts};
 pub use link_watchdog::{LinkHealth, LinkWatchdog};
 pub use predictor::{PredictError, PredictionStats, Predictor};
+pub use robot_phase::{PhaseStats, RobotPhase};
 pub use sequence::{SeqTracker, WINDOW};
-pub use wire::{CommandMsg, Kind, Packet, Payload, StateMsg, WireError};
+pub use start_pose::{StartTolerance, start_differences};
+pub use wire::{CommandMsg, Kind, Packet, Payload, StateMsg, StopMsg, StopReason, WireError};
 
 /// When in each period `T_m` of the bus's grid (percent) the bridge looks for new commands and
 /// sends them if any came since its last send: first after the arm (20 %) and the observer and

@@ -119,7 +119,7 @@ impl Gate {
             return Err(WireError::WrongSource);
         }
         let p = wire::decode(bytes)?;
-        if p.payload.kind() != self.expect {
+        if !self.expect.takes(p.payload.kind()) {
             return Err(WireError::WrongKind {
                 got: p.payload.kind(),
             });
@@ -178,13 +178,19 @@ impl Link {
     /// `now_ns + delay` (on a later [`Link::flush`]). Failures are counted, not returned: a
     /// lost datagram is what the protocol is built to survive.
     pub fn send(&mut self, payload: Payload, now_ns: u64) {
+        self.send_stamped(payload, now_ns, now_ns);
+    }
+
+    /// [`Link::send`] stamped `stamp_ns` on the sender's own clock (a robot's, of any epoch),
+    /// where `now_ns` is the host's monotonic clock that the added delay runs on.
+    pub fn send_stamped(&mut self, payload: Payload, stamp_ns: u64, now_ns: u64) {
         self.tx_seq += 1;
         let packet = Packet {
             header: Header {
                 magic: wire::MAGIC,
                 version: wire::VERSION,
                 seq: self.tx_seq,
-                send_ns: now_ns,
+                send_ns: stamp_ns,
                 echo_send_ns: self.gate.last_send_ns,
                 echo_recv_ns: self.gate.last_recv_ns,
             },

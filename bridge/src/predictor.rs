@@ -288,7 +288,11 @@ mod tests {
 
     fn robot() -> (model::Model, plant::PlantState) {
         let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/satellite_lwr.urdf");
-        let model = model::Model::from_urdf_file(urdf, &model::ModelOptions::default()).unwrap();
+        let model = model::Model::from_urdf_file(
+            urdf,
+            &model::ModelOptions::accepting(&[model::PAPER_LINK_4]),
+        )
+        .unwrap();
         let mut s = plant::PlantState::rest(&model);
         s.cfg
             .q

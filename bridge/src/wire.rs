@@ -14,7 +14,7 @@
 //! | 14 | 8 | `send_ns`: the sender's clock when it produced the packet (ns) |
 //! | 22 | 8 | `echo_send_ns`: `send_ns` of the newest packet the sender accepted from its peer |
 //! | 30 | 8 | `echo_recv_ns`: the sender's clock when it received that packet (ns) |
-//! | 38 | 4 | payload kind: 0 = [`StateMsg`], 1 = [`CommandMsg`] |
+//! | 38 | 4 | payload kind: 0 = [`StateMsg`], 1 = [`CommandMsg`], 2 = [`StopMsg`] |
 //! | 42 | n | the payload, its fields in order, `u64`/`u32` and `f64` little endian |
 //! | 42 + n | 4 | CRC-32 (IEEE) of bytes `0 .. 42 + n` |
 //!
@@ -29,8 +29,9 @@ use serde::{Deserialize, Serialize};
 
 /// "SBRG" read as a little-endian `u32`: the first four bytes of every packet are `S B R G`.
 pub const MAGIC: u32 = u32::from_le_bytes(*b"SBRG");
-/// Bumped on any change of layout or meaning; a peer of another version is rejected.
-pub const VERSION: u16 = 1;
+/// Bumped on any change of layout or meaning; a peer of another version is rejected. Version 2
+/// added the stop packet ([`StopMsg`]) and the [`STATUS_STOPPED`] bit.
+pub const VERSION: u16 = 2;
 /// Header plus payload kind: where the payload starts.
 pub const HEADER_LEN: usize = 42;
 const CRC_LEN: usize = 4;
@@ -40,6 +41,8 @@ pub const MIN_LEN: usize = HEADER_LEN + CRC_LEN;
 pub const STATE_LEN: usize = HEADER_LEN + StateMsg::LEN + CRC_LEN;
 /// Exact length of a command packet.
 pub const COMMAND_LEN: usize = HEADER_LEN + CommandMsg::LEN + CRC_LEN;
+/// Exact length of a stop packet.
+pub const STOP_LEN: usize = HEADER_LEN + StopMsg::LEN + CRC_LEN;
 /// The largest packet of this version; a receive buffer one byte longer detects oversized
 /// datagrams (the kernel truncates to the buffer).
 pub const MAX_LEN: usize = if STATE_LEN > COMMAND_LEN {
@@ -53,6 +56,9 @@ pub const MAX_LEN: usize = if STATE_LEN > COMMAND_LEN {
 pub const STATUS_SAFE: u32 = 1;
 /// Status bit: no command received yet since power-up; the robot holds still.
 pub const STATUS_WAITING: u32 = 2;
+/// Status bit: a stop packet arrived; the robot holds its safe state (with [`STATUS_SAFE`])
+/// and ignores commands until it is reset. A state with this bit acknowledges the stop.
+pub const STATUS_STOPPED: u32 = 4;
 
 /// The robot's measured state, hardware to bridge, once per `T_m`. World frame, SI units, the
 /// conventions of `messages::PlantState` (which this maps onto one to one).
@@ -167,6 +173,65 @@ impl CommandMsg {
     }
 }
 
+/// Why the bridge stopped the robot ([`StopMsg::reason`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    /// The run reached its last period.
+    Finished,
+    /// The divergence guard tripped.
+    Guard,
+    /// The run was interrupted (SIGINT or SIGTERM to the bridge: Ctrl-C, or the launcher
+    /// stopping the run).
+    Interrupted,
+    /// A controller died (the launcher said so) and the run was stopped.
+    ControllerDied,
+    /// The bridge failed (the robot silent too long, a start state off the scenario's, the
+    /// delay compensation out of its range, an I/O error).
+    Failed,
+}
+
+impl StopReason {
+    /// The code on the wire.
+    pub fn code(self) -> u32 {
+        match self {
+            StopReason::Finished => 1,
+            StopReason::Guard => 2,
+            StopReason::Interrupted => 3,
+            StopReason::ControllerDied => 4,
+            StopReason::Failed => 5,
+        }
+    }
+
+    /// The reason of a code on the wire (`None` for an unknown one: still a stop).
+    pub fn from_code(c: u32) -> Option<Self> {
+        [
+            StopReason::Finished,
+            StopReason::Guard,
+            StopReason::Interrupted,
+            StopReason::ControllerDied,
+            StopReason::Failed,
+        ]
+        .into_iter()
+        .find(|r| r.code() == c)
+    }
+}
+
+/// Stop, bridge to hardware: go to the safe state now and stay there, whatever commands come
+/// later, until reset. Sent at every end of a run the bridge lives through.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct StopMsg {
+    /// [`StopReason::code`]; informative only: every stop is obeyed the same way.
+    pub reason: u32,
+    /// Tick of the newest state the bridge received (0 if none).
+    pub last_tick: u64,
+}
+
+impl StopMsg {
+    /// Encoded size: `reason`, `last_tick`.
+    pub const LEN: usize = 4 + 8;
+}
+
 /// The header of every packet (see the module table).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Header {
@@ -194,11 +259,12 @@ impl Header {
     }
 }
 
-/// The two payloads; the variant index is the kind field.
+/// The payloads; the variant index is the kind field.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Payload {
     State(StateMsg),
     Command(CommandMsg),
+    Stop(StopMsg),
 }
 
 impl Payload {
@@ -206,6 +272,7 @@ impl Payload {
         match self {
             Payload::State(_) => Kind::State,
             Payload::Command(_) => Kind::Command,
+            Payload::Stop(_) => Kind::Stop,
         }
     }
 }
@@ -215,6 +282,18 @@ impl Payload {
 pub enum Kind {
     State,
     Command,
+    Stop,
+}
+
+impl Kind {
+    /// Whether a receiver that expects `self` takes a packet of kind `got`: the hardware
+    /// (expecting commands) takes commands and stops, the bridge takes states.
+    pub fn takes(self, got: Kind) -> bool {
+        match self {
+            Kind::State => got == Kind::State,
+            Kind::Command | Kind::Stop => got != Kind::State,
+        }
+    }
 }
 
 /// One decoded packet.
@@ -306,6 +385,7 @@ pub fn decode(bytes: &[u8]) -> Result<Packet, WireError> {
     let finite = match &packet.payload {
         Payload::State(s) => s.is_finite(),
         Payload::Command(c) => c.is_finite(),
+        Payload::Stop(_) => true,
     };
     if !finite {
         return Err(WireError::NonFinite);
@@ -384,11 +464,19 @@ mod tests {
 
     #[test]
     fn round_trip_at_the_documented_lengths_and_offsets() {
-        for p in [state_packet(42), command_packet()] {
+        let stop = Packet {
+            payload: Payload::Stop(StopMsg {
+                reason: StopReason::Guard.code(),
+                last_tick: 77,
+            }),
+            ..command_packet()
+        };
+        for p in [state_packet(42), command_packet(), stop] {
             let b = encoded(&p);
-            let expected = match p.payload {
-                Payload::State(_) => STATE_LEN,
-                Payload::Command(_) => COMMAND_LEN,
+            let (expected, kind) = match p.payload {
+                Payload::State(_) => (STATE_LEN, 0),
+                Payload::Command(_) => (COMMAND_LEN, 1),
+                Payload::Stop(_) => (STOP_LEN, 2),
             };
             assert_eq!(b.len(), expected);
             assert_eq!(&b[..4], b"SBRG");
@@ -397,12 +485,16 @@ mod tests {
                 u64::from_le_bytes(b[6..14].try_into().unwrap()),
                 p.header.seq
             );
-            let kind = u32::from_le_bytes(b[38..42].try_into().unwrap());
-            assert_eq!(kind, if expected == STATE_LEN { 0 } else { 1 });
+            assert_eq!(u32::from_le_bytes(b[38..42].try_into().unwrap()), kind);
             assert_eq!(decode(&b).unwrap(), p);
         }
         assert_eq!(STATE_LEN, 330);
         assert_eq!(COMMAND_LEN, 214);
+        assert_eq!(STOP_LEN, 58);
+        for r in [1, 2, 3, 4, 5] {
+            assert_eq!(StopReason::from_code(r).map(StopReason::code), Some(r));
+        }
+        assert_eq!(StopReason::from_code(0), None);
     }
 
     #[test]
@@ -437,8 +529,8 @@ mod tests {
         b[0] = b'X';
         assert!(matches!(decode(&b), Err(WireError::BadMagic { .. })));
         let mut b = encoded(&state_packet(1));
-        b[4..6].copy_from_slice(&2u16.to_le_bytes());
-        assert_eq!(decode(&b), Err(WireError::BadVersion { got: 2 }));
+        b[4..6].copy_from_slice(&1u16.to_le_bytes());
+        assert_eq!(decode(&b), Err(WireError::BadVersion { got: 1 }));
     }
 
     #[test]

@@ -54,7 +54,9 @@ fn packet() -> impl Strategy<Value = Packet> {
         any::<[u64; 4]>(),
         prop_oneof![
             state_msg().prop_map(Payload::State),
-            command_msg().prop_map(Payload::Command)
+            command_msg().prop_map(Payload::Command),
+            (any::<u32>(), any::<u64>())
+                .prop_map(|(reason, last_tick)| Payload::Stop(wire::StopMsg { reason, last_tick }))
         ],
     )
         .prop_map(|([seq, a, b, c], payload)| Packet {

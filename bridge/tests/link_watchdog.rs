@@ -3,8 +3,8 @@
 
 #![allow(clippy::unwrap_used)]
 
-use bridge::wire::{STATUS_SAFE, STATUS_WAITING};
-use bridge::{CommandMsg, Emulator, LinkHealth};
+use bridge::wire::{STATUS_SAFE, STATUS_STOPPED, STATUS_WAITING};
+use bridge::{CommandMsg, Emulator, LinkHealth, StopMsg, StopReason};
 use model::{Model, ModelOptions};
 use plant::{PlantState, SafeState};
 
@@ -19,7 +19,7 @@ fn emulator() -> Emulator {
     let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/satellite_lwr.urdf");
     let options = ModelOptions {
         ee_link: Some("lwr_ee".into()),
-        ..Default::default()
+        ..ModelOptions::accepting(&[model::PAPER_LINK_4])
     };
     let model = Model::from_urdf_file(std::path::Path::new(urdf), &options).unwrap();
     let initial = PlantState::rest(&model);
@@ -75,4 +75,57 @@ fn stops_obeying_within_the_timeout_and_resumes_on_commands() {
     assert_eq!(e.period(Some(&cmd)), LinkHealth::Alive);
     assert_eq!(e.applied(), &cmd);
     assert_eq!(e.state().status, 0);
+}
+
+#[test]
+fn a_stop_packet_is_obeyed_at_once_and_for_good() {
+    let mut e = emulator();
+    let cmd = CommandMsg {
+        tau: [2.0, -1.0, 0.5, 1.0, 0.0, 0.3, -0.2],
+        base_wrench: [5.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+        ..CommandMsg::default()
+    };
+    for _ in 0..20 {
+        e.period(Some(&cmd));
+    }
+    let stop = StopMsg {
+        reason: StopReason::Guard.code(),
+        last_tick: 19,
+    };
+    e.stop(&stop);
+    // The very next period applies the safe state, although a command came in it, and so do
+    // all later ones (ignored commands count as silence for the watchdog).
+    for _ in 0..10 {
+        let before = e.plant().message();
+        e.period(Some(&cmd));
+        assert_eq!(e.applied().tau, safe().arm_command(&before).tau);
+        assert_eq!(
+            e.applied().base_wrench,
+            safe().base_command(&before).wrench()
+        );
+        assert_eq!(e.state().status, STATUS_SAFE | STATUS_STOPPED);
+    }
+    assert_eq!(e.stopped().map(|(s, tick)| (s, tick)), Some((stop, 20)));
+    // A second stop keeps the first.
+    e.stop(&StopMsg::default());
+    assert_eq!(e.stopped().map(|(s, _)| s), Some(stop));
+}
+
+#[test]
+fn a_stop_before_the_first_command_keeps_the_robot_still() {
+    let mut e = emulator();
+    e.stop(&StopMsg {
+        reason: StopReason::Failed.code(),
+        last_tick: 0,
+    });
+    let cmd = CommandMsg {
+        tau: [5.0; 7],
+        ..CommandMsg::default()
+    };
+    for _ in 0..10 {
+        assert_eq!(e.period(Some(&cmd)), LinkHealth::Waiting);
+    }
+    assert_eq!(e.state().tick, 0);
+    assert_eq!(e.state().status, STATUS_WAITING | STATUS_STOPPED);
+    assert_eq!(e.max_abs_tau(), [0.0; 7]);
 }

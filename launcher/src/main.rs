@@ -63,6 +63,11 @@ enum Command {
         /// overrides the scenario's `bridge.link_delay_s`.
         #[arg(long)]
         link_delay_ms: Option<f64>,
+        /// With --plant bridge: an external robot at this address (it receives the commands
+        /// there and sends its states from there) instead of the emulator; overrides the
+        /// scenario's `bridge.hardware_addr`.
+        #[arg(long, value_name = "ADDR:PORT")]
+        robot: Option<std::net::SocketAddr>,
     },
     /// Run a scenario in one process on virtual time (same schedule as the nodes).
     Sim {
@@ -129,7 +134,13 @@ fn run(command: Command) -> Result<ExitCode> {
             plant,
             link_delay_ms,
             cpu,
+            robot,
         } => {
+            if robot.is_some() && plant != run_command::PlantSide::Bridge {
+                anyhow::bail!(
+                    "--robot needs --plant bridge (the robot takes the plant's place behind the bridge)"
+                );
+            }
             if let Some(ms) = link_delay_ms {
                 if !(ms.is_finite() && (0.0..=1000.0).contains(&ms)) {
                     anyhow::bail!("--link-delay-ms must be within 0 and 1000, got {ms}");
@@ -146,6 +157,7 @@ fn run(command: Command) -> Result<ExitCode> {
                 impair: &impair,
                 trigger,
                 plant,
+                robot,
                 cpu: match mode {
                     launcher::node::Mode::Lockstep => cpu.or_else(launcher::node::last_allowed_cpu),
                     launcher::node::Mode::Realtime => None,

@@ -113,7 +113,12 @@ pub const POLL: Duration = Duration::from_millis(100);
 
 impl NodeShell {
     pub fn start(name: &str) -> Result<NodeShell> {
-        let args = NodeArgs::parse();
+        Self::start_with(name, NodeArgs::parse())
+    }
+
+    /// [`NodeShell::start`] with arguments parsed by the node (one with flags of its own, which
+    /// flattens [`NodeArgs`] into them).
+    pub fn start_with(name: &str, args: NodeArgs) -> Result<NodeShell> {
         let filter = tracing_subscriber::EnvFilter::try_from_default_env()
             .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info"));
         tracing_subscriber::fmt()

@@ -36,11 +36,15 @@ pub enum PlantSide {
 /// [`NODES`] for `plant`: with the bridge, the emulator (the robot) starts first and the
 /// bridge, which reports ready once the robot answers, stands in as "plant" for the supervisor
 /// (its end ends the run, it is stopped first).
-fn node_list(plant: PlantSide) -> Vec<(&'static str, &'static str)> {
+/// With `--robot` (an external robot) there is no emulator.
+fn node_list(plant: PlantSide, external_robot: bool) -> Vec<(&'static str, &'static str)> {
     let mut v = NODES.to_vec();
     if plant == PlantSide::Bridge {
         v.retain(|(name, _)| *name != "plant");
-        v.extend([("emulator", "emulator_node"), ("plant", "bridge_node")]);
+        if !external_robot {
+            v.push(("emulator", "emulator_node"));
+        }
+        v.push(("plant", "bridge_node"));
     }
     v
 }
@@ -145,6 +149,9 @@ fn spawn(name: &'static str, bin: &str, o: &RunOptions) -> Result<(Running, Chil
         launcher::node::Trigger::Deadline => "deadline",
         launcher::node::Trigger::State => "state",
     });
+    if let (Some(robot), "bridge_node") = (o.robot, bin) {
+        cmd.arg("--robot").arg(robot.to_string());
+    }
     cmd.stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::inherit());
@@ -251,6 +258,8 @@ pub struct RunOptions<'a> {
     pub plant: PlantSide,
     /// Lock-step: the CPU every node runs on.
     pub cpu: Option<usize>,
+    /// `--plant bridge` with an external robot at this address instead of the emulator.
+    pub robot: Option<std::net::SocketAddr>,
 }
 
 pub fn run(o: &RunOptions) -> Result<ExitCode> {
@@ -264,6 +273,12 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
         ..
     } = *o;
     let setup = Setup::load_with(scenario, impair)?;
+    for w in &setup.model.nonphysical_inertia {
+        tracing::warn!(
+            "{}: {w}; loaded as `accept_nonphysical_inertia` asks",
+            scenario.display()
+        );
+    }
     // Before any shared memory or process: a run that cannot write its recording is refused.
     check_output_folder(out)?;
     let config = transport::run_config(prefix)?;
@@ -318,7 +333,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
     let mut failure = None;
     let failure = &mut failure;
     let result = (|| -> Result<()> {
-        for (name, bin) in node_list(o.plant) {
+        for (name, bin) in node_list(o.plant, o.robot.is_some()) {
             let (running, stdout) = spawn(name, bin, o)?;
             nodes.push(running);
             forward(name, stdout, tx.clone(), (bar.clone(), setup.file.t_m_s));

@@ -14,6 +14,12 @@ use std::time::Instant;
 /// a successful run.
 pub fn sim(scenario: &Path, out: &Path, figures: bool, impair: &[String]) -> Result<ExitCode> {
     let setup = Setup::load_with(scenario, impair)?;
+    for w in &setup.model.nonphysical_inertia {
+        tracing::warn!(
+            "{}: {w}; loaded as `accept_nonphysical_inertia` asks",
+            scenario.display()
+        );
+    }
     let mut files = RunFiles::create(out, &setup).with_context(|| {
         format!(
             "--out {}: cannot create the output folder or write in it",

@@ -6,10 +6,11 @@
 
 mod support;
 use std::net::UdpSocket;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::path::Path;
+use std::process::Stdio;
 use std::time::{Duration, Instant};
-use support::{leftovers, prefix, repo, temp_dir};
+use support::bridge_kit::{final_errors, free_ports, launcher_in, node_pids, scenario, sim};
+use support::{leftovers, prefix, temp_dir};
 
 /// One run of this file at a time: each is a set of real-time processes, and on two cores a
 /// second set starting beside it (or the 60 s test's simulation) stalls its loops by several
@@ -20,76 +21,8 @@ fn machine() -> std::sync::MutexGuard<'static, ()> {
     MACHINE.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// Two loopback ports free right now.
-fn free_ports() -> (u16, u16) {
-    let a = UdpSocket::bind("127.0.0.1:0").unwrap();
-    let b = UdpSocket::bind("127.0.0.1:0").unwrap();
-    (
-        a.local_addr().unwrap().port(),
-        b.local_addr().unwrap().port(),
-    )
-}
-
-/// The paper scenario cut to `duration_s`, with its own ports and `extra` bridge keys.
-fn scenario(duration_s: f64, out: &Path, ports: (u16, u16), extra: &str) -> PathBuf {
-    let text = std::fs::read_to_string(repo().join("scenarios/paper_passivity.toml"))
-        .unwrap()
-        .replace("duration_s = 60.0", &format!("duration_s = {duration_s:?}"))
-        .replace("../robots/", &format!("{}/robots/", repo().display()));
-    let text = format!(
-        "{text}\n[bridge]\nbridge_addr = \"127.0.0.1:{}\"\nhardware_addr = \"127.0.0.1:{}\"\n{extra}\n",
-        ports.0, ports.1
-    );
-    let path = out.with_extension("toml");
-    std::fs::write(&path, text).unwrap();
-    path
-}
-
-fn launcher(scenario: &Path, out: &Path, prefix: &str) -> Command {
+fn launcher(scenario: &Path, out: &Path, prefix: &str) -> std::process::Command {
     launcher_in("realtime", scenario, out, prefix)
-}
-
-fn launcher_in(mode: &str, scenario: &Path, out: &Path, prefix: &str) -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_launcher"));
-    c.current_dir(repo())
-        .arg("run")
-        .arg(scenario)
-        .args(["--mode", mode, "--plant", "bridge", "--no-figures"])
-        .arg("--out")
-        .arg(out)
-        .arg("--prefix")
-        .arg(prefix);
-    c
-}
-
-/// `launcher sim` of `scenario` into `out`, to completion.
-fn sim(scenario: &Path, out: &Path) {
-    let s = Command::new(env!("CARGO_BIN_EXE_launcher"))
-        .arg("sim")
-        .arg(scenario)
-        .args(["--no-figures", "--out"])
-        .arg(out)
-        .output()
-        .unwrap();
-    assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
-}
-
-/// Pids of node processes named `bin` whose command line names `prefix`.
-fn node_pids(bin: &str, prefix: &str) -> Vec<i32> {
-    let mut pids = Vec::new();
-    for e in std::fs::read_dir("/proc").unwrap().flatten() {
-        let Ok(pid) = e.file_name().to_string_lossy().parse::<i32>() else {
-            continue;
-        };
-        let Ok(cmd) = std::fs::read(e.path().join("cmdline")) else {
-            continue;
-        };
-        let cmd = String::from_utf8_lossy(&cmd);
-        if cmd.contains(bin) && cmd.contains(prefix) {
-            pids.push(pid);
-        }
-    }
-    pids
 }
 
 #[test]
@@ -132,6 +65,15 @@ fn bridge_and_emulator_run_the_paper_scenario_on_its_events_and_garbage_never_ge
     assert!(link["accepted"].as_u64().unwrap() >= 2900, "{link}");
     assert!(link["wrong_source"].as_u64().unwrap() > 100, "{link}");
     assert!(summary["timing"]["emulator"]["cycles"].as_u64().unwrap() > 2900);
+    // The run's end stopped the robot, which said so.
+    let stop = &summary["inputs"]["stop"];
+    assert_eq!(stop["reason"], "finished", "{stop}");
+    assert_eq!(stop["acknowledged"], true, "{stop}");
+    assert_eq!(summary["timing"]["emulator"]["stop"]["reason"], "finished");
+    // The paper scenario stays within the URDF's joint limits.
+    let limits = &summary["inputs"]["limits"];
+    assert_eq!(limits["commands_limited"], 0, "{limits}");
+    assert!(limits["commands"].as_u64().unwrap() > 2900, "{limits}");
     // Each state the bridge published woke the arm (with no event it would wait forever).
     let arm = &summary["timing"]["arm_ctrl"];
     let answered = arm["cycles"].as_u64().unwrap() - arm["deadline_misses"].as_u64().unwrap();
@@ -186,6 +128,11 @@ fn a_silent_hardware_stops_the_run_with_a_named_error() {
     assert!(!status.success());
     assert!(stderr.contains("sent no valid state"), "{stderr}");
     assert!(out.join("summary.json").exists(), "the recording is kept");
+    // The bridge tried to stop the frozen robot; nothing could answer.
+    let stop = &support::summary(&out)["inputs"]["stop"];
+    assert_eq!(stop["reason"], "failed", "{stop}");
+    assert_eq!(stop["acknowledged"], false, "{stop}");
+    assert_eq!(stop["packets_sent"], 20, "{stop}");
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     assert!(node_pids("_node", &p).is_empty());
     let _ = std::fs::remove_dir_all(&out);
@@ -207,6 +154,9 @@ fn lockstep_through_the_wire_records_exactly_what_the_simulation_records() {
         a == b,
         "the recording through the wire differs from the simulation's"
     );
+    let stop = &support::summary(&run_out)["inputs"]["stop"];
+    assert_eq!(stop["reason"], "finished", "{stop}");
+    assert_eq!(stop["acknowledged"], true, "{stop}");
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     assert!(node_pids("_node", &p).is_empty());
     let _ = std::fs::remove_dir_all(&sim_out);
@@ -258,17 +208,6 @@ fn a_frozen_bridge_puts_the_robot_into_its_safe_state_until_commands_resume() {
     );
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     let _ = std::fs::remove_dir_all(&out);
-}
-
-/// End-effector and base position errors (m) at the end of a run.
-fn final_errors(summary: &serde_json::Value) -> [f64; 4] {
-    let f = |g: &str, k: &str| summary[g][k].as_f64().unwrap();
-    [
-        f("ee_error", "final_pos"),
-        f("ee_error", "final_rot"),
-        f("base_error", "final_pos"),
-        f("base_error", "final_rot"),
-    ]
 }
 
 #[test]

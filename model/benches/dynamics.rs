@@ -11,7 +11,8 @@ use std::hint::black_box;
 fn setup() -> (Model, Data, Configuration, DVector<f64>, DVector<f64>) {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/satellite_lwr.urdf");
-    let model = Model::from_urdf_file(path, &ModelOptions::default()).expect("robot loads");
+    let model = Model::from_urdf_file(path, &ModelOptions::accepting(&[model::PAPER_LINK_4]))
+        .expect("robot loads");
     let data = Data::new(&model);
     let cfg = Configuration {
         base_pos: Vector3::new(0.1, -0.2, 0.3),

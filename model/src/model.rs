@@ -73,6 +73,15 @@ pub struct Model {
     /// Joint position limits (rad) as read from the URDF, for users and checks; the dynamics
     /// do not enforce them.
     pub joint_limits: Vec<(f64, f64)>,
+    /// Joint torque limits (N m, URDF `<limit effort>`; `inf` where the file gives none). The
+    /// dynamics do not enforce them; the hardware bridge does, on what it sends.
+    pub effort_limits: Vec<f64>,
+    /// Joint rate limits (rad/s, URDF `<limit velocity>`; `inf` where none), as above.
+    pub velocity_limits: Vec<f64>,
+    /// Links loaded although their inertia is not a rigid body's, as the options allowed
+    /// ([`crate::ModelOptions::accept_nonphysical_inertia`]), each with what is wrong with it:
+    /// for the caller to warn about.
+    pub nonphysical_inertia: Vec<String>,
 }
 
 impl Model {

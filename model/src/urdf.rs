@@ -19,7 +19,29 @@ pub struct ModelOptions {
     pub ee_link: Option<String>,
     /// Gravity in world (m/s^2); default zero (orbit).
     pub gravity: Vector3<f64>,
+    /// Links whose rotational inertia may break the triangle inequality of principal moments
+    /// (`I_1 <= I_2 + I_3` and its permutations), which no rigid body satisfies otherwise. An
+    /// opt-in for published tables that have such values (the paper's Table I, link 4); each
+    /// accepted link is logged as a warning. Every other link with mass must have a positive
+    /// definite inertia that satisfies the inequality.
+    pub accept_nonphysical_inertia: Vec<String>,
 }
+
+impl ModelOptions {
+    /// The defaults, accepting the nonphysical inertia of `links` (see
+    /// [`ModelOptions::accept_nonphysical_inertia`]).
+    pub fn accepting(links: &[&str]) -> Self {
+        Self {
+            accept_nonphysical_inertia: links.iter().map(|l| l.to_string()).collect(),
+            ..Self::default()
+        }
+    }
+}
+
+/// The link of `robots/satellite_lwr.urdf` whose inertia, the paper's Table I value for link 4
+/// (0.023, 0.005, 0.002 kg m^2), breaks the triangle inequality; the paper scenarios accept it
+/// (README, "Scenario files").
+pub const PAPER_LINK_4: &str = "lwr_link_4";
 
 impl Model {
     /// Reads and checks a URDF file.
@@ -78,9 +100,20 @@ fn pose(
     Ok(Se3::from_xyz_rpy(p.xyz.0, p.rpy.0))
 }
 
-/// The link's inertia in the link frame, checked: finite, non-negative mass, positive
-/// semi-definite rotational inertia.
-fn link_inertia(path: &Path, link: &urdf_rs::Link) -> Result<Inertia, ModelError> {
+/// Relative slack of the physical checks on principal moments (rounding in a file's decimals).
+const INERTIA_TOL: f64 = 1e-9;
+
+/// The link's inertia in the link frame, checked: finite, non-negative mass; for a link with
+/// mass, a positive definite rotational inertia about the centre of mass whose principal
+/// moments satisfy the triangle inequality (`I_max <= I_a + I_b`: a rigid body's moments are
+/// sums of `m (y^2 + z^2)` and alike, so one can never exceed the other two), unless the link is
+/// in `accept` (then a warning). A massless link must have no inertia at all.
+fn link_inertia(
+    path: &Path,
+    link: &urdf_rs::Link,
+    accept: &[String],
+    accepted: &mut Vec<String>,
+) -> Result<Inertia, ModelError> {
     let inertial = &link.inertial;
     let m = inertial.mass.value;
     if !m.is_finite() || m < 0.0 {
@@ -104,21 +137,61 @@ fn link_inertia(path: &Path, link: &urdf_rs::Link) -> Result<Inertia, ModelError
         ));
     }
     let eig = SymmetricEigen::new(ic).eigenvalues;
-    let scale = ic.abs().max().max(1e-12);
-    if eig.iter().any(|&l| l < -1e-9 * scale) {
+    let mut moments = [eig[0], eig[1], eig[2]];
+    moments.sort_by(f64::total_cmp);
+    let scale = ic.abs().max();
+    if m == 0.0 {
+        if scale > 0.0 {
+            return Err(bad(
+                path,
+                "link",
+                &link.name,
+                format!(
+                    "a massless link must have zero inertia, got principal moments {moments:?} kg m^2"
+                ),
+            ));
+        }
+    } else if moments[0] <= INERTIA_TOL * scale {
         return Err(bad(
             path,
             "link",
             &link.name,
             format!(
-                "inertia is not positive semi-definite (eigenvalues {:?})",
-                eig.as_slice()
+                "inertia is not positive definite (principal moments {moments:?} kg m^2; a body of mass {m} kg has three positive ones)"
             ),
         ));
+    } else if moments[2] > (moments[0] + moments[1]) * (1.0 + INERTIA_TOL) {
+        let what = format!(
+            "inertia violates the triangle inequality: principal moment {} > {} + {} kg m^2 (no rigid body has it)",
+            moments[2], moments[0], moments[1]
+        );
+        if !accept.iter().any(|a| a == &link.name) {
+            return Err(bad(
+                path,
+                "link",
+                &link.name,
+                format!("{what}; list the link in `accept_nonphysical_inertia` to load it anyway"),
+            ));
+        }
+        accepted.push(format!("link `{}`: {what}", link.name));
     }
     let o = pose(path, "link", &link.name, &inertial.origin)?;
     let ic_link = o.rotation * ic * o.rotation.transpose();
     Ok(Inertia::from_com(m, o.translation, &ic_link))
+}
+
+/// A joint's `<limit effort>` (N m) or `velocity` (rad/s): a positive bound, or none (`inf`)
+/// where the file gives 0 or leaves it out (URDF makes both optional for continuous joints).
+fn rate_limit(path: &Path, joint: &str, key: &str, v: f64) -> Result<f64, ModelError> {
+    if !(v.is_finite() && v >= 0.0) {
+        return Err(bad(
+            path,
+            "joint",
+            joint,
+            format!("limit {key} must be finite and >= 0, got {v}"),
+        ));
+    }
+    Ok(if v == 0.0 { f64::INFINITY } else { v })
 }
 
 fn build(
@@ -197,13 +270,20 @@ fn build(
     }];
     let mut frames = Vec::new();
     let mut joint_limits = Vec::new();
+    let mut nonphysical_inertia = Vec::new();
+    let (mut effort_limits, mut velocity_limits) = (Vec::new(), Vec::new());
     let mut visited = vec![false; robot.links.len()];
     // Depth-first, so bodies come parents first. Entries: (link, body, link pose in body).
     let mut stack = vec![(base_link, 0usize, Se3::identity())];
     while let Some((li, bi, x_link)) = stack.pop() {
         visited[li] = true;
         let link = &robot.links[li];
-        let inertia = link_inertia(path, link)?;
+        let inertia = link_inertia(
+            path,
+            link,
+            &options.accept_nonphysical_inertia,
+            &mut nonphysical_inertia,
+        )?;
         bodies[bi].inertia += x_link.act_inertia(&inertia);
         frames.push(Frame {
             name: link.name.clone(),
@@ -228,6 +308,18 @@ fn build(
                             axis: a,
                         });
                     }
+                    effort_limits.push(rate_limit(
+                        path,
+                        &joint.name,
+                        "effort",
+                        joint.limit.effort,
+                    )?);
+                    velocity_limits.push(rate_limit(
+                        path,
+                        &joint.name,
+                        "velocity",
+                        joint.limit.velocity,
+                    )?);
                     let limits = if joint.joint_type == urdf_rs::JointType::Continuous {
                         (f64::NEG_INFINITY, f64::INFINITY)
                     } else {
@@ -315,6 +407,16 @@ fn build(
             }
         }
     };
+    for name in &options.accept_nonphysical_inertia {
+        if !robot.links.iter().any(|l| &l.name == name) {
+            return Err(bad(
+                path,
+                "link",
+                name,
+                "named in `accept_nonphysical_inertia`, but the file has no such link",
+            ));
+        }
+    }
     if !options.gravity.iter().all(|g| g.is_finite()) {
         return Err(bad(path, "option", "gravity", "must be finite"));
     }
@@ -325,5 +427,8 @@ fn build(
         ee_frame,
         gravity: options.gravity,
         joint_limits,
+        effort_limits,
+        velocity_limits,
+        nonphysical_inertia,
     })
 }

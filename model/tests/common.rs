@@ -9,13 +9,17 @@ pub fn urdf_path() -> std::path::PathBuf {
 }
 
 pub fn robot() -> Model {
-    Model::from_urdf_file(urdf_path(), &ModelOptions::default()).expect("paper robot loads")
+    Model::from_urdf_file(
+        urdf_path(),
+        &ModelOptions::accepting(&[model::PAPER_LINK_4]),
+    )
+    .expect("paper robot loads")
 }
 
 pub fn robot_with_gravity() -> Model {
     let opts = ModelOptions {
         gravity: Vector3::new(0.0, 0.0, -9.81),
-        ..Default::default()
+        ..ModelOptions::accepting(&[model::PAPER_LINK_4])
     };
     Model::from_urdf_file(urdf_path(), &opts).expect("paper robot loads")
 }

@@ -164,7 +164,7 @@ fn indefinite_inertia() {
         r#"<link name="base"><inertial><mass value="2"/><inertia ixx="1" ixy="5" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>"#,
     ));
     assert!(
-        msg.contains("`base`") && msg.contains("positive semi-definite"),
+        msg.contains("`base`") && msg.contains("not positive definite"),
         "{msg}"
     );
 }
@@ -224,4 +224,107 @@ fn fixed_links_merge_and_move_the_base_frame_to_the_centre_of_mass() {
     assert!(m.bodies[0].inertia.h.norm() < 1e-15);
     let block = &m.frames[m.frame_id("block").expect("frame")];
     assert!((block.placement.translation.x - 0.5).abs() < 1e-15);
+}
+
+/// A base and one link of `inertia` (principal moments, kg m^2, mass 1 kg).
+fn one_link(ixx: f64, iyy: f64, izz: f64) -> String {
+    format!(
+        r#"<robot name="r">{}<link name="arm"><inertial><mass value="1"/><inertia ixx="{ixx}" ixy="0" ixz="0" iyy="{iyy}" iyz="0" izz="{izz}"/></inertial></link>{}</robot>"#,
+        link("base"),
+        joint("j1", "revolute", "base", "arm", "0 0 1"),
+    )
+}
+
+#[test]
+fn an_inertia_no_rigid_body_has_is_refused_naming_the_link() {
+    // The paper's Table I, link 4: 0.023 > 0.005 + 0.002.
+    let msg = message(Model::from_urdf_str(
+        &one_link(0.023, 0.005, 0.002),
+        &ModelOptions::default(),
+    ));
+    assert!(msg.contains("link `arm`"), "{msg}");
+    assert!(msg.contains("triangle inequality"), "{msg}");
+    assert!(msg.contains("0.023 > 0.002 + 0.005"), "{msg}");
+    assert!(msg.contains("accept_nonphysical_inertia"), "{msg}");
+    // A rotated inertia is judged by its principal moments: the same body, turned, fails too.
+    let c = std::f64::consts::FRAC_1_SQRT_2;
+    let (a, b) = (0.023, 0.005);
+    let turned = format!(
+        r#"<robot name="r">{}<link name="arm"><inertial><mass value="1"/><inertia ixx="{}" ixy="{}" ixz="0" iyy="{}" iyz="0" izz="0.002"/></inertial></link>{}</robot>"#,
+        link("base"),
+        c * c * (a + b),
+        c * c * (a - b),
+        c * c * (a + b),
+        joint("j1", "revolute", "base", "arm", "0 0 1"),
+    );
+    let msg = message(Model::from_urdf_str(&turned, &ModelOptions::default()));
+    assert!(msg.contains("triangle inequality"), "{msg}");
+}
+
+#[test]
+fn a_thin_rod_on_the_limit_loads() {
+    // A thin rod: I_axis ~ 0, the other two equal, I_1 = I_2 + I_3 to rounding; a flat plate:
+    // I_z = I_x + I_y exactly. Both are bodies.
+    assert!(Model::from_urdf_str(&one_link(1e-6, 0.5, 0.5), &ModelOptions::default()).is_ok());
+    assert!(Model::from_urdf_str(&one_link(0.1, 0.2, 0.3), &ModelOptions::default()).is_ok());
+}
+
+#[test]
+fn an_inertia_that_is_not_positive_definite_is_refused() {
+    for (x, y, z) in [(0.0, 0.1, 0.1), (-0.01, 0.1, 0.1), (0.0, 0.0, 0.0)] {
+        let msg = message(Model::from_urdf_str(
+            &one_link(x, y, z),
+            &ModelOptions::default(),
+        ));
+        assert!(msg.contains("link `arm`"), "{msg}");
+        assert!(msg.contains("not positive definite"), "{msg}");
+    }
+}
+
+#[test]
+fn the_opt_in_loads_the_named_link_and_says_so() {
+    let m = Model::from_urdf_str(
+        &one_link(0.023, 0.005, 0.002),
+        &ModelOptions::accepting(&["arm"]),
+    )
+    .expect("accepted");
+    assert_eq!(m.nonphysical_inertia.len(), 1);
+    assert!(m.nonphysical_inertia[0].contains("link `arm`"));
+    // The opt-in names links, and only those: another link's bad inertia still fails, and a
+    // name the file does not have is an error.
+    let msg = message(Model::from_urdf_str(
+        &one_link(0.023, 0.005, 0.002),
+        &ModelOptions::accepting(&["base"]),
+    ));
+    assert!(msg.contains("triangle inequality"), "{msg}");
+    let msg = message(Model::from_urdf_str(
+        &one_link(0.1, 0.1, 0.1),
+        &ModelOptions::accepting(&["lwr_link_4"]),
+    ));
+    assert!(
+        msg.contains("`lwr_link_4`") && msg.contains("no such link"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn the_paper_robot_needs_the_opt_in_for_link_4_only() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/satellite_lwr.urdf");
+    let msg = message(Model::from_urdf_file(&path, &ModelOptions::default()));
+    assert!(msg.contains("link `lwr_link_4`"), "{msg}");
+    let m = Model::from_urdf_file(&path, &ModelOptions::accepting(&[model::PAPER_LINK_4]))
+        .expect("loads with the opt-in");
+    assert_eq!(
+        m.nonphysical_inertia.len(),
+        1,
+        "{:?}",
+        m.nonphysical_inertia
+    );
+    // The URDF's limits, for the bridge.
+    assert_eq!(
+        m.effort_limits,
+        [176.0, 176.0, 100.0, 100.0, 100.0, 38.0, 38.0]
+    );
+    assert_eq!(m.velocity_limits, [1.9; 7]);
 }

@@ -9,7 +9,8 @@ use std::hint::black_box;
 fn bench(c: &mut Criterion) {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/satellite_lwr.urdf");
-    let model = Model::from_urdf_file(path, &ModelOptions::default()).expect("robot loads");
+    let model = Model::from_urdf_file(path, &ModelOptions::accepting(&[model::PAPER_LINK_4]))
+        .expect("robot loads");
     let mut data = Data::new(&model);
     let mut rk = Rk4::new(&model);
     let mut s = PlantState::rest(&model);

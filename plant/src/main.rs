@@ -24,6 +24,10 @@ enum Command {
         /// End-effector link (default: the only leaf link).
         #[arg(long)]
         ee_link: Option<String>,
+        /// A link whose inertia breaks the triangle inequality, loaded anyway (repeatable; the
+        /// paper robot needs `lwr_link_4`, its Table I inertia).
+        #[arg(long = "accept-nonphysical-inertia", value_name = "LINK")]
+        accept_nonphysical_inertia: Vec<String>,
     },
 }
 
@@ -40,12 +44,20 @@ fn main() -> ExitCode {
 fn run() -> Result<ExitCode> {
     let cli = Cli::parse();
     match cli.command {
-        Command::Dynamics { model, ee_link } => {
+        Command::Dynamics {
+            model,
+            ee_link,
+            accept_nonphysical_inertia,
+        } => {
             let options = ModelOptions {
                 ee_link,
+                accept_nonphysical_inertia,
                 ..Default::default()
             };
             let model = Model::from_urdf_file(&model, &options)?;
+            for w in &model.nonphysical_inertia {
+                eprintln!("plant: warning: {w}");
+            }
             let stdin = std::io::stdin().lock();
             let stdout = std::io::stdout().lock();
             let bad = plant::run_dynamics_tool(&model, stdin, stdout, std::io::stderr())

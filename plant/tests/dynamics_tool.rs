@@ -7,6 +7,7 @@ fn run(input: &str) -> (i32, String, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_plant"))
         .args(["dynamics", "--model"])
         .arg(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/satellite_lwr.urdf"))
+        .args(["--accept-nonphysical-inertia", "lwr_link_4"])
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

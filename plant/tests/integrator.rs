@@ -8,7 +8,8 @@ use plant::{PlantState, Rk4};
 fn robot() -> Model {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/satellite_lwr.urdf");
-    Model::from_urdf_file(path, &ModelOptions::default()).expect("paper robot loads")
+    Model::from_urdf_file(path, &ModelOptions::accepting(&[model::PAPER_LINK_4]))
+        .expect("paper robot loads")
 }
 
 /// A tumbling, drifting satellite with a moving arm: every body has momentum.

@@ -10,7 +10,7 @@ use std::sync::LazyLock;
 
 static MODEL: LazyLock<Model> = LazyLock::new(|| {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/satellite_lwr.urdf");
-    Model::from_urdf_file(p, &ModelOptions::default()).unwrap()
+    Model::from_urdf_file(p, &ModelOptions::accepting(&[model::PAPER_LINK_4])).unwrap()
 });
 
 fn value() -> impl Strategy<Value = f64> {

@@ -22,6 +22,11 @@ pub struct ScenarioFile {
     /// End-effector link (default: the URDF's only leaf link).
     #[serde(default)]
     pub ee_link: Option<String>,
+    /// Links of the URDF whose inertia is loaded although no rigid body has it (a principal
+    /// moment above the sum of the other two); each is a warning at start. The paper scenarios
+    /// list `lwr_link_4`, whose Table I inertia is such (README, "Scenario files").
+    #[serde(default)]
+    pub accept_nonphysical_inertia: Vec<String>,
     /// Simulated time (s).
     pub duration_s: f64,
     /// Arm controller and passivity observer period `T_m` (s); also the plant's step.

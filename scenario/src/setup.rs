@@ -260,6 +260,7 @@ impl Setup {
         let robot = p.parent().unwrap_or(Path::new(".")).join(&file.robot);
         let options = ModelOptions {
             ee_link: file.ee_link.clone(),
+            accept_nonphysical_inertia: file.accept_nonphysical_inertia.clone(),
             ..Default::default()
         };
         let model =

@@ -85,6 +85,15 @@ fn table_of_broken_scenarios() {
         ),
         ("[verdict]", "[verdict]\nbogus_key = 1", &["bogus_key"]),
         (
+            "accept_nonphysical_inertia = [\"lwr_link_4\"]",
+            "",
+            &[
+                "lwr_link_4",
+                "triangle inequality",
+                "accept_nonphysical_inertia",
+            ],
+        ),
+        (
             "name = \"paper_passivity\"",
             "name = \"paper_passivity\"\nspeed = 3",
             &["speed"],

@@ -2,6 +2,7 @@
 //! prefixes and folders per test, and checks that nothing of a run is left behind.
 #![allow(dead_code, clippy::unwrap_used)]
 
+pub mod bridge_kit;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};

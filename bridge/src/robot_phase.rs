@@ -1,0 +1,129 @@
+//! Where the robot's clock sits against the bridge's: measured, for the report and for the
+//! choice of the send point.
+//!
+//! A robot keeps its own clock, at any phase against the bus's `T_m` grid and drifting (20 ppm
+//! sweeps a whole 1 ms period in 50 s). Two things are measured from the states:
+//!
+//! * the **arrival phase** of each state on the bridge's grid (fraction of `T_m` after the
+//!   grid's period start), kept as a histogram of tenths;
+//! * the **adoption offset** `tick - p_e - h` of each state, where `p_e` is the bridge period
+//!   the echoed command was sent in and `h` how many periods the robot had held it: constant
+//!   while the robot's cycle and the bridge's send point keep their order, it moves by one when
+//!   drift carries the robot's cycle across the send point. Changes in quick succession mean the
+//!   robot's cycle sits on the send point, where link jitter decides from period to period
+//!   which cycle adopts a command; the bridge then moves its send point away ([`RobotPhase::
+//!   crowded`]).
+
+use serde::Serialize;
+
+/// Changes of the adoption offset within [`CROWD_WINDOW`] periods that make the send point
+/// "crowded" (a single change is drift crossing it once).
+const CROWD_CHANGES: u32 = 3;
+/// Window (periods) over which changes are counted.
+const CROWD_WINDOW: u64 = 1000;
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct PhaseStats {
+    /// States by arrival phase on the bridge's grid, in tenths of `T_m` (0-10 %, ..., 90-100 %).
+    pub arrival_tenths: [u64; 10],
+    /// Arrival phase of the last state (fraction of `T_m`); `null` before the first.
+    pub last_arrival_phase: Option<f64>,
+    /// Times the adoption offset changed (drift across the send point, or jitter on it).
+    pub offset_changes: u64,
+    /// Times the bridge moved its send point away from the robot's cycle.
+    pub send_point_moves: u64,
+}
+
+/// The measurement, period by period.
+#[derive(Clone, Debug)]
+pub struct RobotPhase {
+    period_ns: u64,
+    offset: Option<i64>,
+    /// Period of the first change counted in the current window, and the changes since.
+    window_start: u64,
+    window_changes: u32,
+    stats: PhaseStats,
+}
+
+impl RobotPhase {
+    pub fn new(period_ns: u64) -> Self {
+        Self {
+            period_ns: period_ns.max(1),
+            offset: None,
+            window_start: 0,
+            window_changes: 0,
+            stats: PhaseStats::default(),
+        }
+    }
+
+    /// A state arrived at `arrival_ns` (the bridge's clock, whose grid starts at multiples of
+    /// `T_m`).
+    pub fn arrival(&mut self, arrival_ns: u64) {
+        let phase = (arrival_ns % self.period_ns) as f64 / self.period_ns as f64;
+        let tenth = ((phase * 10.0) as usize).min(9);
+        self.stats.arrival_tenths[tenth] += 1;
+        self.stats.last_arrival_phase = Some(phase);
+    }
+
+    /// The adoption offset of a state received in bridge period `period`; `true` when the
+    /// send point is crowded (see the module text), after which the count starts over.
+    pub fn offset(&mut self, offset: i64, period: u64) -> bool {
+        let changed = self.offset.is_some_and(|o| o != offset);
+        self.offset = Some(offset);
+        if !changed {
+            return false;
+        }
+        self.stats.offset_changes += 1;
+        if period.saturating_sub(self.window_start) > CROWD_WINDOW {
+            self.window_start = period;
+            self.window_changes = 0;
+        }
+        self.window_changes += 1;
+        if self.window_changes >= CROWD_CHANGES {
+            self.window_changes = 0;
+            self.window_start = period;
+            self.stats.send_point_moves += 1;
+            return true;
+        }
+        false
+    }
+
+    pub fn stats(&self) -> &PhaseStats {
+        &self.stats
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn arrival_phases_fall_into_their_tenths() {
+        let mut p = RobotPhase::new(1_000_000);
+        p.arrival(5_050_000);
+        p.arrival(7_999_999);
+        p.arrival(9_300_000);
+        assert_eq!(p.stats().arrival_tenths, [1, 0, 0, 1, 0, 0, 0, 0, 0, 1]);
+        assert_eq!(p.stats().last_arrival_phase, Some(0.3));
+    }
+
+    #[test]
+    fn a_single_crossing_is_drift_and_flicker_is_a_crowded_send_point() {
+        let mut p = RobotPhase::new(1_000_000);
+        assert!(!p.offset(3, 10));
+        assert!(!p.offset(3, 11));
+        // Drift: one change, then steady for long.
+        assert!(!p.offset(4, 12));
+        for k in 13..3000 {
+            assert!(!p.offset(4, k));
+        }
+        // Flicker: the third change within the window is crowding.
+        assert!(!p.offset(5, 3000));
+        assert!(!p.offset(4, 3001));
+        assert!(p.offset(5, 3002));
+        assert_eq!(p.stats().offset_changes, 4);
+        assert_eq!(p.stats().send_point_moves, 1);
+        // The count starts over.
+        assert!(!p.offset(4, 3003));
+    }
+}
