@@ -9,18 +9,20 @@
 //! * the **adoption offset** `tick - p_e - h` of each state, where `p_e` is the bridge period
 //!   the echoed command was sent in and `h` how many periods the robot had held it: constant
 //!   while the robot's cycle and the bridge's send point keep their order, it moves by one when
-//!   drift carries the robot's cycle across the send point. Changes in quick succession mean the
-//!   robot's cycle sits on the send point, where link jitter decides from period to period
-//!   which cycle adopts a command; the bridge then moves its send point away ([`RobotPhase::
-//!   crowded`]).
+//!   drift carries the robot's cycle across the send point, always in the same direction for a
+//!   given drift, and by -1 when the robot's host stalls and its dynamics pause (the emulator's).
+//!   Changes that keep **reversing** within a short window mean the robot's cycle sits on the
+//!   send point, where link jitter decides from period to period which cycle adopts a command;
+//!   the bridge then moves its send point away ([`RobotPhase::offset`] says when).
 
 use serde::Serialize;
 
-/// Changes of the adoption offset within [`CROWD_WINDOW`] periods that make the send point
-/// "crowded" (a single change is drift crossing it once).
-const CROWD_CHANGES: u32 = 3;
-/// Window (periods) over which changes are counted.
-const CROWD_WINDOW: u64 = 1000;
+/// Reversals of the adoption offset's direction within [`CROWD_WINDOW`] periods that make the
+/// send point "crowded" (drift and stalls alone move it one way, up to a reversal or two where
+/// they meet).
+const CROWD_REVERSALS: u32 = 3;
+/// Window (periods) over which reversals are counted.
+const CROWD_WINDOW: u64 = 500;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct PhaseStats {
@@ -28,8 +30,10 @@ pub struct PhaseStats {
     pub arrival_tenths: [u64; 10],
     /// Arrival phase of the last state (fraction of `T_m`); `null` before the first.
     pub last_arrival_phase: Option<f64>,
-    /// Times the adoption offset changed (drift across the send point, or jitter on it).
+    /// Times the adoption offset changed (drift across the send point, a stall, or jitter on
+    /// the send point), and how often a change went the other way than the one before.
     pub offset_changes: u64,
+    pub offset_reversals: u64,
     /// Times the bridge moved its send point away from the robot's cycle.
     pub send_point_moves: u64,
 }
@@ -39,9 +43,11 @@ pub struct PhaseStats {
 pub struct RobotPhase {
     period_ns: u64,
     offset: Option<i64>,
-    /// Period of the first change counted in the current window, and the changes since.
+    /// Direction of the last change (+1, -1; 0 before the first).
+    last_dir: i64,
+    /// Period of the first reversal counted in the current window, and the reversals since.
     window_start: u64,
-    window_changes: u32,
+    window_reversals: u32,
     stats: PhaseStats,
 }
 
@@ -50,8 +56,9 @@ impl RobotPhase {
         Self {
             period_ns: period_ns.max(1),
             offset: None,
+            last_dir: 0,
             window_start: 0,
-            window_changes: 0,
+            window_reversals: 0,
             stats: PhaseStats::default(),
         }
     }
@@ -68,20 +75,29 @@ impl RobotPhase {
     /// The adoption offset of a state received in bridge period `period`; `true` when the
     /// send point is crowded (see the module text), after which the count starts over.
     pub fn offset(&mut self, offset: i64, period: u64) -> bool {
-        let changed = self.offset.is_some_and(|o| o != offset);
-        self.offset = Some(offset);
-        if !changed {
+        let Some(old) = self.offset.replace(offset) else {
+            return false;
+        };
+        if old == offset {
             return false;
         }
         self.stats.offset_changes += 1;
+        let dir = (offset - old).signum();
+        let reversed = self.last_dir != 0 && dir != self.last_dir;
+        self.last_dir = dir;
+        if !reversed {
+            return false;
+        }
+        self.stats.offset_reversals += 1;
         if period.saturating_sub(self.window_start) > CROWD_WINDOW {
             self.window_start = period;
-            self.window_changes = 0;
+            self.window_reversals = 0;
         }
-        self.window_changes += 1;
-        if self.window_changes >= CROWD_CHANGES {
-            self.window_changes = 0;
+        self.window_reversals += 1;
+        if self.window_reversals >= CROWD_REVERSALS {
+            self.window_reversals = 0;
             self.window_start = period;
+            self.last_dir = 0;
             self.stats.send_point_moves += 1;
             return true;
         }
@@ -108,22 +124,25 @@ mod tests {
     }
 
     #[test]
-    fn a_single_crossing_is_drift_and_flicker_is_a_crowded_send_point() {
+    fn drift_and_stalls_move_the_offset_one_way_and_flicker_is_a_crowded_send_point() {
         let mut p = RobotPhase::new(1_000_000);
         assert!(!p.offset(3, 10));
         assert!(!p.offset(3, 11));
-        // Drift: one change, then steady for long.
-        assert!(!p.offset(4, 12));
-        for k in 13..3000 {
-            assert!(!p.offset(4, k));
+        // Stalls of the robot's host, in quick succession: always down, never crowding.
+        for (i, k) in (12..40).enumerate() {
+            assert!(!p.offset(2 - i as i64, k));
         }
-        // Flicker: the third change within the window is crowding.
-        assert!(!p.offset(5, 3000));
-        assert!(!p.offset(4, 3001));
-        assert!(p.offset(5, 3002));
-        assert_eq!(p.stats().offset_changes, 4);
+        assert_eq!(p.stats().offset_reversals, 0);
+        // Drift the other way, once: one reversal.
+        assert!(!p.offset(-24, 3000));
+        assert_eq!(p.stats().offset_reversals, 1);
+        // Flicker: the third reversal within the window is crowding.
+        assert!(!p.offset(-25, 3001));
+        assert!(p.offset(-24, 3002));
         assert_eq!(p.stats().send_point_moves, 1);
         // The count starts over.
-        assert!(!p.offset(4, 3003));
+        assert!(!p.offset(-25, 3003));
+        assert!(!p.offset(-24, 3004));
+        assert_eq!(p.stats().offset_changes, 33);
     }
 }
