@@ -78,16 +78,16 @@ impl Limits {
         let n = &mut self.counts;
         n.commands += 1;
         let mut any = false;
-        for j in 0..7 {
-            n.max_requested_abs_tau_nm[j] = n.max_requested_abs_tau_nm[j].max(c.tau[j].abs());
-            if dq[j].abs() > self.velocity[j] {
-                c.tau[j] = -self.damping * dq[j];
+        for (j, (tau, &rate)) in c.tau.iter_mut().zip(dq).enumerate() {
+            n.max_requested_abs_tau_nm[j] = n.max_requested_abs_tau_nm[j].max(tau.abs());
+            if rate.abs() > self.velocity[j] {
+                *tau = -self.damping * rate;
                 n.velocity_limited[j] += 1;
                 any = true;
             }
             let e = self.effort[j];
-            if c.tau[j].abs() > e {
-                c.tau[j] = c.tau[j].clamp(-e, e);
+            if tau.abs() > e {
+                *tau = tau.clamp(-e, e);
                 n.effort_saturated[j] += 1;
                 any = true;
             }

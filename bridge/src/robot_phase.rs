@@ -20,7 +20,7 @@ use serde::Serialize;
 /// Reversals of the adoption offset's direction within [`CROWD_WINDOW`] periods that make the
 /// send point "crowded" (drift and stalls alone move it one way, up to a reversal or two where
 /// they meet).
-const CROWD_REVERSALS: u32 = 3;
+const CROWD_REVERSALS: u32 = 20;
 /// Window (periods) over which reversals are counted.
 const CROWD_WINDOW: u64 = 500;
 
@@ -136,13 +136,23 @@ mod tests {
         // Drift the other way, once: one reversal.
         assert!(!p.offset(-24, 3000));
         assert_eq!(p.stats().offset_reversals, 1);
-        // Flicker: the third reversal within the window is crowding.
-        assert!(!p.offset(-25, 3001));
-        assert!(p.offset(-24, 3002));
+        // Flicker: reversal after reversal; the CROWD_REVERSALS-th within the window is
+        // crowding.
+        let mut k = 3001;
+        for r in 2..CROWD_REVERSALS {
+            let o = if r % 2 == 0 { -25 } else { -24 };
+            assert!(!p.offset(o, k), "reversal {r}");
+            k += 1;
+        }
+        let last = if CROWD_REVERSALS % 2 == 0 { -25 } else { -24 };
+        assert!(p.offset(last, k));
         assert_eq!(p.stats().send_point_moves, 1);
         // The count starts over.
-        assert!(!p.offset(-25, 3003));
-        assert!(!p.offset(-24, 3004));
-        assert_eq!(p.stats().offset_changes, 33);
+        assert!(!p.offset(last + 1, k + 1));
+        assert!(!p.offset(last, k + 2));
+        assert_eq!(
+            p.stats().offset_changes,
+            29 + u64::from(CROWD_REVERSALS) + 1
+        );
     }
 }

@@ -59,23 +59,23 @@ pub fn start_differences(
         );
     }
     const AXES: [&str; 3] = ["x", "y", "z"];
-    for i in 0..3 {
+    for (i, axis) in AXES.iter().enumerate() {
         field(
-            format!("base_pos.{}", AXES[i]),
+            format!("base_pos.{axis}"),
             got.base_pos[i],
             expected.base_pos[i],
             "m",
             tol.position_m,
         );
         field(
-            format!("base_vel.{}", AXES[i]),
+            format!("base_vel.{axis}"),
             got.base_vel[i],
             expected.base_vel[i],
             "m/s",
             tol.rate,
         );
         field(
-            format!("base_omega.{}", AXES[i]),
+            format!("base_omega.{axis}"),
             got.base_omega[i],
             expected.base_omega[i],
             "rad/s",

@@ -105,7 +105,7 @@ fn a_stop_packet_is_obeyed_at_once_and_for_good() {
         );
         assert_eq!(e.state().status, STATUS_SAFE | STATUS_STOPPED);
     }
-    assert_eq!(e.stopped().map(|(s, tick)| (s, tick)), Some((stop, 20)));
+    assert_eq!(e.stopped(), Some((stop, 20)));
     // A second stop keeps the first.
     e.stop(&StopMsg::default());
     assert_eq!(e.stopped().map(|(s, _)| s), Some(stop));

@@ -228,3 +228,48 @@ fn a_robot_named_with_robot_that_starts_off_the_scenario_is_refused_and_stopped(
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn bad_robot_flags_are_refused_naming_the_flag() {
+    let out = temp_dir("eflags");
+    let sc = scenario(1.0, &out, free_ports(), "");
+    // `--robot` without the bridge.
+    let o = support::launcher()
+        .args([
+            "run",
+            "--mode",
+            "realtime",
+            "--no-figures",
+            "--robot",
+            "127.0.0.1:47999",
+        ])
+        .arg(&sc)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && e.contains("--robot needs --plant bridge"),
+        "{e}"
+    );
+    // The emulator's phase and drift.
+    for (flag, what) in [
+        ("--phase=1.5", "--phase must be within 0 and 1"),
+        ("--phase=-0.1", "--phase must be within 0 and 1"),
+        (
+            "--drift-ppm=5000",
+            "--drift-ppm must be within -1000 and 1000",
+        ),
+    ] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_emulator_node"))
+            .arg("--scenario")
+            .arg(&sc)
+            .arg(flag)
+            .output()
+            .unwrap();
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && e.contains(what), "{flag}: {e}");
+    }
+    let _ = std::fs::remove_file(&sc);
+}

@@ -6,7 +6,9 @@
 //! physical robot whose state at a cycle is the end of the period before): one period more
 //! between state and torque, which the bridge's roll-out absorbs when the robot fills its echo
 //! stamps as the contract says. Every case must converge and end where `launcher sim` ends,
-//! within 1 % of the initial error. The runs go side by side (one minute, not six).
+//! within 1 % of the initial error. The runs go side by side, [`BATCH`] at a time (all six at
+//! once stalled this shared 2-core host by several periods per second: the arm, observer,
+//! base controller, bridge and emulator of each run are five 1 kHz loops).
 
 #![allow(clippy::unwrap_used)]
 
@@ -17,6 +19,9 @@ use support::bridge_kit::{
     stop_emulator,
 };
 use support::{leftovers, prefix, temp_dir};
+
+/// Runs side by side (`SATBOT_PHASE_BATCH` overrides it).
+const BATCH: usize = 3;
 
 /// The cases: robot phase (fraction of `T_m`), drift (ppm), reporting first.
 const CASES: [(f64, f64, bool); 6] = [
@@ -39,89 +44,97 @@ fn the_bridge_converges_against_a_robot_at_any_phase_and_with_drift() {
     assert_eq!(reference["verdict"], "converged");
     let initial = reference["ee_error"]["initial_pos"].as_f64().unwrap();
 
-    let mut runs = Vec::new();
-    for (i, &(phase, drift, report_first)) in CASES.iter().enumerate() {
-        let ports = free_ports();
-        let sc = scenario_at(&root.join(format!("c{i}.toml")), 60.0, ports, "", |t| t);
-        let p = prefix(&format!("ph{i}"));
-        let extra: &[&str] = if report_first {
-            &["--report-first"]
-        } else {
-            &[]
-        };
-        let robot = start_emulator(&sc, &p, phase, drift, extra);
-        let out = root.join(format!("c{i}"));
-        let run = launcher_in("realtime", &sc, &out, &p)
-            .args(["--robot", &format!("127.0.0.1:{}", ports.1)])
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        runs.push((
-            format!("phase {phase}, drift {drift} ppm, report first {report_first}"),
-            drift,
-            phase,
-            p,
-            out,
-            robot,
-            run,
-        ));
-    }
+    let batch = std::env::var("SATBOT_PHASE_BATCH")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+        .unwrap_or(BATCH)
+        .max(1);
     let mut failures = Vec::new();
-    for (case, drift, phase, p, out, robot, run) in runs {
-        let o = run.wait_with_output().unwrap();
-        let (emu, emu_log) = stop_emulator(robot);
-        if !o.status.success() {
-            failures.push(format!(
-                "{case}: launcher failed: {}\n{emu_log}",
-                String::from_utf8_lossy(&o.stderr)
+    for (b, cases) in CASES.chunks(batch).enumerate() {
+        let mut runs = Vec::new();
+        for (j, &(phase, drift, report_first)) in cases.iter().enumerate() {
+            let i = b * batch + j;
+            let ports = free_ports();
+            let sc = scenario_at(&root.join(format!("c{i}.toml")), 60.0, ports, "", |t| t);
+            let p = prefix(&format!("ph{i}"));
+            let extra: &[&str] = if report_first {
+                &["--report-first"]
+            } else {
+                &[]
+            };
+            let robot = start_emulator(&sc, &p, phase, drift, extra);
+            let out = root.join(format!("c{i}"));
+            let run = launcher_in("realtime", &sc, &out, &p)
+                .args(["--robot", &format!("127.0.0.1:{}", ports.1)])
+                .stdout(Stdio::null())
+                .stderr(Stdio::piped())
+                .spawn()
+                .unwrap();
+            runs.push((
+                format!("phase {phase}, drift {drift} ppm, report first {report_first}"),
+                drift,
+                phase,
+                p,
+                out,
+                robot,
+                run,
             ));
-            continue;
         }
-        let s = support::summary(&out);
-        let ph = &s["inputs"]["robot_phase"];
-        eprintln!(
-            "{case}: verdict {}, final errors {:?} (sim {:?}), prediction {}, robot phase {ph}, stop {}",
-            s["verdict"],
-            final_errors(&s),
-            final_errors(&reference),
-            s["inputs"]["prediction"],
-            s["inputs"]["stop"]
-        );
-        if s["verdict"] != "converged" {
-            failures.push(format!("{case}: verdict {}", s["verdict"]));
-        }
-        for (a, b) in final_errors(&reference).iter().zip(final_errors(&s)) {
-            if (a - b).abs() > 0.01 * initial {
-                failures.push(format!("{case}: final error {b} against sim's {a}"));
+        for (case, drift, phase, p, out, robot, run) in runs {
+            let o = run.wait_with_output().unwrap();
+            let (emu, emu_log) = stop_emulator(robot);
+            if !o.status.success() {
+                failures.push(format!(
+                    "{case}: launcher failed: {}\n{emu_log}",
+                    String::from_utf8_lossy(&o.stderr)
+                ));
+                continue;
             }
-        }
-        // The robot ran where it was told: its states arrived in the tenth of the period its
-        // phase names (a hop on loopback and a wake-up later), or, drifting, all over the period.
-        let tenths: Vec<u64> = (0..10)
-            .map(|t| ph["arrival_tenths"][t].as_u64().unwrap())
-            .collect();
-        let total: u64 = tenths.iter().sum();
-        if drift == 0.0 {
-            // The tenth of the phase and the next (a late wake-up of the bridge).
-            let t = (phase * 10.0) as usize;
-            let at = tenths[t] + tenths[(t + 1) % 10];
-            if (at as f64) < 0.9 * total as f64 {
-                failures.push(format!("{case}: arrivals by tenth {tenths:?}"));
+            let s = support::summary(&out);
+            let ph = &s["inputs"]["robot_phase"];
+            eprintln!(
+                "{case}: verdict {}, final errors {:?} (sim {:?}), prediction {}, robot phase {ph}, stop {}",
+                s["verdict"],
+                final_errors(&s),
+                final_errors(&reference),
+                s["inputs"]["prediction"],
+                s["inputs"]["stop"]
+            );
+            if s["verdict"] != "converged" {
+                failures.push(format!("{case}: verdict {}", s["verdict"]));
             }
-        } else if tenths.iter().any(|&n| (n as f64) < 0.05 * total as f64) {
-            failures.push(format!(
-                "{case}: drift did not sweep the period: {tenths:?}"
-            ));
-        }
-        if s["inputs"]["stop"]["acknowledged"] != true || emu["stop"]["reason"] != "finished" {
-            failures.push(format!(
-                "{case}: stop {} / {}",
-                s["inputs"]["stop"], emu["stop"]
-            ));
-        }
-        if !leftovers(&p).is_empty() || !node_pids("_node", &p).is_empty() {
-            failures.push(format!("{case}: processes or files left"));
+            for (a, b) in final_errors(&reference).iter().zip(final_errors(&s)) {
+                if (a - b).abs() > 0.01 * initial {
+                    failures.push(format!("{case}: final error {b} against sim's {a}"));
+                }
+            }
+            // The robot ran where it was told: its states arrived in the tenth of the period its
+            // phase names (a hop on loopback and a wake-up later), or, drifting, all over the period.
+            let tenths: Vec<u64> = (0..10)
+                .map(|t| ph["arrival_tenths"][t].as_u64().unwrap())
+                .collect();
+            let total: u64 = tenths.iter().sum();
+            if drift == 0.0 {
+                // The tenth of the phase and the next (a late wake-up of the bridge).
+                let t = (phase * 10.0) as usize;
+                let at = tenths[t] + tenths[(t + 1) % 10];
+                if (at as f64) < 0.9 * total as f64 {
+                    failures.push(format!("{case}: arrivals by tenth {tenths:?}"));
+                }
+            } else if tenths.iter().any(|&n| (n as f64) < 0.05 * total as f64) {
+                failures.push(format!(
+                    "{case}: drift did not sweep the period: {tenths:?}"
+                ));
+            }
+            if s["inputs"]["stop"]["acknowledged"] != true || emu["stop"]["reason"] != "finished" {
+                failures.push(format!(
+                    "{case}: stop {} / {}",
+                    s["inputs"]["stop"], emu["stop"]
+                ));
+            }
+            if !leftovers(&p).is_empty() || !node_pids("_node", &p).is_empty() {
+                failures.push(format!("{case}: processes or files left"));
+            }
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");
