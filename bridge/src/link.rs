@@ -358,6 +358,19 @@ mod tests {
     }
 
     #[test]
+    fn the_hardware_takes_commands_and_stops_and_the_bridge_only_states() {
+        let (mut bridge, mut hw) = pair(0);
+        bridge.send(Payload::Stop(crate::wire::StopMsg::default()), 5);
+        let p = wait_for(&mut hw).unwrap();
+        assert_eq!(p.payload.kind(), Kind::Stop);
+        // A stop sent to the bridge is the wrong kind there.
+        hw.send(Payload::Stop(crate::wire::StopMsg::default()), 6);
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        assert_eq!(bridge.recv(1), None);
+        assert_eq!(bridge.counts().wrong_kind, 1);
+    }
+
+    #[test]
     fn oversized_datagrams_on_the_socket_are_rejected() {
         let (mut bridge, hw) = pair(0);
         hw.send_raw(&[0u8; 2000]).unwrap();
