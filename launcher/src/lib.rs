@@ -7,7 +7,7 @@ pub mod out_dir;
 pub mod plant_inputs;
 pub mod progress;
 pub mod provenance;
+pub mod rt_sched;
 pub mod signals;
 pub mod usage;
 pub mod verdict_text;
-pub mod rt_sched;

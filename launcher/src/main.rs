@@ -87,6 +87,11 @@ enum Command {
         /// Real time: where the loops run (with real-time scheduling on).
         #[arg(long, value_enum, default_value = "fast-last")]
         placement: launcher::rt_sched::Placement,
+        /// With --plant bridge: an external robot at this address (it receives the commands
+        /// there and sends its states from there) instead of the emulator; overrides the
+        /// scenario's `bridge.hardware_addr`.
+        #[arg(long, value_name = "ADDR:PORT")]
+        robot: Option<std::net::SocketAddr>,
     },
     /// Run a scenario in one process on virtual time (same schedule as the nodes).
     Sim {
@@ -188,8 +193,15 @@ fn run(command: Command) -> Result<ExitCode> {
             no_rt,
             rt_priority,
             placement,
+            robot,
         } => {
             use launcher::node::{Mode, Trigger};
+            if robot.is_some() && plant != run_command::PlantSide::Bridge {
+                return Err(usage(
+                    "--robot: the robot takes the plant's place behind the bridge; only with --plant bridge"
+                        .into(),
+                ));
+            }
             if let Some(ms) = link_delay_ms {
                 if plant != run_command::PlantSide::Bridge {
                     return Err(usage(
@@ -250,6 +262,7 @@ fn run(command: Command) -> Result<ExitCode> {
                     (false, None) => launcher::rt_sched::Policy::RateMonotonic,
                 },
                 placement,
+                robot,
                 cpu: match mode {
                     Mode::Lockstep => cpu.or_else(launcher::node::last_allowed_cpu),
                     Mode::Realtime => None,

@@ -39,11 +39,15 @@ pub enum PlantSide {
 /// [`NODES`] for `plant`: with the bridge, the emulator (the robot) starts first and the
 /// bridge, which reports ready once the robot answers, stands in as "plant" for the supervisor
 /// (its end ends the run, it is stopped first).
-fn node_list(plant: PlantSide) -> Vec<(&'static str, &'static str)> {
+/// With `--robot` (an external robot) there is no emulator.
+fn node_list(plant: PlantSide, external_robot: bool) -> Vec<(&'static str, &'static str)> {
     let mut v = NODES.to_vec();
     if plant == PlantSide::Bridge {
         v.retain(|(name, _)| *name != "plant");
-        v.extend([("emulator", "emulator_node"), ("plant", "bridge_node")]);
+        if !external_robot {
+            v.push(("emulator", "emulator_node"));
+        }
+        v.push(("plant", "bridge_node"));
     }
     v
 }
@@ -158,6 +162,9 @@ fn spawn(
         launcher::node::Trigger::Deadline => "deadline",
         launcher::node::Trigger::State => "state",
     });
+    if let (Some(robot), "bridge_node") = (o.robot, bin) {
+        cmd.arg("--robot").arg(robot.to_string());
+    }
     // Its scheduling plan (real time only), or none: whatever the launcher's environment says.
     let plan = rt.map_or_else(Plan::default, |perm| plan(name, o.rt, o.placement, perm));
     for (key, value) in rt_sched::env_of(&plan) {
@@ -291,6 +298,8 @@ pub struct RunOptions<'a> {
     /// Real time: how the loops are scheduled, and where they run.
     pub rt: Policy,
     pub placement: Placement,
+    /// `--plant bridge` with an external robot at this address instead of the emulator.
+    pub robot: Option<std::net::SocketAddr>,
 }
 
 /// How the supervision of a run ended.
@@ -353,7 +362,7 @@ fn supervise(
         start,
     } = w;
     let start = *start;
-    for (name, bin) in node_list(o.plant) {
+    for (name, bin) in node_list(o.plant, o.robot.is_some()) {
         let (running, stdout, stderr) = spawn(name, bin, o, out, perm)?;
         nodes.push(running);
         forward(name, stdout, tx.clone(), (bar.clone(), setup.file.t_m_s));
@@ -467,6 +476,12 @@ fn scheduling_report(o: &RunOptions, perm: Option<&Permission>) -> Value {
 
 pub fn run(o: &RunOptions) -> Result<ExitCode> {
     let setup = Setup::load_with_overrides(o.scenario, &o.overrides)?;
+    for w in &setup.model.nonphysical_inertia {
+        tracing::warn!(
+            "{}: {w}; loaded as `accept_nonphysical_inertia` asks",
+            o.scenario.display()
+        );
+    }
     let prefix = o.prefix;
     // Before any shared memory or process: a run that cannot write its recording, or would
     // mix its files with an earlier run's, is refused.

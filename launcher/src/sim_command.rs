@@ -24,6 +24,12 @@ pub struct SimOptions<'a> {
 /// stopped it (files finished, verdict `interrupted`), 1 for a failed run.
 pub fn sim(o: &SimOptions) -> Result<ExitCode> {
     let setup = Setup::load_with_overrides(o.scenario, &o.overrides)?;
+    for w in &setup.model.nonphysical_inertia {
+        tracing::warn!(
+            "{}: {w}; loaded as `accept_nonphysical_inertia` asks",
+            o.scenario.display()
+        );
+    }
     let out = out_dir::prepare(o.out, &setup.file.name, o.force, &out_dir::RUN_FILES)?;
     let out = out.as_path();
     let mut files = RunFiles::create(out, &setup).with_context(|| {

@@ -40,7 +40,7 @@ fn run_gap(setup: &Setup) -> Gap {
         ticks: 0,
     };
     let mut previous: Option<([f64; 6], [f64; 6])> = None;
-    let mut b = SummaryBuilder::for_setup(&setup);
+    let mut b = SummaryBuilder::for_setup(setup);
     let outcome = sim::run(setup, |t| {
         b.add(t);
         let w = t
