@@ -28,7 +28,7 @@ struct Run {
 }
 
 fn run(setup: &Setup) -> Run {
-    let mut b = SummaryBuilder::for_setup(&setup);
+    let mut b = SummaryBuilder::for_setup(setup);
     let end = setup.file.duration_s;
     let mut initial: Option<[f64; 4]> = None;
     let (mut last_above, mut max_a, mut max_b, mut pc) = (0.0f64, 0.0f64, 0.0f64, 0u64);
