@@ -149,7 +149,13 @@ pub fn spectral_radius(
     delay: LoopDelay,
 ) -> f64 {
     let a = closed_loop_matrix(robot, arm, base, t_m, delay);
-    a.complex_eigenvalues()
+    // Bounded iterations: a Schur decomposition that does not converge is read as "not shown
+    // stable" (infinite radius), never as a hang.
+    let Some(schur) = a.try_schur(1e-13, 100_000) else {
+        return f64::INFINITY;
+    };
+    schur
+        .complex_eigenvalues()
         .iter()
         .filter(|l| (*l - nalgebra::Complex::new(1.0, 0.0)).norm() > UNIT_MODE_TOL)
         .map(|l| l.norm())
@@ -282,12 +288,14 @@ mod tests {
         };
         let (wn, t) = (20.0, 0.001);
         let arm = gains(m * wn * wn, 2.0 * m * wn);
-        let margin = delay_margin_periods(&r, &arm, None, t, 48).unwrap();
+        // The "base" half under a slow PD of its own, so that no direction is left uncontrolled.
+        let base = gains(100.0, 200.0);
+        let margin = delay_margin_periods(&r, &arm, Some(&base), t, 48).unwrap();
         // Continuous estimate: crossover ~ 2.06 wn, phase margin ~ 76 deg = 1.33 rad, so
         // about 1.33 / (2.06 * 20) = 32 ms; the sampled loop loses a little more.
         assert!((20..=40).contains(&margin), "margin {margin}");
-        let just = spectral_radius(&r, &arm, None, t, LoopDelay::split(margin));
-        let past = spectral_radius(&r, &arm, None, t, LoopDelay::split(margin + 1));
+        let just = spectral_radius(&r, &arm, Some(&base), t, LoopDelay::split(margin));
+        let past = spectral_radius(&r, &arm, Some(&base), t, LoopDelay::split(margin + 1));
         assert!(just < 1.0 && past >= 1.0, "{just} {past}");
         let modes = task_modes(&Matrix6::from_diagonal(&Vector6::repeat(m)), &arm);
         assert!(

@@ -198,7 +198,7 @@ fn run(command: Command) -> Result<ExitCode> {
             use launcher::node::{Mode, Trigger};
             if robot.is_some() && plant != run_command::PlantSide::Bridge {
                 return Err(usage(
-                    "--robot: the robot takes the plant's place behind the bridge; only with --plant bridge"
+                    "--robot needs --plant bridge (the robot takes the plant's place behind the bridge)"
                         .into(),
                 ));
             }

@@ -767,8 +767,8 @@ fn timing_table(timing: &serde_json::Map<String, Value>) -> Vec<String> {
     let mut head = format!("{:<10} {:>8}", "loop", "cycles");
     let mut sub = format!("{:<10} {:>8}", "", "");
     if deadlines {
-        head.push_str(&format!(" {:>7} {:>7}", "misses", "skipped"));
-        sub.push_str(&format!(" {:>7} {:>7}", "", ""));
+        head.push_str(&format!(" {:>7}", "misses"));
+        sub.push_str(&format!(" {:>7}", ""));
     }
     for (_, title) in &groups {
         head.push_str(&format!(" | {:<20}", format!("{title} (us)")));
@@ -790,9 +790,8 @@ fn timing_table(timing: &serde_json::Map<String, Value>) -> Vec<String> {
         let mut row = format!("{name:<10} {:>8}", v["cycles"].as_u64().unwrap_or(0));
         if deadlines {
             row.push_str(&format!(
-                " {:>7} {:>7}",
-                v["deadline_misses"].as_u64().unwrap_or(0),
-                v["skipped_periods"].as_u64().unwrap_or(0)
+                " {:>7}",
+                v["deadline_misses"].as_u64().unwrap_or(0)
             ));
         }
         for (key, _) in &groups {

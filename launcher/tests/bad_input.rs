@@ -38,7 +38,7 @@ const CASES: &[Case] = &[
     Case {
         name: "NaN gain",
         input: Input::Edit(
-            "kd = [300.0, 300.0, 300.0, 30.0, 30.0, 30.0]",
+            "damping_ratio = 1.0",
             "kd = [300.0, nan, 300.0, 30.0, 30.0, 30.0]",
         ),
         expect: &["`arm.kd[1]`", "finite", "NaN"],

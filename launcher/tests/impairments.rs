@@ -10,12 +10,18 @@
 mod support;
 use support::*;
 
-/// A lock-step run of `paper_passivity` (PC on) or of the same scenario with the PC off,
-/// with every base link delayed by `delay_s` and losing 1 % of its messages.
+/// A lock-step run of `passivity_budget` (the PC that converges, "Energy budget") or of
+/// `paper_passivity` with the PC off, with every base link delayed by `delay_s` and losing 1 %
+/// of its messages.
 fn base_links(tag: &str, pc: bool, delay_s: f64) -> serde_json::Value {
     let out = temp_dir(tag);
     std::fs::create_dir_all(&out).unwrap();
-    let scenario = edited_scenario("paper_passivity", &out.join("s.toml"), |t| {
+    let name = if pc {
+        "passivity_budget"
+    } else {
+        "paper_passivity"
+    };
+    let scenario = edited_scenario(name, &out.join("s.toml"), |t| {
         if pc {
             t
         } else {
@@ -70,11 +76,10 @@ fn with_the_pc_base_link_delays_of_0_10_and_50_ms_and_1_percent_losses_converge(
     }
 }
 
-/// At 100 ms the PC still keeps the loop passive and bounded, but it no longer converges
-/// (a slow oscillation of about 1.5 % of the initial error remains); without the PC the
+/// At 100 ms on every base link the PC with its budget still converges; without the PC the
 /// same delay diverges. The delay margin is measured in `sim/tests/delay_margin.rs`.
 #[test]
-fn at_100_ms_the_pc_keeps_the_loop_bounded_and_without_it_the_loop_diverges() {
+fn at_100_ms_the_pc_with_its_budget_converges_and_without_it_the_loop_diverges() {
     let _machine = beside_others();
     let with = std::thread::spawn(|| base_links("pc100", true, 0.100));
     let without = base_links("nopc100", false, 0.100);
@@ -88,9 +93,7 @@ fn at_100_ms_the_pc_keeps_the_loop_bounded_and_without_it_the_loop_diverges() {
         "PC off, 100 ms: {} stopped {}",
         without["verdict"], without["stopped"]
     );
-    assert_eq!(with["verdict"], "bounded", "{with}");
-    let (pos, rot) = settled_ratio(&with);
-    assert!(pos < 0.05 && rot < 0.05, "{pos} {rot}");
+    assert_eq!(with["verdict"], "converged", "{with}");
     assert_eq!(without["verdict"], "diverged", "{without}");
 }
 
@@ -122,7 +125,7 @@ fn an_outage_of_the_arm_commands_puts_the_arm_in_its_safe_state() {
     assert_eq!(s["verdict"], "failed", "{s}");
     assert_eq!(s["failure"]["node"], "arm_ctrl");
     assert_eq!(s["failure"]["reason"], "stale");
-    assert_eq!(s["failure"]["t_s"], 1.02);
+    assert_eq!(s["failure"]["t_s"], 1.08);
     let events = s["inputs"]["safe_state"].as_array().unwrap();
     assert_eq!(events.len(), 1, "{events:?}");
     let e = &events[0];

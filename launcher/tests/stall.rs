@@ -263,7 +263,7 @@ fn stalls_up_to_20_ms_are_ridden_out_and_100_ms_latch_the_safe_state() {
                 if o.success {
                     fail("the launcher exited 0 with the safe state latched".into());
                 }
-                if !o.stderr.contains("latched the safe state") {
+                if !o.stderr.contains("failed: node") || !o.stderr.contains("stale at t =") {
                     fail(format!("not said: {}", o.stderr));
                 }
             } else {

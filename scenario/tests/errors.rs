@@ -64,12 +64,23 @@ fn table_of_broken_scenarios() {
             &["base.kp[0]", "non-negative"],
         ),
         (
-            "kd = [300.0, 300.0, 300.0, 30.0, 30.0, 30.0]",
+            "damping_ratio = 1.0",
             "kd = [300.0, 300.0, 300.0, 30.0, inf, 30.0]",
             &["arm.kd[4]", "finite"],
         ),
         (
-            "kp = [300.0, 300.0, 300.0, 30.0, 30.0, 30.0]",
+            "damping_ratio = 1.0",
+            "damping_ratio = -1.0",
+            &["arm.damping_ratio", "positive"],
+        ),
+        (
+            "damping_ratio = 1.0",
+            "damping_ratio = 1.0\nkd = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]",
+            &["arm.damping_ratio", "not both"],
+        ),
+        ("damping_ratio = 1.0", "", &["arm.kd", "missing"]),
+        (
+            "kp = [300.0, 300.0, 300.0, 10.0, 10.0, 10.0]",
             "kp = [300.0, 300.0]",
             &["kp"],
         ),

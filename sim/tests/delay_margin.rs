@@ -1,5 +1,5 @@
 //! The delay margin of the passivity controller: the smallest delay on the base controller's
-//! links (with 1 % losses) at which `paper_passivity` no longer converges, searched on a 10 ms
+//! links (with 1 % losses) at which `passivity_budget` (the PC that converges) no longer converges, searched on a 10 ms
 //! grid. In-process: the lock-step processes record exactly what this simulation records, with
 //! impairments too (`launcher/tests/multiprocess.rs`), and the lock-step runs at 0, 10, 50 and
 //! 100 ms are in `launcher/tests/impairments.rs`.
@@ -9,7 +9,11 @@ use sim::{Summary, SummaryBuilder, Verdict};
 use std::path::PathBuf;
 
 fn run(delay_s: f64, pc: bool) -> Summary {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity.toml");
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(if pc {
+        "../scenarios/passivity_budget.toml"
+    } else {
+        "../scenarios/paper_passivity.toml"
+    });
     let text = std::fs::read_to_string(&path).expect("read");
     let mut file = ScenarioFile::parse(&text, &path).expect("parse");
     file.passivity.enabled = pc;
@@ -53,13 +57,14 @@ fn delay_margin_of_the_passivity_controller() {
     let margin = margin.expect("some delay up to 200 ms stops convergence");
     eprintln!("verdicts with the PC, base links delayed, 1 % losses: {verdicts:?}");
     eprintln!(
-        "DELAY MARGIN: paper_passivity converges with base-link delays up to {} ms; from {margin} ms on it does not",
+        "DELAY MARGIN: passivity_budget converges with base-link delays up to {} ms; from {margin} ms on it does not",
         margin - 10
     );
-    // What README states: at least 50 ms, and 100 ms is beyond it.
-    assert!((60..=100).contains(&margin), "margin {margin} ms");
+    // What README states: it converges with 100 ms on every base link (1 % losses), and
+    // not any more by 200 ms.
+    assert!((110..=200).contains(&margin), "margin {margin} ms");
     // Beyond the margin the PC still keeps the loop passive: bounded, not diverged.
-    let beyond = run(0.150, true);
+    let beyond = run(0.200, true);
     assert_eq!(beyond.verdict, Verdict::Bounded);
 }
 
