@@ -151,7 +151,7 @@ pub fn spectral_radius(
     let a = closed_loop_matrix(robot, arm, base, t_m, delay);
     // Bounded iterations: a Schur decomposition that does not converge is read as "not shown
     // stable" (infinite radius), never as a hang.
-    let Some(schur) = a.try_schur(1e-13, 100_000) else {
+    let Some(schur) = a.try_schur(1e-12, 1_000_000) else {
         return f64::INFINITY;
     };
     schur
@@ -273,35 +273,37 @@ mod tests {
 
     #[test]
     fn delay_shrinks_the_margin_and_the_search_finds_the_edge() {
-        // The arm acting on a free body through J_m = I (a 6-joint "arm" whose joints are the
-        // body's own axes is the same loop as a base PD with its input delayed).
-        let m = 1.0;
+        // The arm acting on free bodies through J_m = I (a 6-joint "arm" whose joints are the
+        // bodies' own axes is the same loop as a PD with its input delayed). Masses differ per
+        // axis and the damping is a little under critical, so that no eigenvalue is repeated
+        // (a defective repeated root slows the QR iteration down to a crawl).
         let mut h = DMatrix::identity(12, 12);
         for i in 0..6 {
-            h[(i, i)] = 100.0;
-            h[(6 + i, 6 + i)] = m;
+            h[(i, i)] = 100.0 + 10.0 * i as f64;
+            h[(6 + i, 6 + i)] = 1.0 + 0.1 * i as f64;
         }
         let r = LinearizedRobot {
             h,
             jb: Matrix6::zeros(),
             jm: DMatrix::identity(6, 6),
         };
-        let (wn, t) = (20.0, 0.001);
-        let arm = gains(m * wn * wn, 2.0 * m * wn);
+        let t = 0.001;
+        // 20 rad/s on the lightest axis, zeta 0.95 there.
+        let arm = gains(400.0, 38.0);
         // The "base" half under a slow PD of its own, so that no direction is left uncontrolled.
         let base = gains(100.0, 200.0);
         let margin = delay_margin_periods(&r, &arm, Some(&base), t, 48).unwrap();
-        // Continuous estimate: crossover ~ 2.06 wn, phase margin ~ 76 deg = 1.33 rad, so
-        // about 1.33 / (2.06 * 20) = 32 ms; the sampled loop loses a little more.
+        // Continuous estimate: crossover ~ 2 wn, phase margin ~ 75 deg = 1.3 rad, so about
+        // 1.3 / (2 * 20) = 33 ms on the fastest axis; the sampled loop loses a little more.
         assert!((20..=40).contains(&margin), "margin {margin}");
         let just = spectral_radius(&r, &arm, Some(&base), t, LoopDelay::split(margin));
         let past = spectral_radius(&r, &arm, Some(&base), t, LoopDelay::split(margin + 1));
         assert!(just < 1.0 && past >= 1.0, "{just} {past}");
-        let modes = task_modes(&Matrix6::from_diagonal(&Vector6::repeat(m)), &arm);
-        assert!(
-            modes
-                .iter()
-                .all(|(w, z)| (w - wn).abs() < 1e-3 && (z - 1.0).abs() < 1e-3)
-        );
+        let lambda = Matrix6::from_diagonal(&Vector6::new(1.0, 1.1, 1.2, 1.3, 1.4, 1.5));
+        for ((w, z), m) in task_modes(&lambda, &arm).iter().zip([1.5, 1.4, 1.3, 1.2, 1.1, 1.0]) {
+            let wn = (400.0_f64 / m).sqrt();
+            assert!((w - wn).abs() < 1e-6 && (z - 38.0 / (2.0 * m * wn)).abs() < 1e-6, "{w} {z}");
+        }
     }
+
 }

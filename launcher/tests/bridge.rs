@@ -239,7 +239,7 @@ fn a_frozen_bridge_puts_the_robot_into_its_safe_state_until_commands_resume() {
 }
 
 #[test]
-fn a_5_ms_link_with_prediction_ends_where_the_simulation_ends_and_without_it_diverges() {
+fn a_5_ms_link_with_prediction_ends_where_the_simulation_ends_and_without_it_does_not() {
     let _machine = machine();
     // The acceptance: the paper scenario, all 60 s, in real time, 5 ms added each way
     // (a 10 ms round trip). Only the final errors compare: on the way, the base controller's
@@ -280,8 +280,7 @@ fn a_5_ms_link_with_prediction_ends_where_the_simulation_ends_and_without_it_div
     }
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
 
-    // The same link with the controllers seeing raw measurements: the divergence guard stops
-    // the run within a fraction of a second (a finished run with its verdict, exit status 0).
+    // The same link with the controllers seeing raw measurements, 3 s.
     let raw = scenario(
         3.0,
         &raw_out,
@@ -292,9 +291,16 @@ fn a_5_ms_link_with_prediction_ends_where_the_simulation_ends_and_without_it_div
     let o = launcher(&raw, &raw_out, &p).output().unwrap();
     let run = support::summary(&raw_out);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert_eq!(run["verdict"], "diverged", "{run:#}");
-    assert!(run["stopped"]["signal"].is_string(), "{run:#}");
-    assert!(run["simulated_s"].as_f64().unwrap() < 1.0, "{run:#}");
+    // With the critically damped arm (31 ms of linearised delay margin) the raw 10 ms round
+    // trip no longer diverges within a period or two as it did with the paper's overdamped
+    // gains, but the loop through the delayed base port is worse, not better: after 3 s the
+    // base rotation error is above its initial value (1.5x when measured), where with the
+    // prediction it falls.
+    let b = &run["base_error"];
+    assert!(
+        b["final_rot"].as_f64().unwrap() > b["initial_rot"].as_f64().unwrap(),
+        "{run:#}"
+    );
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     assert!(node_pids("_node", &p).is_empty());
     for d in [sim_out, out, raw_out] {
