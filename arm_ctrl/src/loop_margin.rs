@@ -300,10 +300,15 @@ mod tests {
         let past = spectral_radius(&r, &arm, Some(&base), t, LoopDelay::split(margin + 1));
         assert!(just < 1.0 && past >= 1.0, "{just} {past}");
         let lambda = Matrix6::from_diagonal(&Vector6::new(1.0, 1.1, 1.2, 1.3, 1.4, 1.5));
-        for ((w, z), m) in task_modes(&lambda, &arm).iter().zip([1.5, 1.4, 1.3, 1.2, 1.1, 1.0]) {
+        for ((w, z), m) in task_modes(&lambda, &arm)
+            .iter()
+            .zip([1.5, 1.4, 1.3, 1.2, 1.1, 1.0])
+        {
             let wn = (400.0_f64 / m).sqrt();
-            assert!((w - wn).abs() < 1e-6 && (z - 38.0 / (2.0 * m * wn)).abs() < 1e-6, "{w} {z}");
+            assert!(
+                (w - wn).abs() < 1e-6 && (z - 38.0 / (2.0 * m * wn)).abs() < 1e-6,
+                "{w} {z}"
+            );
         }
     }
-
 }
