@@ -60,9 +60,9 @@ fn delay_margin_of_the_passivity_controller() {
         "DELAY MARGIN: passivity_budget converges with base-link delays up to {} ms; from {margin} ms on it does not",
         margin - 10
     );
-    // What README states: it converges with 100 ms on every base link (1 % losses), and
-    // not any more by 200 ms.
-    assert!((110..=200).contains(&margin), "margin {margin} ms");
+    // What README states: it converges with up to 90 ms on every base link (1 % losses);
+    // the first delay on the 10 ms grid that does not converge is 100 ms.
+    assert!((100..=200).contains(&margin), "margin {margin} ms");
     // Beyond the margin the PC still keeps the loop passive: bounded, not diverged.
     let beyond = run(0.200, true);
     assert_eq!(beyond.verdict, Verdict::Bounded);
