@@ -8,7 +8,6 @@ use launcher::usage::UsageError;
 use report::{SweepCell, SweepGrid, Verdict};
 use scenario::{Overrides, ScenarioFile, Setup};
 use serde::Serialize;
-use sim::SummaryBuilder;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -184,17 +183,7 @@ fn cell(
     pc: PcVariant,
 ) -> Result<SweepCell> {
     let setup = Setup::new(cell_file(base, axis, x, y, pc), path)?;
-    let mut b = SummaryBuilder::for_setup(&setup);
-    let outcome = sim::run(&setup, |t| {
-        b.add(t);
-        Ok::<(), std::convert::Infallible>(())
-    })
-    .unwrap_or_else(|never| match never {});
-    let end = sim::RunEnd {
-        failure: sim::Failure::from_safe_events(&outcome.safe_events),
-        ..sim::RunEnd::from(outcome.trip)
-    };
-    let s = b.finish(&setup.file.name, &setup.file.verdict, end, 0.0);
+    let s = sim::summarize(&setup);
     let rule = &setup.file.verdict;
     Ok(SweepCell {
         x,

@@ -16,6 +16,7 @@ mod recorder;
 mod run_end;
 mod run_files;
 mod schedule;
+mod summarize;
 mod summary;
 
 pub use mcap_recorder::{McapRecordError, McapRecorder, mcap_topics};
@@ -30,4 +31,5 @@ pub use schedule::{
     GuardTrip, HeldInputs, Outcome, Tick, TickMaker, guard, inputs_report, plant_inputs, run,
     run_until,
 };
+pub use summarize::summarize;
 pub use summary::{ErrorSummary, Summary, SummaryBuilder, Verdict};

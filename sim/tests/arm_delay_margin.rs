@@ -5,7 +5,7 @@
 //! (`launcher/tests/multiprocess.rs`). The linearised margin is printed by `cargo run --release -p scenario --example arm_loop -- FILE`.
 
 use scenario::{ScenarioFile, Setup};
-use sim::{Summary, SummaryBuilder, Verdict};
+use sim::{Summary, Verdict};
 use std::path::PathBuf;
 
 fn run(total_ms: u32) -> Summary {
@@ -16,14 +16,7 @@ fn run(total_ms: u32) -> Summary {
     for link in ["state_to_arm", "arm_to_plant"] {
         file.channels.by_name_mut(link).expect("channel").delay_s = half;
     }
-    let setup = Setup::new(file, &path).expect("valid");
-    let mut b = SummaryBuilder::for_setup(&setup);
-    let outcome = sim::run(&setup, |t| {
-        b.add(t);
-        Ok::<(), ()>(())
-    })
-    .expect("run");
-    b.finish(&setup.file.name, &setup.file.verdict, outcome.trip, 0.0)
+    sim::summarize(&Setup::new(file, &path).expect("valid"))
 }
 
 #[test]

@@ -5,7 +5,7 @@
 //! 100 ms are in `launcher/tests/impairments.rs`.
 
 use scenario::{BASE_LINKS, ScenarioFile, Setup};
-use sim::{Summary, SummaryBuilder, Verdict};
+use sim::{Summary, Verdict};
 use std::path::PathBuf;
 
 fn run(delay_s: f64, pc: bool) -> Summary {
@@ -22,14 +22,7 @@ fn run(delay_s: f64, pc: bool) -> Summary {
         imp.delay_s = delay_s;
         imp.drop_probability = 0.01;
     }
-    let setup = Setup::new(file, &path).expect("valid");
-    let mut b = SummaryBuilder::for_setup(&setup);
-    let outcome = sim::run(&setup, |t| {
-        b.add(t);
-        Ok::<(), ()>(())
-    })
-    .expect("run");
-    b.finish(&setup.file.name, &setup.file.verdict, outcome.trip, 0.0)
+    sim::summarize(&Setup::new(file, &path).expect("valid"))
 }
 
 #[test]
