@@ -231,7 +231,8 @@ const CASES: &[Case] = &[
 fn materialize(input: &Input, dir: &Path) -> PathBuf {
     std::fs::create_dir_all(dir).unwrap();
     let path = dir.join("scenario.toml");
-    let paper = std::fs::read_to_string(repo().join("scenarios/paper_passivity.toml")).unwrap();
+    let paper =
+        std::fs::read_to_string(repo().join("scenarios/paper_passivity_printed.toml")).unwrap();
     let robots = format!("{}/robots/", repo().display());
     let text = match input {
         Input::Edit(from, to) => {
@@ -365,15 +366,29 @@ fn an_output_folder_that_cannot_be_written_fails_before_any_node_starts() {
 fn bad_arguments_name_the_argument_and_the_choices() {
     let cases: &[(&[&str], &[&str])] = &[
         (
-            &["run", "scenarios/paper_passivity.toml", "--frobnicate"],
+            &[
+                "run",
+                "scenarios/paper_passivity_printed.toml",
+                "--frobnicate",
+            ],
             &["--frobnicate", "unexpected argument"],
         ),
         (
-            &["run", "scenarios/paper_passivity.toml", "--mode", "fast"],
+            &[
+                "run",
+                "scenarios/paper_passivity_printed.toml",
+                "--mode",
+                "fast",
+            ],
             &["--mode", "fast", "lockstep", "realtime"],
         ),
         (
-            &["sim", "scenarios/paper_passivity.toml", "--speed", "2"],
+            &[
+                "sim",
+                "scenarios/paper_passivity_printed.toml",
+                "--speed",
+                "2",
+            ],
             &["--speed", "unexpected argument"],
         ),
         (&["run"], &["SCENARIO", "required"]),
@@ -381,7 +396,7 @@ fn bad_arguments_name_the_argument_and_the_choices() {
         (
             &[
                 "run",
-                "scenarios/paper_passivity.toml",
+                "scenarios/paper_passivity_printed.toml",
                 "--trigger",
                 "sometimes",
             ],
@@ -420,7 +435,12 @@ fn bad_arguments_name_the_argument_and_the_choices() {
         let prefix = format!("b{}imp{i}_", std::process::id());
         for cmd in ["sim", "run"] {
             let o = launcher()
-                .args([cmd, "scenarios/paper_passivity.toml", "--impair", arg])
+                .args([
+                    cmd,
+                    "scenarios/paper_passivity_printed.toml",
+                    "--impair",
+                    arg,
+                ])
                 .args(if cmd == "run" {
                     vec!["--prefix", &prefix]
                 } else {
@@ -431,7 +451,7 @@ fn bad_arguments_name_the_argument_and_the_choices() {
             assert_refused(&format!("{cmd} --impair {arg}"), &o, needles, Some(&prefix));
             assert_eq!(o.status.code(), Some(2), "{cmd} --impair {arg}");
             assert!(
-                !stderr(&o).contains("paper_passivity.toml:"),
+                !stderr(&o).contains("paper_passivity_printed.toml:"),
                 "{cmd} --impair {arg} blames the file"
             );
         }
@@ -446,7 +466,7 @@ fn a_second_launcher_on_a_busy_prefix_is_refused_and_leaves_the_first_alone() {
         let mut c = launcher();
         c.args([
             "run",
-            "scenarios/paper_passivity.toml",
+            "scenarios/paper_passivity_printed.toml",
             "--mode",
             "lockstep",
             "--no-figures",

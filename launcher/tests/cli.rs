@@ -87,7 +87,7 @@ fn sim_writes_recording_summary_and_figures() {
 fn a_broken_scenario_is_refused_by_name_and_writes_nothing() {
     let out = temp_dir("broken");
     let bad = out.with_extension("toml");
-    let text = std::fs::read_to_string(repo().join("scenarios/paper_passivity.toml"))
+    let text = std::fs::read_to_string(repo().join("scenarios/paper_passivity_printed.toml"))
         .expect("read")
         .replace("t_b_s = 0.5", "t_b_s = 0.3333")
         .replace("../robots/", &format!("{}/robots/", repo().display()));
@@ -171,7 +171,7 @@ fn sim_interrupted_with_sigint_finishes_its_files() {
     let mut child = Command::new(env!("CARGO_BIN_EXE_launcher"))
         .args([
             "sim",
-            "scenarios/paper_passivity.toml",
+            "scenarios/paper_passivity_printed.toml",
             "--no-figures",
             "--out",
         ])

@@ -10,16 +10,16 @@
 mod support;
 use support::*;
 
-/// A lock-step run of `passivity_budget` (the PC that converges, "Energy budget") or of
-/// `paper_passivity` with the PC off, with every base link delayed by `delay_s` and losing 1 %
+/// A lock-step run of `paper_passivity` (the PC that converges, "Energy budget") or of
+/// `paper_passivity_printed` with the PC off, with every base link delayed by `delay_s` and losing 1 %
 /// of its messages.
 fn base_links(tag: &str, pc: bool, delay_s: f64) -> serde_json::Value {
     let out = temp_dir(tag);
     std::fs::create_dir_all(&out).unwrap();
     let name = if pc {
-        "passivity_budget"
-    } else {
         "paper_passivity"
+    } else {
+        "paper_passivity_printed"
     };
     let scenario = edited_scenario(name, &out.join("s.toml"), |t| {
         if pc {
@@ -102,7 +102,7 @@ fn an_outage_of_the_arm_commands_puts_the_arm_in_its_safe_state() {
     let _machine = beside_others();
     let out = temp_dir("outage");
     std::fs::create_dir_all(&out).unwrap();
-    let scenario = short_scenario("paper_passivity", 2.0, &out.join("s"));
+    let scenario = short_scenario("paper_passivity_printed", 2.0, &out.join("s"));
     let p = prefix("og");
     let r = run_to_end(
         &scenario,
@@ -161,7 +161,7 @@ fn realtime_run_with_impaired_base_links_delays_and_drops_on_wall_time() {
     let _machine = realtime_alone();
     let out = temp_dir("rtimp");
     std::fs::create_dir_all(&out).unwrap();
-    let scenario = short_scenario("paper_passivity", 3.0, &out.join("s"));
+    let scenario = short_scenario("paper_passivity_printed", 3.0, &out.join("s"));
     let p = prefix("ri");
     let r = run_to_end(
         &scenario,
@@ -217,7 +217,7 @@ fn impaired_lockstep_run_records_exactly_what_the_impaired_simulation_records() 
     let _machine = beside_others();
     let (sim_out, run_out, p) = (temp_dir("isim"), temp_dir("ilock"), prefix("il"));
     std::fs::create_dir_all(&run_out).unwrap();
-    let scenario = short_scenario("paper_passivity", 10.0, &run_out.join("s"));
+    let scenario = short_scenario("paper_passivity_printed", 10.0, &run_out.join("s"));
     let impair = [
         "--impair",
         "base:delay_s=0.05,jitter_s=0.01,drop_probability=0.05",

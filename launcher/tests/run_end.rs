@@ -94,7 +94,7 @@ fn assert_interrupted(what: &str, out: &Path, sent_at: f64) {
 fn sigint_before_the_settle_window_gives_interrupted_with_nothing_settled_and_exit_130() {
     let base = temp_dir("sigint");
     let mut cases = Vec::new();
-    for scenario in ["paper_multirate", "paper_passivity"] {
+    for scenario in ["paper_multirate", "paper_passivity_printed"] {
         for at in [2.0, 9.5] {
             for mode in ["sim", "lockstep"] {
                 cases.push((scenario, at, mode));
@@ -155,7 +155,7 @@ fn a_killed_controller_in_lock_step_fails_the_run_with_the_node_named() {
     let mut c = launcher();
     run_args(
         &mut c,
-        "scenarios/paper_passivity.toml",
+        "scenarios/paper_passivity_printed.toml",
         "lockstep",
         &out,
         &p,
@@ -308,7 +308,7 @@ fn a_folder_of_an_earlier_run_is_refused_or_replaced_never_mixed() {
 
 #[test]
 fn bad_usage_exits_2_and_names_the_flag_not_the_file() {
-    let paper = "scenarios/paper_passivity.toml";
+    let paper = "scenarios/paper_passivity_printed.toml";
     let cases: &[(&[&str], &[&str])] = &[
         (
             &["run", paper, "--link-delay-ms", "5"],
@@ -359,7 +359,7 @@ fn bad_usage_exits_2_and_names_the_flag_not_the_file() {
             .any(|a| a.starts_with("--impair") || a.starts_with("--duration"))
         {
             assert!(
-                !e.contains("paper_passivity.toml:"),
+                !e.contains("paper_passivity_printed.toml:"),
                 "{args:?} blames the file: {e}"
             );
         }
@@ -549,7 +549,7 @@ fn on_a_terminal_log_lines_and_the_progress_bar_do_not_tear() {
     }
     let (out, p) = (temp_dir("pty"), prefix("pt"));
     let cmd = format!(
-        "{} -v run scenarios/paper_passivity.toml --duration 3 --no-figures --prefix {p} --out {} > /dev/null",
+        "{} -v run scenarios/paper_passivity_printed.toml --duration 3 --no-figures --prefix {p} --out {} > /dev/null",
         env!("CARGO_BIN_EXE_launcher"),
         out.display()
     );

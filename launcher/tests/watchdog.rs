@@ -20,7 +20,7 @@ fn killing_any_node_puts_the_plant_in_its_safe_state_and_fails_the_run_cleanly()
     // Staleness far out of reach, so that what is measured is the dead-node path alone (a
     // loaded 2-core machine can hold a loop back for tens of ms, which the stale watchdog
     // would rightly catch first).
-    let scenario = edited_scenario("paper_passivity", &dir.join("s.toml"), |t| {
+    let scenario = edited_scenario("paper_passivity_printed", &dir.join("s.toml"), |t| {
         t.replace("duration_s = 60.0", "duration_s = 20.0")
             .replace("\nstale_periods = 80", "\nstale_periods = 2000")
     });

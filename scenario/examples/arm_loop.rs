@@ -1,7 +1,7 @@
 //! Prints the arm-loop analysis of a scenario: `Λ` at the initial configuration, the task modes
 //! of its arm gains and the delay margin of the sampled loop (`scenario::analyse_arm_loop`).
 //!
-//! `cargo run --release -p scenario --example arm_loop -- scenarios/paper_passivity.toml`
+//! `cargo run --release -p scenario --example arm_loop -- scenarios/paper_passivity_printed.toml`
 
 use anyhow::{Context, Result};
 

@@ -84,7 +84,7 @@ mod tests {
     use std::path::PathBuf;
 
     fn paper() -> PathBuf {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity.toml")
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity_printed.toml")
     }
 
     #[test]
@@ -98,7 +98,7 @@ mod tests {
             duration_s: None,
         });
         assert!(e.starts_with("--impair base:delay_s=-1: `channels."), "{e}");
-        assert!(!e.contains("paper_passivity.toml"), "{e}");
+        assert!(!e.contains("paper_passivity_printed.toml"), "{e}");
         let e = bad(Overrides {
             impair: vec![],
             duration_s: Some(-3.0),

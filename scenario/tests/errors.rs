@@ -4,7 +4,8 @@ use scenario::Setup;
 use std::path::PathBuf;
 
 fn paper() -> (PathBuf, String) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity.toml");
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity_printed.toml");
     let text = std::fs::read_to_string(&path).expect("read");
     (path, text)
 }
@@ -40,7 +41,11 @@ fn error_of(from: &str, to: &str) -> String {
 
 #[test]
 fn the_paper_scenarios_load() {
-    for name in ["paper_continuous", "paper_multirate", "paper_passivity"] {
+    for name in [
+        "paper_continuous",
+        "paper_multirate",
+        "paper_passivity_printed",
+    ] {
         let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../scenarios/{name}.toml"));
         let s = Setup::load(&p).expect("loads");
         assert_eq!(s.ticks, 60_000);
@@ -105,8 +110,8 @@ fn table_of_broken_scenarios() {
             ],
         ),
         (
-            "name = \"paper_passivity\"",
-            "name = \"paper_passivity\"\nspeed = 3",
+            "name = \"paper_passivity_printed\"",
+            "name = \"paper_passivity_printed\"\nspeed = 3",
             &["speed"],
         ),
         (

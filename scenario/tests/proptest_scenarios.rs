@@ -9,7 +9,8 @@ use scenario::{ScenarioFile, Setup};
 use std::path::PathBuf;
 
 fn paper() -> (PathBuf, String) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity.toml");
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity_printed.toml");
     let text = std::fs::read_to_string(&path).unwrap();
     (path, text)
 }

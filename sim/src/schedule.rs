@@ -448,8 +448,8 @@ mod tests {
 
     #[test]
     fn a_non_finite_number_in_any_message_names_its_node_and_field() {
-        let path =
-            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity.toml");
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../scenarios/paper_passivity_printed.toml");
         let setup = Setup::load(&path).expect("scenario");
         let plant = setup.plant_unit();
         let mut maker = TickMaker::new(&setup);

@@ -1,5 +1,5 @@
 //! The delay margin of the passivity controller: the smallest delay on the base controller's
-//! links (with 1 % losses) at which `passivity_budget` (the PC that converges) no longer converges, searched on a 10 ms
+//! links (with 1 % losses) at which `paper_passivity` (the PC that converges) no longer converges, searched on a 10 ms
 //! grid. In-process: the lock-step processes record exactly what this simulation records, with
 //! impairments too (`launcher/tests/multiprocess.rs`), and the lock-step runs at 0, 10, 50 and
 //! 100 ms are in `launcher/tests/impairments.rs`.
@@ -10,9 +10,9 @@ use std::path::PathBuf;
 
 fn run(delay_s: f64, pc: bool) -> Summary {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(if pc {
-        "../scenarios/passivity_budget.toml"
-    } else {
         "../scenarios/paper_passivity.toml"
+    } else {
+        "../scenarios/paper_passivity_printed.toml"
     });
     let text = std::fs::read_to_string(&path).expect("read");
     let mut file = ScenarioFile::parse(&text, &path).expect("parse");
@@ -50,7 +50,7 @@ fn delay_margin_of_the_passivity_controller() {
     let margin = margin.expect("some delay up to 200 ms stops convergence");
     eprintln!("verdicts with the PC, base links delayed, 1 % losses: {verdicts:?}");
     eprintln!(
-        "DELAY MARGIN: passivity_budget converges with base-link delays up to {} ms; from {margin} ms on it does not",
+        "DELAY MARGIN: paper_passivity converges with base-link delays up to {} ms; from {margin} ms on it does not",
         margin - 10
     );
     // What README states: it converges with up to 90 ms on every base link (1 % losses);

@@ -5,7 +5,8 @@ use sim::CsvRecorder;
 use std::path::PathBuf;
 
 fn record(impaired: bool) -> Vec<u8> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity.toml");
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity_printed.toml");
     let text = std::fs::read_to_string(&path).expect("read");
     let mut file = ScenarioFile::parse(&text, &path).expect("parse");
     file.duration_s = 3.0;

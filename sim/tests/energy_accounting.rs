@@ -108,9 +108,9 @@ fn print(name: &str, g: &Gap) {
 /// periods included.
 #[test]
 fn the_exact_observer_books_the_true_work_of_every_period() {
-    let setup = setup_with("passivity_budget", |f| f.duration_s = 20.0);
+    let setup = setup_with("paper_passivity", |f| f.duration_s = 20.0);
     let g = run_gap(&setup);
-    print("passivity_budget, 20 s", &g);
+    print("paper_passivity, 20 s", &g);
     assert!(g.periods_pc_active > 100, "the PC terms were exercised");
     assert!(
         g.worst_period < 1e-9,
@@ -124,13 +124,17 @@ fn the_exact_observer_books_the_true_work_of_every_period() {
 /// what the held force did.
 #[test]
 fn the_paper_observer_against_the_true_work() {
-    for name in ["paper_continuous", "paper_multirate", "paper_passivity"] {
+    for name in [
+        "paper_continuous",
+        "paper_multirate",
+        "paper_passivity_printed",
+    ] {
         let setup = setup_with(name, |_| {});
         let g = run_gap(&setup);
         print(name, &g);
         // Eq. (19) is not the port's work period by period (the exact observer is, to 1e-12).
         assert!(g.worst_period > 1e-9, "{name}: {:e}", g.worst_period);
-        if name == "paper_passivity" {
+        if name == "paper_passivity_printed" {
             // README, "Energy budget": on every rotation axis the port has delivered more than
             // 0.1 mJ by 60 s that the observer does not see.
             for i in 3..6 {
@@ -145,12 +149,12 @@ fn the_paper_observer_against_the_true_work() {
     }
 }
 
-/// `paper_passivity` keeps eqs. (19)-(21) as they were before the exact sampling and the budget
+/// `paper_passivity_printed` keeps eqs. (19)-(21) as they were before the exact sampling and the budget
 /// existed: replaying the recorded periods through the formulas written out here gives the
 /// observer's energy, damping and PC force bit for bit.
 #[test]
-fn paper_passivity_runs_eqs_19_to_21_as_printed() {
-    let setup = setup_with("paper_passivity", |f| f.duration_s = 20.0);
+fn paper_passivity_printed_runs_eqs_19_to_21_as_printed() {
+    let setup = setup_with("paper_passivity_printed", |f| f.duration_s = 20.0);
     let p = setup.file.passivity;
     let t_m = setup.file.t_m_s;
     let (mut e, mut v_prev) = ([0.0f64; 6], [0.0f64; 6]);

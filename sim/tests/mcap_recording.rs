@@ -9,7 +9,8 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 fn short_setup(duration_s: f64, every: u32, mcap: bool) -> Setup {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity.toml");
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity_printed.toml");
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("\nevery = 1\n") && text.contains("\nmcap = true\n"));
     let text = text

@@ -72,7 +72,7 @@ fn multirate_control_diverges_and_the_port_is_active() {
 
 #[test]
 fn passivity_controller_as_printed_keeps_the_loop_bounded() {
-    let s = simulate("paper_passivity");
+    let s = simulate("paper_passivity_printed");
     assert!(s.stopped.is_none());
     // The end of the last period: 60 000 periods of 1 ms.
     assert!((s.simulated_s - 60.0).abs() < 1e-9, "{}", s.simulated_s);
@@ -95,11 +95,27 @@ fn passivity_controller_as_printed_keeps_the_loop_bounded() {
     assert!(s.pc.peak_force > 0.0 && s.pc.peak_torque > 0.0);
 }
 
+/// The main job: the PC with the exact observer and the spring budget (README, "Energy budget")
+/// converges, where the same loop without the PC diverges and with eqs. (19)-(21) as printed
+/// it stays bounded (the tests above).
+#[test]
+fn passivity_controller_with_the_energy_budget_converges() {
+    let s = simulate("paper_passivity");
+    assert!(s.stopped.is_none());
+    assert!((s.simulated_s - 60.0).abs() < 1e-9, "{}", s.simulated_s);
+    assert_eq!(s.verdict, Verdict::Converged);
+    for e in [&s.base_error, &s.ee_error] {
+        assert!(ratio(e.settled_pos, e.initial_pos) < 0.01);
+        assert!(ratio(e.settled_rot, e.initial_rot) < 0.01);
+    }
+    assert!(s.pc.peak_force > 0.0 && s.pc.peak_torque > 0.0);
+}
+
 /// Eq. (22) as printed: the PC force joins the base command at the base controller's rate and
 /// is held for T_b. It does not stabilise; at the fast rate it does (the test above).
 #[test]
 fn passivity_controller_at_the_slow_rate_does_not_stabilise() {
-    let s = simulate_with("paper_passivity", |f| {
+    let s = simulate_with("paper_passivity_printed", |f| {
         f.passivity.application = passivity::PcApplication::SlowRate;
     });
     assert_eq!(s.verdict, Verdict::Diverged);

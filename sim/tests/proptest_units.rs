@@ -13,7 +13,8 @@ use std::path::PathBuf;
 use std::sync::LazyLock;
 
 static SETUP: LazyLock<Setup> = LazyLock::new(|| {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity.toml");
+    let p =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity_printed.toml");
     Setup::load(p).unwrap()
 });
 

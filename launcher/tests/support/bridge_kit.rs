@@ -18,7 +18,7 @@ pub fn free_ports() -> (u16, u16) {
     )
 }
 
-/// The paper scenario with the PC that converges (`passivity_budget`) cut to `duration_s`, `edit` applied to its text, with its own ports and
+/// The paper scenario with the PC that converges (`paper_passivity`) cut to `duration_s`, `edit` applied to its text, with its own ports and
 /// `extra` bridge keys, written to `path`.
 pub fn scenario_at(
     path: &Path,
@@ -27,7 +27,7 @@ pub fn scenario_at(
     extra: &str,
     edit: impl Fn(String) -> String,
 ) -> PathBuf {
-    let text = std::fs::read_to_string(repo().join("scenarios/passivity_budget.toml"))
+    let text = std::fs::read_to_string(repo().join("scenarios/paper_passivity.toml"))
         .unwrap()
         .replace("duration_s = 60.0", &format!("duration_s = {duration_s:?}"))
         .replace("../robots/", &format!("{}/robots/", repo().display()));

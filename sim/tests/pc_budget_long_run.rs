@@ -1,4 +1,4 @@
-//! `scenarios/passivity_budget.toml`: the exact observer with the spring energy budget
+//! `scenarios/paper_passivity.toml`: the exact observer with the spring energy budget
 //! (README, "Energy budget"). It converges within 10 s and stays converged for 600 s; with a
 //! fast base loop the PC never acts; without the PC the slow base loop still diverges.
 
@@ -7,7 +7,7 @@ use sim::{Summary, SummaryBuilder, Verdict};
 use std::path::PathBuf;
 
 fn setup_with(change: impl FnOnce(&mut ScenarioFile)) -> Setup {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/passivity_budget.toml");
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity.toml");
     let text = std::fs::read_to_string(&path).expect("read");
     let mut file = ScenarioFile::parse(&text, &path).expect("parse");
     change(&mut file);
