@@ -38,7 +38,7 @@ impl<T: Copy> ZeroOrderHold<T> {
 
     /// Whether fast tick `k` is an update tick of the slow controller (`k % n == 0`).
     pub fn is_update_tick(&self, k: u64) -> bool {
-        k % u64::from(self.n) == 0
+        k.is_multiple_of(u64::from(self.n))
     }
 
     /// At fast tick `k`: on an update tick stores `compute()`, otherwise leaves the held value

@@ -144,7 +144,11 @@ mod tests {
             assert!(!p.offset(o, k), "reversal {r}");
             k += 1;
         }
-        let last = if CROWD_REVERSALS % 2 == 0 { -25 } else { -24 };
+        let last = if CROWD_REVERSALS.is_multiple_of(2) {
+            -25
+        } else {
+            -24
+        };
         assert!(p.offset(last, k));
         assert_eq!(p.stats().send_point_moves, 1);
         // The count starts over.

@@ -48,7 +48,8 @@ pub fn clear(bar: &ProgressBar) {
 
 /// The line the plant prints after period `k`, or `None` between reports.
 pub fn progress_line(k: u64) -> Option<String> {
-    (k % PROGRESS_EVERY == 0).then(|| format!("progress {k}"))
+    k.is_multiple_of(PROGRESS_EVERY)
+        .then(|| format!("progress {k}"))
 }
 
 /// A bar over the run's periods, labelled in simulated seconds; hidden unless stderr is a

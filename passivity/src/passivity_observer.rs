@@ -153,7 +153,7 @@ mod tests {
 
     /// Deterministic velocity sequence with sign changes and exact zeros.
     fn vel(k: usize) -> f64 {
-        if k % 17 == 0 {
+        if k.is_multiple_of(17) {
             0.0
         } else {
             (0.37 * k as f64).sin() * 2.0 + (0.05 * k as f64).cos() * 0.3

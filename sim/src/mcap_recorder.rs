@@ -316,7 +316,7 @@ impl<W: Write + Seek> McapRecorder<W> {
     }
 
     pub fn record(&mut self, t: &Tick) -> Result<(), McapRecordError> {
-        if t.state.tick % self.every != 0 {
+        if !t.state.tick.is_multiple_of(self.every) {
             return Ok(());
         }
         let ns = if t.state.t_s.is_finite() && t.state.t_s > 0.0 {

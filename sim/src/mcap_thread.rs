@@ -64,7 +64,7 @@ impl McapThread {
     /// Queues one period (only every `every`-th is kept). Fails only when the writer thread has
     /// stopped on an error, which this returns.
     pub fn record(&mut self, tick: &Tick) -> Result<(), McapRecordError> {
-        if tick.state.tick % self.every != 0 {
+        if !tick.state.tick.is_multiple_of(self.every) {
             return Ok(());
         }
         self.batch.push(*tick);

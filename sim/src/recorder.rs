@@ -82,7 +82,7 @@ impl<W: Write> CsvRecorder<W> {
     }
 
     pub fn record(&mut self, t: &Tick) -> std::io::Result<()> {
-        if t.state.tick % self.every != 0 {
+        if !t.state.tick.is_multiple_of(self.every) {
             return Ok(());
         }
         let s = &t.state;

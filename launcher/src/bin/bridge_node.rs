@@ -241,7 +241,7 @@ impl Bridge<'_> {
             self.state_out.send(&state)?;
             // As the plant node: on update periods the chain ends at the observer, otherwise
             // the arm and the observer both answer.
-            let expect = if state.tick % u64::from(setup.ratio) == 0 {
+            let expect = if state.tick.is_multiple_of(u64::from(setup.ratio)) {
                 arm_wake.notify()?;
                 from_pc
             } else {
