@@ -1,4 +1,4 @@
-use iceoryx2::prelude::*;
+use crate::zero_copy_send::ZeroCopySend;
 
 /// The base controller's output, produced every `T_b` and held in between.
 #[repr(C)]

@@ -17,6 +17,15 @@ mod plant_state;
 mod stamped;
 mod supervision;
 
+/// The shared-memory payload contract, trait and derive, from iceoryx2's two small crates
+/// rather than the whole of iceoryx2 (so that the control laws build no shared-memory code).
+/// The derive's output names the trait `ZeroCopySend` without a path; one `use` of this module
+/// brings both the derive (macro namespace) and the trait (type namespace) under that name.
+mod zero_copy_send {
+    pub use iceoryx2_bb_derive_macros::ZeroCopySend;
+    pub use iceoryx2_bb_elementary_traits::zero_copy_send::ZeroCopySend;
+}
+
 pub use arm_command::ArmCommand;
 pub use base_command::BaseCommand;
 pub use pc_command::PcCommand;
@@ -27,3 +36,24 @@ pub use supervision::Supervision;
 /// Joints of the arm the stack is built for (the LWR of the paper). The model crate loads any
 /// tree; the messages are fixed-size, so the nodes check the model against this.
 pub const ARM_DOF: usize = 7;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use iceoryx2_bb_elementary_traits::zero_copy_send::ZeroCopySend;
+
+    /// iceoryx2 pairs publishers and subscribers by this name: it must stay the type's path,
+    /// whichever crate provides the derive, or nodes built apart would not connect.
+    #[test]
+    fn payload_type_names_are_the_type_paths() {
+        fn name<T: ZeroCopySend>() -> &'static str {
+            // SAFETY: only reads the name; every message is #[repr(C)] (checked by the derive).
+            unsafe { <T as ZeroCopySend>::type_name() }
+        }
+        assert_eq!(name::<PlantState>(), "messages::plant_state::PlantState");
+        assert_eq!(name::<ArmCommand>(), "messages::arm_command::ArmCommand");
+        assert_eq!(name::<BaseCommand>(), "messages::base_command::BaseCommand");
+        assert_eq!(name::<PcCommand>(), "messages::pc_command::PcCommand");
+        assert_eq!(name::<Supervision>(), "messages::supervision::Supervision");
+    }
+}

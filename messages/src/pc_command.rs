@@ -1,4 +1,4 @@
-use iceoryx2::prelude::*;
+use crate::zero_copy_send::ZeroCopySend;
 
 /// The passivity observer and controller's output for one `T_m` period (eqs. 19-21).
 #[repr(C)]

@@ -1,4 +1,4 @@
-use iceoryx2::prelude::*;
+use crate::zero_copy_send::ZeroCopySend;
 
 /// The plant's state at tick `tick` (time `t_s = tick * T_m`), published every `T_m`.
 #[repr(C)]

@@ -1,4 +1,4 @@
-use iceoryx2::prelude::*;
+use crate::zero_copy_send::ZeroCopySend;
 
 /// The launcher's word to the plant: which nodes it saw die. The plant puts the inputs those
 /// nodes fed into the safe state at its next period, without waiting for them to go stale
