@@ -144,11 +144,11 @@ impl NodeShell {
     }
 
     /// The clock the node's channels run on: periods in lock-step, nanoseconds in real time.
-    pub fn clock(&self) -> transport::Clock {
+    pub fn clock(&self) -> impairment::Clock {
         let t_m_s = self.setup.file.t_m_s;
         match self.args.mode {
-            Mode::Lockstep => transport::Clock::Virtual { t_m_s },
-            Mode::Realtime => transport::Clock::Wall { t_m_s },
+            Mode::Lockstep => impairment::Clock::Virtual { t_m_s },
+            Mode::Realtime => impairment::Clock::Wall { t_m_s },
         }
     }
 
@@ -226,7 +226,7 @@ pub fn realtime_setup(node: &str) {
 /// how often an input went stale.
 pub fn report(
     stats: &transport::LoopStats,
-    channels: &[(scenario::Channel, transport::ChannelCounts)],
+    channels: &[(scenario::Channel, impairment::ChannelCounts)],
     stale: &[&Staleness],
 ) -> serde_json::Value {
     let mut v = stats.to_json();

@@ -4,11 +4,12 @@
 
 use crate::node::NodeShell;
 use anyhow::Result;
+use impairment::{ChannelCounts, ImpairedChannel};
 use messages::{ArmCommand, BaseCommand, PcCommand, PlantState, Supervision};
 use plant::{Input, InputGuard};
 use scenario::Channel;
 use sim::HeldInputs;
-use transport::{Bus, ChannelCounts, ImpairedChannel, LoopStats, Subscriber, deadline};
+use transport::{Bus, LoopStats, Subscriber, deadline};
 
 pub struct PlantInputs {
     arm_in: Subscriber<ArmCommand>,

@@ -1,5 +1,5 @@
 /// When and in which period a message was sent: what a channel impairment needs to delay, drop
-/// or hold it (`transport::impairment`). Every message's `tick` is the fast period `T_m` in which
+/// or hold it (the `impairment` crate). Every message's `tick` is the fast period `T_m` in which
 /// it was published and `stamp_ns` the publisher's monotonic clock at that moment (0 on
 /// virtual time).
 pub trait Stamped: Copy {

@@ -1,8 +1,8 @@
 //! The nine channels of a run and their impairments (`[channels]` of a scenario, `--impair` on
 //! the command line).
 
+use impairment::Impairment;
 use serde::{Deserialize, Serialize};
-use transport::Impairment;
 
 /// Every channel of the schedule, sender to receiver. Table `[channels.<name>]` of a scenario.
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq)]

@@ -5,6 +5,7 @@ use crate::arm_gains::{ArmGainsError, arm_gains};
 use crate::{ScenarioError, ScenarioFile};
 use arm_ctrl::{ArmController, ArmUnit};
 use base_ctrl::{BaseController, BaseUnit, rate_ratio};
+use impairment::{Clock, ImpairedChannel};
 use messages::ARM_DOF;
 use messages::Stamped;
 use model::{Data, Model, ModelOptions, forward_kinematics};
@@ -12,7 +13,6 @@ use nalgebra::{DVector, UnitQuaternion, Vector3};
 use passivity::{BaseSpring, PassivityUnit, PcApplication, PortPassivity};
 use plant::{InputGuard, PlantState, PlantUnit};
 use std::path::{Path, PathBuf};
-use transport::{Clock, ImpairedChannel};
 
 /// A scenario checked in full, with its robot loaded and its set-points computed.
 #[derive(Clone, Debug)]
@@ -234,7 +234,7 @@ impl Setup {
                 })?;
                 // Each receiver queues what a channel holds back, allocated up front.
                 let periods = (imp.max_latency_s() / file.t_m_s).ceil();
-                let most = (transport::MAX_BUFFER - 2) as f64;
+                let most = (impairment::MAX_BUFFER - 2) as f64;
                 if periods > most {
                     return Err(invalid(
                         p,
@@ -424,10 +424,10 @@ impl Setup {
 
     /// How many messages of `c` a receiver polling every `periods` periods must be able to
     /// queue: every one sent since its last poll plus every one still in flight.
-    /// At most `transport::MAX_BUFFER`: a slower receiver needs only the newest `latency + 2`
+    /// At most `impairment::MAX_BUFFER`: a slower receiver needs only the newest `latency + 2`
     /// of them, which validation keeps within that.
     pub fn queue_depth(&self, c: Channel, periods: u64) -> usize {
-        ((self.latency_ticks(c) + periods + 2) as usize).min(transport::MAX_BUFFER)
+        ((self.latency_ticks(c) + periods + 2) as usize).min(impairment::MAX_BUFFER)
     }
 
     /// The longest a message of `c` can be in flight, in periods `T_m` (rounded up).

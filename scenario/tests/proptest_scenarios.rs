@@ -163,7 +163,7 @@ proptest! {
             for c in [scenario::Channel::StateToArm, scenario::Channel::BaseToPlant,
                       scenario::Channel::PcToBase] {
                 let held_back = setup.latency_ticks(c) as usize + 2;
-                prop_assert!(held_back <= transport::MAX_BUFFER, "{c:?}: {held_back} periods");
+                prop_assert!(held_back <= impairment::MAX_BUFFER, "{c:?}: {held_back} periods");
             }
             let _ = (setup.arm_unit(), setup.base_unit(), setup.passivity_unit(), setup.plant_unit());
             // A few periods of the units the setup builds, however wild its numbers.

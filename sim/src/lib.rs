@@ -1,7 +1,7 @@
 //! The multi-rate schedule of the paper on virtual time, in one process.
 //!
 //! The four units (plant, arm controller, base controller, passivity observer) are the very
-//! ones the node processes run; here they exchange messages through `transport::ImpairedChannel`s on virtual time
+//! ones the node processes run; here they exchange messages through `impairment::ImpairedChannel`s on virtual time
 //! instead of shared memory. Within each fast period `T_m` the order is: the plant publishes `x(k)`; the
 //! arm controller computes `tau(k)`; on update periods (`k % n == 0`) the base controller computes
 //! `F_b(k_b)`; the passivity observer computes `E_obs(k)` and `F_pc(k)`; the plant integrates one

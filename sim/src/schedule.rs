@@ -1,12 +1,12 @@
 //! The deterministic schedule: every unit, every channel, every period.
 
 use crate::{PoseErrors, pose_errors};
+use impairment::{ChannelCounts, Clock, ImpairedChannel};
 use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
 use model::{Configuration, Data, forward_kinematics, kinetic_energy};
 use nalgebra::DVector;
 use plant::{Input, InputGuard, PlantUnit, SafeEvent};
 use scenario::{Channel, Setup};
-use transport::{ChannelCounts, Clock, ImpairedChannel};
 
 /// The commands the plant holds: the last delivered of each input.
 pub type HeldInputs = (Option<ArmCommand>, Option<BaseCommand>, Option<PcCommand>);

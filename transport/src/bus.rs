@@ -7,10 +7,9 @@ use std::time::Duration;
 
 type Ipc = ipc::Service;
 
-/// Most samples a subscriber can queue: two seconds of a 1 kHz topic, the longest delay plus
-/// jitter an impaired channel may hold back (`impairment::MAX_LATENCY_S`). Every port of a
-/// topic must agree on it, so it is one constant.
-pub const MAX_BUFFER: usize = 2048;
+/// Most samples a subscriber can queue (every port of a topic must agree on it): the
+/// impairment model's bound, two seconds of a 1 kHz topic.
+pub use impairment::MAX_BUFFER;
 
 /// The iceoryx2 configuration of one run: every file it creates carries `prefix`, so runs and
 /// parallel tests never share a service.

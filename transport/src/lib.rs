@@ -4,7 +4,9 @@
 //! * [`Bus`]: a node's iceoryx2 node with the run's isolated configuration; opens a publisher,
 //!   a latest-value subscriber, a wake-up notifier or listener in one line each.
 //! * [`deadline`]: sleeping until absolute deadlines of the monotonic clock (1 kHz loops).
-//! * [`impairment`]: delay, jitter, losses and outages of a channel, applied by its receiver.
+//!
+//! Channel impairments (delay, jitter, losses, outages) are the `impairment` crate's: pure
+//! logic, which a node applies to what its [`Subscriber`]s receive.
 //! * [`cleanup_stale`]: removes what crashed runs left behind.
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
@@ -12,7 +14,6 @@
 mod bus;
 pub mod deadline;
 mod error;
-pub mod impairment;
 mod loop_stats;
 mod topic;
 
@@ -21,6 +22,5 @@ pub use bus::{
     remove_run_files, run_config,
 };
 pub use error::TransportError;
-pub use impairment::{ChannelCounts, Clock, ImpairedChannel, Impairment};
 pub use loop_stats::LoopStats;
 pub use topic::{PLANT_FROM_ARM, PLANT_FROM_PASSIVITY, Topic, Wake};

@@ -1,10 +1,11 @@
 //! The base controller node: every `T_b`, the base wrench of eq. (16), held by its receivers.
 
 use anyhow::Result;
+use impairment::ImpairedChannel;
 use launcher::node::{Mode, NodeShell, POLL, Staleness};
 use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
 use scenario::Channel;
-use transport::{Bus, ImpairedChannel, LoopStats, Subscriber, Wake, deadline};
+use transport::{Bus, LoopStats, Subscriber, Wake, deadline};
 
 /// The three inputs of the base controller, each through its channel.
 struct BaseInputs {

@@ -1,14 +1,13 @@
 //! The passivity observer and controller node, every `T_m` (eqs. 19-21).
 
 use anyhow::Result;
+use impairment::ImpairedChannel;
 use launcher::node::{Mode, NodeShell, POLL, Staleness, Trigger};
 use messages::{BaseCommand, PcCommand, PlantState};
 use passivity::PassivityUnit;
 use scenario::Channel;
 use std::time::Duration;
-use transport::{
-    Bus, ImpairedChannel, LoopStats, PLANT_FROM_PASSIVITY, Publisher, Subscriber, Wake, deadline,
-};
+use transport::{Bus, LoopStats, PLANT_FROM_PASSIVITY, Publisher, Subscriber, Wake, deadline};
 
 /// The node's ports and channels around the observer unit.
 struct Observer {

@@ -77,6 +77,11 @@ impl Impairment {
 /// Longest delay plus jitter a channel supports: its queue is allocated once for this.
 pub const MAX_LATENCY_S: f64 = 2.0;
 
+/// Most samples a receiver can queue: two seconds of a 1 kHz topic, the longest delay plus
+/// jitter an impaired channel may hold back ([`MAX_LATENCY_S`]). Every port of a topic must
+/// agree on it (`transport` sizes its subscribers with it), so it is one constant.
+pub const MAX_BUFFER: usize = 2048;
+
 /// Which clock a channel's times are on.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Clock {
