@@ -9,7 +9,6 @@
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
-mod config;
 mod delay_queue;
 mod emulator;
 mod limits;
@@ -21,7 +20,6 @@ mod sequence;
 mod start_pose;
 pub mod wire;
 
-pub use config::{BridgeConfig, LINK_DELAY_ENV, Prediction};
 pub use delay_queue::DelayQueue;
 pub use emulator::Emulator;
 pub use limits::{LimitCounts, Limits};
@@ -29,8 +27,10 @@ pub use link::{Gate, Link, LinkCounts};
 pub use link_watchdog::{LinkHealth, LinkWatchdog};
 pub use predictor::{PredictError, PredictionStats, Predictor};
 pub use robot_phase::{PhaseStats, RobotPhase};
+/// The settings live with the scenario (`[bridge]`); re-exported so the bridge reads as one API.
+pub use scenario::{BridgeConfig, LINK_DELAY_ENV, Prediction, StartTolerance};
 pub use sequence::{SeqTracker, WINDOW};
-pub use start_pose::{StartTolerance, start_differences};
+pub use start_pose::start_differences;
 pub use wire::{CommandMsg, Kind, Packet, Payload, StateMsg, StopMsg, StopReason, WireError};
 
 /// When in each period `T_m` of the bus's grid (percent) the bridge looks for new commands and

@@ -9,18 +9,8 @@
 
 use crate::wire::StateMsg;
 use messages::PlantState;
+use scenario::StartTolerance;
 use std::fmt::Write;
-
-/// How far the robot's first state may be from the scenario's (`[bridge] start_tolerance_*`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct StartTolerance {
-    /// Joint angles and the base's rotation angle (rad).
-    pub angle_rad: f64,
-    /// Base position (m).
-    pub position_m: f64,
-    /// Every rate: joint rates (rad/s), base velocity (m/s) and angular velocity (rad/s).
-    pub rate: f64,
-}
 
 /// What differs, one line per field beyond its tolerance; empty when the start is accepted.
 pub fn start_differences(

@@ -56,7 +56,7 @@ pub struct ScenarioFile {
     /// The hardware bridge and its emulator (`launcher run --plant bridge`): addresses,
     /// watchdogs, added link delay. Defaults on loopback.
     #[serde(default)]
-    pub bridge: bridge::BridgeConfig,
+    pub bridge: crate::BridgeConfig,
 }
 
 /// Initial state and initial errors. The desired poses are the initial poses moved by the

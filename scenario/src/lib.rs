@@ -10,6 +10,7 @@
 
 mod arm_gains;
 mod arm_loop;
+mod bridge_config;
 mod channels;
 mod error;
 mod file;
@@ -17,6 +18,7 @@ mod overrides;
 mod setup;
 
 pub use arm_loop::{ArmLoopReport, analyse as analyse_arm_loop};
+pub use bridge_config::{BridgeConfig, LINK_DELAY_ENV, Prediction, StartTolerance};
 pub use channels::{BASE_LINKS, CHANNEL_NAMES, Channel, Channels};
 pub use error::ScenarioError;
 pub use file::{Initial, Record, ScenarioFile, VerdictRule, Watchdog};

@@ -1,4 +1,5 @@
-//! The bridge's settings: the scenario's optional `[bridge]` table.
+//! The hardware bridge's settings: the scenario's optional `[bridge]` table. They live with the
+//! scenario (which validates them with the rest of the file); the `bridge` crate uses them.
 
 use serde::{Deserialize, Serialize};
 use std::net::SocketAddr;
@@ -22,7 +23,7 @@ pub struct BridgeConfig {
     /// an error, which stops the run.
     pub hardware_timeout_s: f64,
     /// What the bridge publishes as `plant/state` in real time: the measurement rolled forward
-    /// over the commands in flight (`"model"`, [`crate::Predictor`]), or the raw measurement
+    /// over the commands in flight (`"model"`, the bridge's `Predictor`), or the raw measurement
     /// (`"off"`). Without delay on the link the two are the same message.
     pub prediction: Prediction,
     /// The longest round trip (periods `T_m`) the predictor rolls over; a longer one stops the
@@ -70,6 +71,18 @@ impl Default for BridgeConfig {
             start_tolerance_rate: 0.01,
         }
     }
+}
+
+/// How far the robot's first state may be from the scenario's (`[bridge] start_tolerance_*`);
+/// the bridge's `start_differences` names what lies beyond.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StartTolerance {
+    /// Joint angles and the base's rotation angle (rad).
+    pub angle_rad: f64,
+    /// Base position (m).
+    pub position_m: f64,
+    /// Every rate: joint rates (rad/s), base velocity (m/s) and angular velocity (rad/s).
+    pub rate: f64,
 }
 
 /// Environment variable the launcher sets for `--link-delay-ms` (overrides `link_delay_s`).
@@ -142,9 +155,9 @@ impl BridgeConfig {
         }
     }
 
-    /// The start-state tolerances ([`crate::StartTolerance`]).
-    pub fn start_tolerance(&self) -> crate::StartTolerance {
-        crate::StartTolerance {
+    /// The start-state tolerances.
+    pub fn start_tolerance(&self) -> StartTolerance {
+        StartTolerance {
             angle_rad: self.start_tolerance_rad,
             position_m: self.start_tolerance_m,
             rate: self.start_tolerance_rate,
