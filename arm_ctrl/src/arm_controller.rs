@@ -2,9 +2,9 @@
 
 use crate::cartesian_pd::cartesian_pd;
 use crate::error::ShapeError;
-use crate::gains::PdGains;
-use crate::pose_error::pose_error;
 use crate::transpose_jacobian::transpose_jacobian_torque;
+use control_types::PdGains;
+use control_types::pose_error;
 use nalgebra::{Dim, Matrix, RawStorage, UnitQuaternion, Vector3, Vector6};
 
 /// Measured end-effector state at one fast tick (world frame).

@@ -2,8 +2,8 @@
 //! damping either as a diagonal `kd` (the paper's form) or as a damping ratio, from which
 //! `K_Dm` is computed on the end effector's operational-space inertia ([`crate::modal_damping`]).
 
-use crate::error::ParamError;
-use crate::gains::PdGainsConfig;
+use control_types::ParamError;
+use control_types::PdGainsConfig;
 use serde::{Deserialize, Serialize};
 
 /// `kp = [6]` and exactly one of `kd = [6]` and `damping_ratio = ζ`.

@@ -26,20 +26,20 @@ mod arm_gains_config;
 mod arm_unit;
 mod cartesian_pd;
 mod error;
-mod gains;
 mod loop_margin;
 mod modal_damping;
 mod operational_space_inertia;
-mod orientation_error;
-mod pose_error;
 mod transpose_jacobian;
 
 pub use arm_controller::{ArmController, ArmInput, ArmOutput};
 pub use arm_gains_config::{ArmDamping, ArmGainsConfig};
 pub use arm_unit::{ArmUnit, state_to_model};
 pub use cartesian_pd::cartesian_pd;
-pub use error::{ParamError, ShapeError};
-pub use gains::{PdGains, PdGainsConfig};
+/// The pose error and gains both controllers use (`control_types`), re-exported for the arm's API.
+pub use control_types::{
+    ParamError, PdGains, PdGainsConfig, orientation_error, pose_error, position_error,
+};
+pub use error::ShapeError;
 pub use loop_margin::{
     LinearizedRobot, LoopDelay, UNIT_MODE_TOL, closed_loop_matrix, delay_margin_periods,
     spectral_radius, task_modes,
@@ -48,6 +48,4 @@ pub use modal_damping::modal_damping;
 pub use operational_space_inertia::{
     SingularInertia, operational_space_inertia, operational_space_inertia_fixed_base,
 };
-pub use orientation_error::orientation_error;
-pub use pose_error::{pose_error, position_error};
 pub use transpose_jacobian::transpose_jacobian_torque;

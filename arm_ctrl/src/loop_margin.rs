@@ -20,7 +20,7 @@
 //! null space, a floating base's drift) keep eigenvalues at exactly 1; they are set apart (within
 //! [`UNIT_MODE_TOL`]) and the radius is taken over the rest.
 
-use crate::gains::PdGains;
+use control_types::PdGains;
 use nalgebra::{DMatrix, Matrix6};
 
 /// Eigenvalues this close to 1 belong to uncontrolled directions (null space, free drift).

@@ -31,8 +31,8 @@ pub fn modal_damping(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gains::PdGains;
     use crate::loop_margin::task_modes;
+    use control_types::PdGains;
 
     #[test]
     fn every_mode_gets_the_damping_ratio_asked_for() {

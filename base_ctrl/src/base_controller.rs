@@ -5,7 +5,7 @@ use crate::base_jacobian::base_jacobian_transpose_wrench;
 use crate::base_pd::base_pd;
 use crate::error::BaseError;
 use crate::zero_order_hold::ZeroOrderHold;
-use arm_ctrl::{PdGains, pose_error};
+use control_types::{PdGains, pose_error};
 use nalgebra::{UnitQuaternion, Vector3, Vector6};
 
 /// Measurements the base controller samples at an update tick (world frame).

@@ -5,9 +5,9 @@ use thiserror::Error;
 /// Invalid base-controller parameter (configuration time only).
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum BaseError {
-    /// Invalid gain (from `arm_ctrl`'s validation).
+    /// Invalid gain (from `control_types`' validation).
     #[error(transparent)]
-    Gain(#[from] arm_ctrl::ParamError),
+    Gain(#[from] control_types::ParamError),
     /// A period that is zero, negative or not finite.
     #[error("`{field}` must be a positive finite period in seconds, got {value}")]
     InvalidPeriod { field: &'static str, value: f64 },

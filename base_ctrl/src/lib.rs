@@ -10,10 +10,10 @@
 //! - Wrench 6-vector = `[f (3, world, N); n (3, world, N m)]`, so `wrench · twist` is power (W).
 //!   `F_b` is the wrench the controller applies TO the base, torque taken about the base CoM.
 //! - Pose error `Δx_b = [Δp; Δφ]` (eq. 6), goal minus actual, computed with
-//!   [`arm_ctrl::pose_error`] (eqs. 3-4): `Δφ = sin θ · axis`, world frame.
+//!   [`control_types::pose_error`] (eqs. 3-4): `Δφ = sin θ · axis`, world frame.
 //! - `J_b` (eq. 2) maps the base twist to the end-effector twist:
 //!   `J_b = [[I, −[r]×], [0, I]]` with `r = p_ee − p_base_com` (world).
-//! - Gains: [`PdGains`] / [`PdGainsConfig`] (re-exported from `arm_ctrl`), diagonal order
+//! - Gains: [`PdGains`] / [`PdGainsConfig`] (re-exported from `control_types`), diagonal order
 //!   `[x, y, z, rx, ry, rz]`, N/m, N s/m, N m/rad, N m s/rad.
 //! - Fast tick `k` counts `T_m` periods since start (k = 0 is the first tick); the slow
 //!   controller updates when `k % n == 0`.
@@ -31,11 +31,11 @@ mod error;
 mod rate_ratio;
 mod zero_order_hold;
 
-pub use arm_ctrl::{ParamError, PdGains, PdGainsConfig, pose_error};
 pub use base_controller::{BaseController, BaseInput, BaseOutput};
 pub use base_jacobian::{base_jacobian, base_jacobian_transpose_wrench};
 pub use base_pd::base_pd;
 pub use base_unit::BaseUnit;
+pub use control_types::{ParamError, PdGains, PdGainsConfig, pose_error};
 pub use error::BaseError;
 pub use rate_ratio::rate_ratio;
 pub use zero_order_hold::ZeroOrderHold;

@@ -1,7 +1,7 @@
 //! The energy stored in the base controller's spring: a choice for `E(0)` (eqs. 17, 20) and
 //! the bound of the spring budget (`Budget::Spring`).
 
-use arm_ctrl::pose_error;
+use control_types::pose_error;
 use nalgebra::{UnitQuaternion, Vector3, Vector6};
 
 /// Per-dof `½ k_i Δx_i²` (J) for diagonal stiffness `kp_diag` and initial base pose error

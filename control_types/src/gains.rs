@@ -1,7 +1,7 @@
 //! PD gains `K_P`, `K_D` (eqs. 8-9): validated 6×6 matrices, and the diagonal form that a
 //! scenario file holds.
 
-use crate::error::ParamError;
+use crate::param_error::ParamError;
 use nalgebra::{Matrix6, Vector6};
 use serde::{Deserialize, Serialize};
 
