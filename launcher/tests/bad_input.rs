@@ -76,7 +76,7 @@ const CASES: &[Case] = &[
     Case {
         name: "unknown top-level key",
         input: Input::Edit("t_b_s = 0.5", "t_b_s = 0.5\nspeed = 3"),
-        expect: &["speed", "unknown field", "expected one of", "line 23"],
+        expect: &["speed", "unknown field", "expected one of", "line 25"],
     },
     Case {
         name: "unknown key in a table",

@@ -43,7 +43,7 @@ fn commands(text: &str) -> Vec<Vec<String>> {
 /// The files README's quick start says a run writes: the `{a, b, ...}` list after `out/`.
 fn run_files(text: &str) -> Vec<String> {
     let i = text
-        .find("out/paper_passivity_printed-<UTC time>/{")
+        .find("out/paper_passivity-<UTC time>/{")
         .expect("quick start file list");
     let rest = &text[i..];
     let (a, b) = (rest.find('{').unwrap(), rest.find('}').unwrap());
