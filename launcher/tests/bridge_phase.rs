@@ -15,8 +15,8 @@
 mod support;
 use std::process::Stdio;
 use support::bridge_kit::{
-    final_errors, free_ports, launcher_in, node_pids, scenario_at, sim, start_emulator,
-    stop_emulator,
+    final_errors, free_port_pairs, free_ports, launcher_in, node_pids, scenario_at, sim,
+    start_emulator, stop_emulator,
 };
 use support::{leftovers, prefix, temp_dir};
 
@@ -33,12 +33,47 @@ const CASES: [(f64, f64, bool); 6] = [
     (0.3, 0.0, true),
 ];
 
-// Five 60 s real-time runs side by side: under the load of the rest of the suite on 2 cores
-// the host's stalls latch the 80-period watchdog and the phase histogram smears, so this does
-// not yet pass on a busy host (issue 13 stays open for it). Run it alone:
-// `cargo test -p launcher --test bridge_phase -- --ignored --nocapture`.
+/// How often a case the host froze past the watchdog's limit is run again.
+const RERUNS: usize = 2;
+
+/// The watchdog's limit for the 1 kHz inputs in the scenario (`[watchdog] stale_periods`, in
+/// ms at `T_m` = 1 ms).
+const STALE_MS: f64 = 80.0;
+
+/// One case of [`CASES`].
+#[derive(Clone, Copy)]
+struct Case {
+    i: usize,
+    phase: f64,
+    drift: f64,
+    report_first: bool,
+}
+
+impl std::fmt::Display for Case {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "phase {}, drift {} ppm, report first {}",
+            self.phase, self.drift, self.report_first
+        )
+    }
+}
+
+/// How a run of a case ended.
+enum Outcome {
+    Passed,
+    /// The watchdog latched and the launcher's bare baseline loop, at the arm's priority on
+    /// the arm's CPU, was itself frozen past the watchdog's limit in the same run (its wake
+    /// max, ms): the host stopped every loop, not the stack. Run again.
+    HostFroze(f64),
+    Failed(Vec<String>),
+}
+
+// Six 60 s real-time runs, three side by side: about 2.5 minutes of real time, too long for
+// the suite README's `cargo test` runs (under 10 minutes on 2 cores); `.ci/run` runs it as a
+// step of its own: `cargo test --release -p launcher --test bridge_phase -- --ignored`.
 #[test]
-#[ignore = "five 60 s real-time runs; not yet reliable under load (issue 13)"]
+#[ignore = "six 60 s real-time runs (2.5 min); .ci/run runs it on its own"]
 fn the_bridge_converges_against_a_robot_at_any_phase_and_with_drift() {
     let root = temp_dir("phase");
     std::fs::create_dir_all(&root).unwrap();
@@ -47,101 +82,174 @@ fn the_bridge_converges_against_a_robot_at_any_phase_and_with_drift() {
     sim(&sim_sc, &sim_out);
     let reference = support::summary(&sim_out);
     assert_eq!(reference["verdict"], "converged");
-    let initial = reference["ee_error"]["initial_pos"].as_f64().unwrap();
 
     let batch = std::env::var("SATBOT_PHASE_BATCH")
         .ok()
         .and_then(|v| v.parse::<usize>().ok())
         .unwrap_or(BATCH)
         .max(1);
+    let mut todo: Vec<Case> = CASES
+        .iter()
+        .enumerate()
+        .map(|(i, &(phase, drift, report_first))| Case {
+            i,
+            phase,
+            drift,
+            report_first,
+        })
+        .collect();
     let mut failures = Vec::new();
-    for (b, cases) in CASES.chunks(batch).enumerate() {
-        let mut runs = Vec::new();
-        for (j, &(phase, drift, report_first)) in cases.iter().enumerate() {
-            let i = b * batch + j;
-            let ports = free_ports();
-            let sc = scenario_at(&root.join(format!("c{i}.toml")), 60.0, ports, "", |t| t);
-            let p = prefix(&format!("ph{i}"));
-            let extra: &[&str] = if report_first {
-                &["--report-first"]
-            } else {
-                &[]
-            };
-            let robot = start_emulator(&sc, &p, phase, drift, extra);
-            let out = root.join(format!("c{i}"));
-            let run = launcher_in("realtime", &sc, &out, &p)
-                .args(["--robot", &format!("127.0.0.1:{}", ports.1)])
-                .stdout(Stdio::null())
-                .stderr(Stdio::piped())
-                .spawn()
-                .unwrap();
-            runs.push((
-                format!("phase {phase}, drift {drift} ppm, report first {report_first}"),
-                drift,
-                phase,
-                p,
-                out,
-                robot,
-                run,
-            ));
-        }
-        for (case, drift, phase, p, out, robot, run) in runs {
-            let o = run.wait_with_output().unwrap();
-            let (emu, emu_log) = stop_emulator(robot);
-            if !o.status.success() {
-                failures.push(format!(
-                    "{case}: launcher failed: {}\n{emu_log}",
-                    String::from_utf8_lossy(&o.stderr)
-                ));
-                continue;
-            }
-            let s = support::summary(&out);
-            let ph = &s["inputs"]["robot_phase"];
-            eprintln!(
-                "{case}: verdict {}, final errors {:?} (sim {:?}), prediction {}, robot phase {ph}, stop {}",
-                s["verdict"],
-                final_errors(&s),
-                final_errors(&reference),
-                s["inputs"]["prediction"],
-                s["inputs"]["stop"]
-            );
-            if s["verdict"] != "converged" {
-                failures.push(format!("{case}: verdict {}", s["verdict"]));
-            }
-            for (a, b) in final_errors(&reference).iter().zip(final_errors(&s)) {
-                if (a - b).abs() > 0.01 * initial {
-                    failures.push(format!("{case}: final error {b} against sim's {a}"));
-                }
-            }
-            // The robot ran where it was told: its states arrived in the tenth of the period its
-            // phase names (a hop on loopback and a wake-up later), or, drifting, all over the period.
-            let tenths: Vec<u64> = (0..10)
-                .map(|t| ph["arrival_tenths"][t].as_u64().unwrap())
+    let mut freezes = Vec::new();
+    for attempt in 0..=RERUNS {
+        let mut again = Vec::new();
+        for cases in todo.chunks(batch) {
+            let ports = free_port_pairs(cases.len());
+            let runs: Vec<_> = cases
+                .iter()
+                .zip(ports)
+                .map(|(&c, ports)| start_case(c, attempt, ports, &root))
                 .collect();
-            let total: u64 = tenths.iter().sum();
-            if drift == 0.0 {
-                // The tenth of the phase and the next (a late wake-up of the bridge).
-                let t = (phase * 10.0) as usize;
-                let at = tenths[t] + tenths[(t + 1) % 10];
-                if (at as f64) < 0.9 * total as f64 {
-                    failures.push(format!("{case}: arrivals by tenth {tenths:?}"));
+            for (c, run) in runs {
+                match finish_case(c, run, &reference) {
+                    Outcome::Passed => {}
+                    Outcome::HostFroze(ms) => {
+                        eprintln!("{c}: the host froze every loop for {ms:.0} ms; run again");
+                        freezes.push(format!("{c}: host froze {ms:.0} ms (attempt {attempt})"));
+                        again.push(c);
+                    }
+                    Outcome::Failed(f) => failures.extend(f),
                 }
-            } else if tenths.iter().any(|&n| (n as f64) < 0.05 * total as f64) {
-                failures.push(format!(
-                    "{case}: drift did not sweep the period: {tenths:?}"
-                ));
             }
-            if s["inputs"]["stop"]["acknowledged"] != true || emu["stop"]["reason"] != "finished" {
-                failures.push(format!(
-                    "{case}: stop {} / {}",
-                    s["inputs"]["stop"], emu["stop"]
-                ));
-            }
-            if !leftovers(&p).is_empty() || !node_pids("_node", &p).is_empty() {
-                failures.push(format!("{case}: processes or files left"));
-            }
+        }
+        todo = again;
+        if todo.is_empty() {
+            break;
         }
     }
+    for c in &todo {
+        failures.push(format!(
+            "{c}: the host froze past the watchdog in all {} runs",
+            RERUNS + 1
+        ));
+    }
+    eprintln!("host freezes that made a case run again: {freezes:#?}");
     assert!(failures.is_empty(), "{failures:#?}");
     let _ = std::fs::remove_dir_all(&root);
+}
+
+/// A started case: the hand-started emulator, the launcher run, their prefix and output.
+struct Run {
+    p: String,
+    out: std::path::PathBuf,
+    robot: std::process::Child,
+    run: std::process::Child,
+}
+
+fn start_case(c: Case, attempt: usize, ports: (u16, u16), root: &std::path::Path) -> (Case, Run) {
+    let name = format!("c{}a{attempt}", c.i);
+    let sc = scenario_at(&root.join(format!("{name}.toml")), 60.0, ports, "", |t| t);
+    let p = prefix(&format!("ph{}{attempt}", c.i));
+    let extra: &[&str] = if c.report_first {
+        &["--report-first"]
+    } else {
+        &[]
+    };
+    let robot = start_emulator(&sc, &p, c.phase, c.drift, extra);
+    let out = root.join(name);
+    let run = launcher_in("realtime", &sc, &out, &p)
+        .args(["--robot", &format!("127.0.0.1:{}", ports.1)])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    (c, Run { p, out, robot, run })
+}
+
+fn finish_case(c: Case, r: Run, reference: &serde_json::Value) -> Outcome {
+    let o = r.run.wait_with_output().unwrap();
+    let (emu, emu_log) = stop_emulator(r.robot);
+    let mut failures = Vec::new();
+    if !leftovers(&r.p).is_empty() || !node_pids("_node", &r.p).is_empty() {
+        failures.push(format!("{c}: processes or files left"));
+    }
+    let Some(s) = std::fs::read_to_string(r.out.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+    else {
+        failures.push(format!(
+            "{c}: launcher failed without a summary: {}\n{emu_log}",
+            String::from_utf8_lossy(&o.stderr)
+        ));
+        return Outcome::Failed(failures);
+    };
+    let frozen_ms = s["timing"]["baseline"]["wake_latency"]["max_us"]
+        .as_f64()
+        .map(|us| us / 1e3);
+    let latched = s["inputs"]["safe_state"].is_object()
+        || s["failure"]["reason"]
+            .as_str()
+            .is_some_and(|r| r.contains("stale"))
+        || String::from_utf8_lossy(&o.stderr).contains("stale at t =");
+    if let (false, true, Some(ms)) = (o.status.success(), latched, frozen_ms)
+        && ms >= STALE_MS
+        && failures.is_empty()
+    {
+        return Outcome::HostFroze(ms);
+    }
+    if !o.status.success() {
+        failures.push(format!(
+            "{c}: launcher failed (baseline wake max {frozen_ms:?} ms): {}\n{emu_log}",
+            String::from_utf8_lossy(&o.stderr)
+        ));
+        return Outcome::Failed(failures);
+    }
+    let ph = &s["inputs"]["robot_phase"];
+    eprintln!(
+        "{c}: verdict {}, final errors {:?} (sim {:?}), prediction {}, robot phase {ph}, stop {}, baseline wake max {frozen_ms:?} ms",
+        s["verdict"],
+        final_errors(&s),
+        final_errors(reference),
+        s["inputs"]["prediction"],
+        s["inputs"]["stop"]
+    );
+    if s["verdict"] != "converged" {
+        failures.push(format!("{c}: verdict {}", s["verdict"]));
+    }
+    let initial = reference["ee_error"]["initial_pos"].as_f64().unwrap();
+    for (a, b) in final_errors(reference).iter().zip(final_errors(&s)) {
+        if (a - b).abs() > 0.01 * initial {
+            failures.push(format!("{c}: final error {b} against sim's {a}"));
+        }
+    }
+    // The robot ran where it was told: its states arrived in the tenth of the period its
+    // phase names (a hop on loopback and a wake-up later), or, drifting, all over the period.
+    let tenths: Vec<u64> = (0..10)
+        .map(|t| ph["arrival_tenths"][t].as_u64().unwrap())
+        .collect();
+    let total: u64 = tenths.iter().sum();
+    if c.drift == 0.0 {
+        // The tenth of the phase and the next (a late wake-up of the bridge).
+        let t = (c.phase * 10.0) as usize;
+        let at = tenths[t] + tenths[(t + 1) % 10];
+        if (at as f64) < 0.9 * total as f64 {
+            failures.push(format!("{c}: arrivals by tenth {tenths:?}"));
+        }
+    } else if tenths.iter().any(|&n| (n as f64) < 0.02 * total as f64) {
+        // 50 ppm over 60 s is 3 ms: three sweeps of the period, about 10 % per tenth (4.6-14 %
+        // seen; the bridge moves its send point as the robot passes it), where a robot at a
+        // fixed phase leaves 8 of the 10 tenths below 1 %.
+        failures.push(format!("{c}: drift did not sweep the period: {tenths:?}"));
+    }
+    if s["inputs"]["stop"]["acknowledged"] != true || emu["stop"]["reason"] != "finished" {
+        failures.push(format!(
+            "{c}: stop {} / {}",
+            s["inputs"]["stop"], emu["stop"]
+        ));
+    }
+    if failures.is_empty() {
+        let _ = std::fs::remove_dir_all(&r.out);
+        Outcome::Passed
+    } else {
+        Outcome::Failed(failures)
+    }
 }

@@ -31,6 +31,11 @@ struct Args {
     /// period under the newest command at once and reports its end in the same cycle.
     #[arg(long)]
     report_first: bool,
+    /// Real time, started by hand as an external robot: run the robot's cycle under SCHED_FIFO
+    /// at this priority (1-99) with its memory locked, as a robot's own controller runs. Started
+    /// by `launcher run`, the launcher's plan applies and this is not needed.
+    #[arg(long)]
+    rt_priority: Option<i32>,
 }
 
 /// The robot's clock at power-up (ns): any epoch will do, the bridge never compares clocks;
@@ -50,6 +55,11 @@ fn main() -> Result<()> {
             "--drift-ppm must be within -1000 and 1000, got {}",
             args.drift_ppm
         );
+    }
+    if let Some(p) = args.rt_priority
+        && !(1..=99).contains(&p)
+    {
+        bail!("--rt-priority must be within 1 and 99 (SCHED_FIFO), got {p}");
     }
     let shell = NodeShell::start_with("emulator", args.node)?;
     let span = tracing::info_span!("node", node = "emulator");
@@ -87,7 +97,18 @@ fn main() -> Result<()> {
         cfg.command_timeout_periods,
     );
     let mut stats = LoopStats::new("emulator")?;
-    launcher::node::realtime_setup("emulator");
+    match args.rt_priority {
+        Some(p) => {
+            transport::deadline::tighten_timer_slack();
+            let plan = launcher::rt_sched::Plan {
+                priority: Some(p),
+                cpus: None,
+                mlock: true,
+            };
+            launcher::rt_sched::apply("emulator", &plan);
+        }
+        None => launcher::node::realtime_setup("emulator"),
+    }
     shell.ready("emulator");
     if lockstep {
         shell.pin_lockstep("emulator");

@@ -18,6 +18,29 @@ pub fn free_ports() -> (u16, u16) {
     )
 }
 
+/// `n` pairs of loopback ports, all different and free right now: for runs started side by
+/// side, where a pair taken one at a time can be the pair of a run whose bridge has not bound
+/// its port yet.
+#[allow(dead_code)]
+pub fn free_port_pairs(n: usize) -> Vec<(u16, u16)> {
+    let held: Vec<(UdpSocket, UdpSocket)> = (0..n)
+        .map(|_| {
+            (
+                UdpSocket::bind("127.0.0.1:0").unwrap(),
+                UdpSocket::bind("127.0.0.1:0").unwrap(),
+            )
+        })
+        .collect();
+    held.iter()
+        .map(|(a, b)| {
+            (
+                a.local_addr().unwrap().port(),
+                b.local_addr().unwrap().port(),
+            )
+        })
+        .collect()
+}
+
 /// The paper scenario with the PC that converges (`paper_passivity`) cut to `duration_s`, `edit` applied to its text, with its own ports and
 /// `extra` bridge keys, written to `path`.
 pub fn scenario_at(
@@ -109,6 +132,9 @@ pub fn start_emulator(
         .args(["--mode", "realtime", "--prefix", prefix])
         .arg(format!("--phase={phase}"))
         .arg(format!("--drift-ppm={drift_ppm}"))
+        // A robot runs its cycle under its own real-time scheduler; where SCHED_FIFO is not
+        // permitted the emulator says so once and runs on the default scheduler.
+        .args(["--rt-priority", "80"])
         .args(extra)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
