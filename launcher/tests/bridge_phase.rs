@@ -228,9 +228,11 @@ fn finish_case(c: Case, r: Run, reference: &serde_json::Value) -> Outcome {
         .collect();
     let total: u64 = tenths.iter().sum();
     if c.drift == 0.0 {
-        // The tenth of the phase and the next (a late wake-up of the bridge).
+        // The tenth of the phase and the next two: the bridge stamps an arrival when it wakes,
+        // and its wake-up p99 under two CPU hogs is 0.2-0.34 ms (README's tables). A robot at
+        // another phase puts below 1 % there.
         let t = (c.phase * 10.0) as usize;
-        let at = tenths[t] + tenths[(t + 1) % 10];
+        let at = tenths[t] + tenths[(t + 1) % 10] + tenths[(t + 2) % 10];
         if (at as f64) < 0.9 * total as f64 {
             failures.push(format!("{c}: arrivals by tenth {tenths:?}"));
         }
