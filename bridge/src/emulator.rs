@@ -96,7 +96,7 @@ impl Emulator {
                     arm_state_tick: s.tick,
                     base_state_tick: s.tick,
                     tau: self.safe.arm_command(&s).tau,
-                    base_wrench: self.safe.base_command(&s).wrench(),
+                    base_wrench: self.safe.base_command(&s).f_b,
                     pc_wrench: [0.0; 6],
                 }
             }
@@ -125,7 +125,9 @@ impl Emulator {
 }
 
 /// Hands command `c` to the actuators of `plant` for the coming period: joint torques, base
-/// wrench, and the PC wrench added to it (the hardware contract's reading of a command).
+/// wrench, and the PC wrench added to it once (the hardware contract's reading of a command),
+/// whichever rate the plant's own eq. (22) picks: the PC wrench is both the held base command's
+/// and the newest PC command's.
 pub(crate) fn actuate(plant: &mut PlantUnit, c: &CommandMsg) {
     plant.set_arm(&ArmCommand {
         tau: c.tau,
@@ -133,6 +135,7 @@ pub(crate) fn actuate(plant: &mut PlantUnit, c: &CommandMsg) {
     });
     plant.set_base(&BaseCommand {
         f_b: c.base_wrench,
+        f_pc: c.pc_wrench,
         ..BaseCommand::default()
     });
     plant.set_pc(&PcCommand {

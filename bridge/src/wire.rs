@@ -148,21 +148,23 @@ impl CommandMsg {
     /// Encoded size: two ticks, 19 `f64`.
     pub const LEN: usize = 16 + 19 * 8;
 
-    /// The command the simulated plant would apply for these bus messages: the base wrench
-    /// `F'_b` of eq. (22) and the PC wrench as the plant picks it (`pc_fast`: from the
-    /// observer every period; otherwise the one sampled with the base command).
+    /// The command the simulated plant would apply for these bus messages: `F_b` and the PC
+    /// wrench of eq. (22) as [`messages::base_actuation`] picks it (`pc_every_period`: the
+    /// observer's newest; otherwise the one sampled with the base command). The robot applies
+    /// their sum.
     pub fn from_bus(
         arm: &messages::ArmCommand,
         base: &messages::BaseCommand,
         pc: &messages::PcCommand,
-        pc_fast: bool,
+        pc_every_period: bool,
     ) -> Self {
+        let a = messages::base_actuation(base, pc, pc_every_period);
         Self {
             arm_state_tick: arm.state_tick,
             base_state_tick: base.state_tick,
             tau: arm.tau,
-            base_wrench: base.wrench(),
-            pc_wrench: if pc_fast { pc.f_pc } else { base.f_pc },
+            base_wrench: base.f_b,
+            pc_wrench: a.pc,
         }
     }
 

@@ -59,7 +59,7 @@ fn stops_obeying_within_the_timeout_and_resumes_on_commands() {
     assert_eq!(e.period(None), LinkHealth::Lost);
     let safe = safe();
     assert_eq!(e.applied().tau, safe.arm_command(&before).tau);
-    assert_eq!(e.applied().base_wrench, safe.base_command(&before).wrench());
+    assert_eq!(e.applied().base_wrench, safe.base_command(&before).f_b);
     assert_eq!(e.applied().pc_wrench, [0.0; 6]);
     assert_eq!(e.state().status, STATUS_SAFE);
     assert_eq!(e.watchdog().trips(), 1);
@@ -99,10 +99,7 @@ fn a_stop_packet_is_obeyed_at_once_and_for_good() {
         let before = e.plant().message();
         e.period(Some(&cmd));
         assert_eq!(e.applied().tau, safe().arm_command(&before).tau);
-        assert_eq!(
-            e.applied().base_wrench,
-            safe().base_command(&before).wrench()
-        );
+        assert_eq!(e.applied().base_wrench, safe().base_command(&before).f_b);
         assert_eq!(e.state().status, STATUS_SAFE | STATUS_STOPPED);
     }
     assert_eq!(e.stopped(), Some((stop, 20)));

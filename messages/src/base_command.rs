@@ -13,10 +13,3 @@ pub struct BaseCommand {
     /// reaches the base at the base controller's rate (eq. 22 as printed); zero otherwise.
     pub f_pc: [f64; 6],
 }
-
-impl BaseCommand {
-    /// The wrench the base actuators are to hold, `F'_b = F_b + F_pc(k_b)` (eq. 22).
-    pub fn wrench(&self) -> [f64; 6] {
-        std::array::from_fn(|i| self.f_b[i] + self.f_pc[i])
-    }
-}

@@ -11,6 +11,7 @@
 //! its age and the state-to-command latency ([`Stamped`]).
 
 mod arm_command;
+mod base_actuation;
 mod base_command;
 mod pc_command;
 mod plant_state;
@@ -18,6 +19,7 @@ mod stamped;
 mod supervision;
 
 pub use arm_command::ArmCommand;
+pub use base_actuation::{BaseActuation, base_actuation};
 pub use base_command::BaseCommand;
 pub use pc_command::PcCommand;
 pub use plant_state::PlantState;

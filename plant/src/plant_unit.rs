@@ -112,32 +112,26 @@ impl PlantUnit {
     /// The wrench on the base over the coming period: `F'_b` of eq. (22) plus the PC command
     /// when it is applied at the fast rate.
     pub fn base_wrench(&self) -> [f64; 6] {
-        let w = self.base.wrench();
-        let pc = self.pc_now();
-        std::array::from_fn(|i| w[i] + pc[i])
+        self.actuation().wrench
     }
 
     /// The PC wrench the coming period will apply (the `pc_applied` of the next message).
     pub fn pc_applied_next(&self) -> [f64; 6] {
-        self.pc_now()
+        self.actuation().pc
     }
 
-    fn pc_now(&self) -> [f64; 6] {
-        if self.pc_every_period {
-            self.pc.f_pc
-        } else {
-            self.base.f_pc
-        }
+    fn actuation(&self) -> messages::BaseActuation {
+        messages::base_actuation(&self.base, &self.pc, self.pc_every_period)
     }
 
     /// Integrates one period `T_m` under the held commands (RK4) and advances the tick.
     pub fn step(&mut self) {
-        let w = self.base_wrench();
-        self.force.fixed_rows_mut::<6>(0).copy_from_slice(&w);
+        let a = self.actuation();
+        self.force.fixed_rows_mut::<6>(0).copy_from_slice(&a.wrench);
         self.force
             .rows_mut(6, ARM_DOF)
             .copy_from_slice(&self.arm.tau);
-        self.pc_applied = self.pc_now();
+        self.pc_applied = a.pc;
         self.rk4.step(
             &self.model,
             &mut self.data,

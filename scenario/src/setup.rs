@@ -365,7 +365,7 @@ impl Setup {
 
     /// Whether the PC force reaches the base at the fast rate (`fast_rate`) rather than with
     /// the base controller's command (`slow_rate`, eq. 22 as printed).
-    pub fn pc_fast(&self) -> bool {
+    pub fn pc_every_period(&self) -> bool {
         self.file.passivity.enabled && self.file.passivity.application == PcApplication::FastRate
     }
 
@@ -374,7 +374,10 @@ impl Setup {
     }
 
     pub fn base_unit(&self) -> BaseUnit {
-        BaseUnit::new(self.base, self.file.passivity.enabled && !self.pc_fast())
+        BaseUnit::new(
+            self.base,
+            self.file.passivity.enabled && !self.pc_every_period(),
+        )
     }
 
     /// The observer and PC, with the base controller's spring (stiffness and set-point) for
@@ -394,7 +397,7 @@ impl Setup {
             self.model.clone(),
             self.initial.clone(),
             self.file.t_m_s,
-            self.pc_fast(),
+            self.pc_every_period(),
         )
     }
 
@@ -452,7 +455,7 @@ impl Setup {
         let pc = n + lat(Channel::StateToPassivity) + lat(Channel::PcToPlant);
         InputGuard::new(
             self.file.watchdog.safe_state,
-            [Some(arm), Some(base), self.pc_fast().then_some(pc)],
+            [Some(arm), Some(base), self.pc_every_period().then_some(pc)],
         )
     }
 }

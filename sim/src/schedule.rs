@@ -121,13 +121,8 @@ impl<'a> TickMaker<'a> {
         (applied_base, applied_pc): (&BaseCommand, &PcCommand),
     ) -> Tick {
         self.from_message.set_from_message(&state);
-        let pc_applied = if self.setup.pc_fast() {
-            applied_pc.f_pc
-        } else {
-            applied_base.f_pc
-        };
-        let w = applied_base.wrench();
-        let base_wrench = std::array::from_fn(|i| w[i] + pc_applied[i]);
+        let a = messages::base_actuation(applied_base, applied_pc, self.setup.pc_every_period());
+        let (base_wrench, pc_applied) = (a.wrench, a.pc);
         Self::build(
             self.setup,
             &mut self.data,

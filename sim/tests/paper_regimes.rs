@@ -120,3 +120,44 @@ fn passivity_controller_at_the_slow_rate_does_not_stabilise() {
     });
     assert_eq!(s.verdict, Verdict::Diverged);
 }
+
+/// Eq. (22) adds the PC wrench to `F_b` once, at either rate: every recorded period's base
+/// wrench is `F_b` plus the PC wrench the plant reports as applied, and at the slow rate that
+/// is the one the base controller sampled. (Before `messages::base_actuation`, the plant added
+/// the sampled PC wrench twice at the slow rate.)
+#[test]
+fn the_pc_wrench_joins_the_base_wrench_once_at_either_rate() {
+    for application in [
+        passivity::PcApplication::SlowRate,
+        passivity::PcApplication::FastRate,
+    ] {
+        let path = scenario("paper_passivity_printed");
+        let text = std::fs::read_to_string(&path).expect("read");
+        let mut file = ScenarioFile::parse(&text, &path).expect("parse");
+        file.passivity.application = application;
+        file.duration_s = 2.0;
+        let setup = Setup::new(file, &path).expect("scenario loads");
+        let (mut checked, mut active) = (0u64, 0u64);
+        sim::run(&setup, |t| {
+            // The base command and PC wrench held over the period that starts at this state.
+            for i in 0..6 {
+                assert_eq!(
+                    t.base_wrench[i],
+                    t.base.f_b[i] + t.pc_applied[i],
+                    "{application:?} tick {} dof {i}",
+                    t.state.tick
+                );
+            }
+            if application == passivity::PcApplication::SlowRate {
+                assert_eq!(t.pc_applied, t.base.f_pc, "tick {}", t.state.tick);
+            }
+            checked += 1;
+            active += u64::from(t.pc_applied.iter().any(|&f| f != 0.0));
+            Ok::<(), ()>(())
+        })
+        .expect("no sink errors");
+        eprintln!("{application:?}: {checked} periods checked, PC active in {active}");
+        assert!(checked >= 500, "{application:?}: {checked} periods");
+        assert!(active > 0, "{application:?}: the PC never acted");
+    }
+}

@@ -69,7 +69,7 @@ fn tick_of(state: PlantState, arm: ArmCommand, base: BaseCommand, pc: PcCommand)
         arm,
         base,
         pc,
-        base_wrench: base.wrench(),
+        base_wrench: messages::base_actuation(&base, &pc, false).wrench,
         pc_applied: state.pc_applied,
         e_true: None,
         base_err: err,

@@ -119,7 +119,7 @@ struct Bridge<'a> {
     stats: LoopStats,
     limits: bridge::Limits,
     phase: bridge::RobotPhase,
-    pc_fast: bool,
+    pc_every_period: bool,
     /// The newest state received and its tick (for the stop packet).
     last_tick: u64,
     prediction: Option<bridge::PredictionStats>,
@@ -147,7 +147,7 @@ impl Bridge<'_> {
     /// A command for the robot, within the joint limits (`dq`: the newest measured rates).
     fn send_command(&mut self, taken: &Taken, dq: &[f64; 7], stamp_ns: u64) -> CommandMsg {
         let (a, b, p) = taken.commands;
-        let mut c = CommandMsg::from_bus(&a, &b, &p, self.pc_fast);
+        let mut c = CommandMsg::from_bus(&a, &b, &p, self.pc_every_period);
         self.limits.apply(&mut c, dq);
         self.link.send(Payload::Command(c), stamp_ns);
         c
@@ -562,7 +562,7 @@ fn main() -> Result<()> {
         stats: LoopStats::new("bridge")?,
         limits: bridge::Limits::of_model(&setup.model, &setup.file.watchdog.safe_state),
         phase: bridge::RobotPhase::new((setup.file.t_m_s * 1e9) as u64),
-        pc_fast: setup.pc_fast(),
+        pc_every_period: setup.pc_every_period(),
         last_tick: 0,
         prediction: None,
         skipped_periods: 0,
