@@ -11,6 +11,7 @@
 //! its age and the state-to-command latency ([`Stamped`]).
 
 mod arm_command;
+mod base_actuation;
 mod base_command;
 mod pc_command;
 mod plant_state;
@@ -27,6 +28,7 @@ mod zero_copy_send {
 }
 
 pub use arm_command::ArmCommand;
+pub use base_actuation::{BaseActuation, base_actuation};
 pub use base_command::BaseCommand;
 pub use pc_command::PcCommand;
 pub use plant_state::PlantState;
