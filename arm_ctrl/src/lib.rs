@@ -19,7 +19,7 @@
 
 #[cfg(test)]
 #[macro_use]
-mod test_util;
+extern crate control_types;
 
 mod arm_controller;
 mod arm_gains_config;

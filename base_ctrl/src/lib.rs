@@ -21,7 +21,7 @@
 
 #[cfg(test)]
 #[macro_use]
-mod test_util;
+extern crate control_types;
 
 mod base_controller;
 mod base_jacobian;

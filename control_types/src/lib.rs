@@ -7,9 +7,10 @@
 //! positive when the controller must turn positively about that axis to reach the goal.
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
-#[cfg(test)]
+/// `assert_close!` for the tests of this crate and of the controllers above it (one copy).
+#[doc(hidden)]
 #[macro_use]
-mod test_util;
+pub mod test_util;
 
 mod gains;
 mod orientation_error;

@@ -24,6 +24,7 @@ pub fn assert_close_impl<R1, C1, S1, R2, C2, S2>(
 }
 
 /// `assert_close!(a, b, eps)` for nalgebra matrices/vectors of `f64`.
+#[macro_export]
 macro_rules! assert_close {
     ($a:expr, $b:expr, $eps:expr) => {
         $crate::test_util::assert_close_impl(&$a, &$b, $eps)
