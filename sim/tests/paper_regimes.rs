@@ -16,12 +16,16 @@ fn simulate(name: &str) -> Summary {
     simulate_with(name, |_| {})
 }
 
-fn simulate_with(name: &str, change: impl FnOnce(&mut ScenarioFile)) -> Summary {
+fn setup_with(name: &str, change: impl FnOnce(&mut ScenarioFile)) -> Setup {
     let path = scenario(name);
     let text = std::fs::read_to_string(&path).expect("read");
     let mut file = ScenarioFile::parse(&text, &path).expect("parse");
     change(&mut file);
-    let setup = Setup::new(file, &path).expect("scenario loads");
+    Setup::new(file, &path).expect("scenario loads")
+}
+
+fn simulate_with(name: &str, change: impl FnOnce(&mut ScenarioFile)) -> Summary {
+    let setup = setup_with(name, change);
     let mut b = SummaryBuilder::for_setup(&setup);
     let outcome = sim::run(&setup, |t| {
         b.add(t);
@@ -131,12 +135,10 @@ fn the_pc_wrench_joins_the_base_wrench_once_at_either_rate() {
         passivity::PcApplication::SlowRate,
         passivity::PcApplication::FastRate,
     ] {
-        let path = scenario("paper_passivity_printed");
-        let text = std::fs::read_to_string(&path).expect("read");
-        let mut file = ScenarioFile::parse(&text, &path).expect("parse");
-        file.passivity.application = application;
-        file.duration_s = 2.0;
-        let setup = Setup::new(file, &path).expect("scenario loads");
+        let setup = setup_with("paper_passivity_printed", |f| {
+            f.passivity.application = application;
+            f.duration_s = 2.0;
+        });
         let (mut checked, mut active) = (0u64, 0u64);
         sim::run(&setup, |t| {
             // The base command and PC wrench held over the period that starts at this state.
