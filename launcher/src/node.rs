@@ -23,7 +23,7 @@ pub enum Trigger {
     /// time synchronises them.
     Deadline,
     /// The plant's event as it publishes a state: they answer as soon as the state is there
-    /// (a period with no event within two `T_m` runs anyway and counts as a miss).
+    /// (two `T_m` without an event count as a miss; with no new state there is nothing to answer).
     State,
 }
 
