@@ -185,7 +185,9 @@ fn finish_case(c: Case, r: Run, reference: &serde_json::Value) -> Outcome {
     let frozen_ms = s["timing"]["baseline"]["wake_latency"]["max_us"]
         .as_f64()
         .map(|us| us / 1e3);
-    let latched = s["inputs"]["safe_state"].is_object()
+    let safe = &s["inputs"]["safe_state"];
+    let latched = safe.is_object()
+        || safe.as_array().is_some_and(|a| !a.is_empty())
         || s["failure"]["reason"]
             .as_str()
             .is_some_and(|r| r.contains("stale"))
