@@ -238,10 +238,11 @@ fn finish_case(c: Case, r: Run, reference: &serde_json::Value) -> Outcome {
         if (at as f64) < 0.9 * total as f64 {
             failures.push(format!("{c}: arrivals by tenth {tenths:?}"));
         }
-    } else if tenths.iter().any(|&n| (n as f64) < 0.02 * total as f64) {
-        // 50 ppm over 60 s is 3 ms: three sweeps of the period, about 10 % per tenth (4.6-14 %
-        // seen; the bridge moves its send point as the robot passes it), where a robot at a
-        // fixed phase leaves 8 of the 10 tenths below 1 %.
+    } else if tenths.iter().any(|&n| (n as f64) < 0.01 * total as f64) {
+        // 50 ppm over 60 s is 3 ms: three sweeps of the period, about 10 % per tenth (3.2-16 %
+        // seen in four runs; the bridge moves its send point as the robot passes it), where a
+        // robot at a fixed phase leaves 7 or 8 of the 10 tenths at 0.0-0.5 %. 1 % lies
+        // between the two.
         failures.push(format!("{c}: drift did not sweep the period: {tenths:?}"));
     }
     if s["inputs"]["stop"]["acknowledged"] != true || emu["stop"]["reason"] != "finished" {
