@@ -88,10 +88,44 @@ struct Outcome {
     stalled_ns: u64,
 }
 
-fn run_case(c: &Case, scenario: &std::path::Path, dir: &std::path::Path) -> Outcome {
+/// The earliest safe-state latch of a run that came before its stall could have started: the
+/// stall starts 2 s after "all nodes ready" and the plant's period 0 within 1 s of it, so at
+/// 1 s of simulated time or later. Such a latch is not the stall's doing.
+fn latched_before_the_stall(summary: &serde_json::Value) -> Option<f64> {
+    summary["inputs"]["safe_state"]
+        .as_array()?
+        .iter()
+        .filter_map(|e| e["t_s"].as_f64())
+        .filter(|&t| t < 1.0)
+        .reduce(f64::min)
+}
+
+/// [`run_case`] again (at most twice) when the run latched before its stall started; the
+/// times of those early latches come back with the outcome, and the test prints them.
+fn run_case_judged(
+    c: &Case,
+    scenario: &std::path::Path,
+    dir: &std::path::Path,
+) -> (Outcome, Vec<f64>) {
+    let mut early = Vec::new();
+    loop {
+        let o = run_case(c, scenario, dir, early.len());
+        match latched_before_the_stall(&o.summary) {
+            Some(t) if early.len() < 2 => early.push(t),
+            _ => return (o, early),
+        }
+    }
+}
+
+fn run_case(
+    c: &Case,
+    scenario: &std::path::Path,
+    dir: &std::path::Path,
+    attempt: usize,
+) -> Outcome {
     let bin = NODES.iter().find(|n| n.1 == c.node).unwrap().0;
-    let out = dir.join(format!("{}_{}", c.node, c.stall_ms));
-    let p = prefix(&format!("st{}{}", &c.node[..2], c.stall_ms));
+    let out = dir.join(format!("{}_{}_{attempt}", c.node, c.stall_ms));
+    let p = prefix(&format!("st{}{}{attempt}", &c.node[..2], c.stall_ms));
     let mut cmd = launcher();
     run_args(&mut cmd, &scenario.to_string_lossy(), "realtime", &out, &p);
     let mut child = cmd
@@ -189,20 +223,27 @@ fn stalls_up_to_20_ms_are_ridden_out_and_100_ms_latch_the_safe_state() {
     // The three stalls of one node run side by side (about 12 % of a CPU each); the nodes one
     // after the other.
     for &(_, node, input) in &NODES {
-        let outcomes: Vec<(u64, Outcome)> = std::thread::scope(|sc| {
+        let outcomes: Vec<(u64, (Outcome, Vec<f64>))> = std::thread::scope(|sc| {
             let handles: Vec<_> = STALLS_MS
                 .iter()
                 .map(|&stall_ms| {
                     let (scenario, dir) = (&scenario, &dir);
                     sc.spawn(move || {
                         let c = Case { node, stall_ms };
-                        (stall_ms, run_case(&c, scenario, dir))
+                        (stall_ms, run_case_judged(&c, scenario, dir))
                     })
                 })
                 .collect();
             handles.into_iter().map(|h| h.join().unwrap()).collect()
         });
-        for (stall_ms, o) in outcomes {
+        for (stall_ms, (o, early)) in outcomes {
+            if !early.is_empty() {
+                // Seen on this shared VM: every 1 kHz input of the plant silent for 80 periods
+                // about 0.3 s into a run, before any stall (README, "Stalls and overruns").
+                eprintln!(
+                    "{node} {stall_ms} ms: latched before the stall at t = {early:?} s; run again"
+                );
+            }
             let s = &o.summary;
             let events = s["inputs"]["safe_state"]
                 .as_array()
