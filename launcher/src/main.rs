@@ -231,10 +231,10 @@ fn run(command: Command) -> Result<ExitCode> {
                             .into(),
                     ));
                 }
-                if !allowed_cpus().contains(&c) {
+                if !launcher::rt_sched::allowed_cpus().contains(&c) {
                     return Err(usage(format!(
                         "--cpu {c}: not a CPU this process may run on (allowed: {})",
-                        allowed_cpus()
+                        launcher::rt_sched::allowed_cpus()
                             .iter()
                             .map(|c| c.to_string())
                             .collect::<Vec<_>>()
@@ -301,19 +301,4 @@ fn report_command(dir: &std::path::Path) -> Result<ExitCode> {
         println!("{}", p.display());
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// The CPUs this process may run on (empty if that cannot be told).
-fn allowed_cpus() -> Vec<usize> {
-    // SAFETY: a zeroed cpu_set_t is valid; sched_getaffinity gets its true size and CPU_ISSET
-    // reads the set the kernel filled in.
-    unsafe {
-        let mut set: libc::cpu_set_t = std::mem::zeroed();
-        if libc::sched_getaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &mut set) != 0 {
-            return Vec::new();
-        }
-        (0..libc::CPU_SETSIZE as usize)
-            .filter(|&c| libc::CPU_ISSET(c, &set))
-            .collect()
-    }
 }
