@@ -32,6 +32,11 @@ use serde::Serialize;
 /// Measured states compared against their predictions: a ring over the labels.
 const CHECK_RING: usize = 256;
 
+/// A check whose largest joint error exceeds this is counted as off (rad). The robot's own
+/// model predicts to rounding (1e-12 rad); a command applied one period other than predicted,
+/// as after the robot pauses its clock, moves a joint at 0.01 rad/s by this much.
+pub const OFF_JOINT_ERROR_RAD: f64 = 1e-5;
+
 /// Why no prediction could be made.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum PredictError {
@@ -82,6 +87,9 @@ pub struct PredictionStats {
     pub joint_error_max_rad: f64,
     pub joint_error_rms_rad: f64,
     pub base_pos_error_max_m: f64,
+    /// Checks whose largest joint error exceeded [`OFF_JOINT_ERROR_RAD`]: how often the
+    /// prediction, not just how far at worst, missed.
+    pub off_checks: u64,
     #[serde(skip)]
     horizon_sum: u64,
     #[serde(skip)]
@@ -262,10 +270,15 @@ impl Predictor {
         c.valid = false;
         let s = &mut self.stats;
         s.checked += 1;
+        let mut worst = 0.0_f64;
         for (a, b) in c.q.iter().zip(&measured.q) {
             let d = (a - b).abs();
-            s.joint_error_max_rad = s.joint_error_max_rad.max(d);
+            worst = worst.max(d);
             s.joint_sq_sum += d * d;
+        }
+        s.joint_error_max_rad = s.joint_error_max_rad.max(worst);
+        if worst > OFF_JOINT_ERROR_RAD {
+            s.off_checks += 1;
         }
         s.joint_error_rms_rad = (s.joint_sq_sum / (7 * s.checked) as f64).sqrt();
         let d = (0..3)
@@ -392,6 +405,7 @@ mod tests {
             // Same model, same integrator, same commands in the same order: equal to rounding.
             assert!(s.checked > 300, "{s:?}");
             assert!(s.joint_error_max_rad < 1e-12, "{down}/{up}: {s:?}");
+            assert_eq!(s.off_checks, 0, "{down}/{up}: {s:?}");
             assert!(worst < 1e-12, "{down}/{up}: {worst}");
         }
     }
@@ -404,6 +418,7 @@ mod tests {
         let (e, w) = (exact.stats(), wrong.stats());
         assert!(e.joint_error_max_rad < 1e-12, "{e:?}");
         assert!(w.joint_error_max_rad > 1e-6, "{w:?}");
+        assert!(w.off_checks > 0, "{w:?}");
         assert!(w.joint_error_rms_rad > 0.0 && w.joint_error_rms_rad <= w.joint_error_max_rad);
     }
 
