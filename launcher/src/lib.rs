@@ -1,12 +1,20 @@
 //! What the node binaries share: their command line, the stop flag, logging, and the two
 //! clocks. Each node binary (`src/bin/*_node.rs`) is a thin loop around its unit.
 
+pub mod arm_ports;
+pub mod base_ports;
+pub mod controller_main;
+pub mod controller_ports;
+pub mod lockstep_runner;
 pub mod logging;
 pub mod node;
+pub mod observer_ports;
 pub mod out_dir;
+pub mod plant_handover;
 pub mod plant_inputs;
 pub mod progress;
 pub mod provenance;
+pub mod realtime_runner;
 pub mod rt_sched;
 pub mod signals;
 pub mod usage;

@@ -369,6 +369,12 @@ impl Setup {
         self.file.passivity.enabled && self.file.passivity.application == PcApplication::FastRate
     }
 
+    /// Who runs in which period, in which order ([`schedule::paper_units`] at this scenario's
+    /// rate ratio): the one schedule every runner executes.
+    pub fn schedule(&self) -> schedule::Schedule {
+        schedule::Schedule::paper(u64::from(self.ratio))
+    }
+
     pub fn arm_unit(&self) -> ArmUnit {
         ArmUnit::new(self.model.clone(), self.arm)
     }

@@ -7,6 +7,7 @@ use model::{Configuration, Data, forward_kinematics, kinetic_energy};
 use nalgebra::DVector;
 use plant::{Input, InputGuard, PlantUnit, SafeEvent};
 use scenario::{Channel, Setup};
+use schedule::NodeId;
 
 /// The commands the plant holds: the last delivered of each input.
 pub type HeldInputs = (Option<ArmCommand>, Option<BaseCommand>, Option<PcCommand>);
@@ -280,6 +281,7 @@ pub fn run_until<E>(
     let mut passivity = setup.passivity_unit();
     let mut maker = TickMaker::new(setup);
     let mut inputs = setup.input_guard();
+    let schedule = setup.schedule();
 
     let mut state_to_arm = setup.channel::<PlantState>(Channel::StateToArm, clock);
     let mut state_to_base = setup.channel::<PlantState>(Channel::StateToBase, clock);
@@ -309,38 +311,49 @@ pub fn run_until<E>(
         state_to_base.offer(state);
         state_to_pc.offer(state);
 
-        if let Some(s) = state_to_arm.poll(k) {
-            arm_out = arm.step(&s);
-            arm_out.tick = k;
-            arm_to_plant.offer(arm_out);
-            arm_to_base.offer(arm_out);
-        }
-
-        state_to_base.poll(k);
-        arm_to_base.poll(k);
-        pc_to_base.poll(k);
-        if base.is_update_tick(k)
-            && let Some(s) = state_to_base.held()
-        {
-            let a = arm_to_base.held().unwrap_or_default();
-            let pc = pc_to_base.held().unwrap_or_default();
-            base_out = base.step(k, &s, &a, &pc);
-            base_out.tick = k;
-            base_to_plant.offer(base_out);
-            base_to_pc.offer(base_out);
-        }
-
+        // Each controller's turn, in the schedule's order; it computes where the plan says
+        // so, and its inputs are taken every period either way (receivers hold).
+        let plan = schedule.plan(k);
         let mut pc_error = None;
-        base_to_pc.poll(k);
-        if let Some(s) = state_to_pc.poll(k) {
-            match passivity.step(&s, &base_to_pc.held().unwrap_or_default()) {
-                Ok(out) => {
-                    pc_out = out;
-                    pc_out.tick = k;
-                    pc_to_plant.offer(pc_out);
-                    pc_to_base.offer(pc_out);
+        for unit in schedule.controllers() {
+            let due = plan.computes(unit);
+            match unit {
+                NodeId::Arm => {
+                    if let Some(s) = state_to_arm.poll(k).filter(|_| due) {
+                        arm_out = arm.step(&s);
+                        arm_out.tick = k;
+                        arm_to_plant.offer(arm_out);
+                        arm_to_base.offer(arm_out);
+                    }
                 }
-                Err(e) => pc_error = Some(e),
+                NodeId::Base => {
+                    state_to_base.poll(k);
+                    arm_to_base.poll(k);
+                    pc_to_base.poll(k);
+                    if due && let Some(s) = state_to_base.held() {
+                        let a = arm_to_base.held().unwrap_or_default();
+                        let pc = pc_to_base.held().unwrap_or_default();
+                        base_out = base.step(k, &s, &a, &pc);
+                        base_out.tick = k;
+                        base_to_plant.offer(base_out);
+                        base_to_pc.offer(base_out);
+                    }
+                }
+                NodeId::Passivity => {
+                    base_to_pc.poll(k);
+                    if let Some(s) = state_to_pc.poll(k).filter(|_| due) {
+                        match passivity.step(&s, &base_to_pc.held().unwrap_or_default()) {
+                            Ok(out) => {
+                                pc_out = out;
+                                pc_out.tick = k;
+                                pc_to_plant.offer(pc_out);
+                                pc_to_base.offer(pc_out);
+                            }
+                            Err(e) => pc_error = Some(e),
+                        }
+                    }
+                }
+                NodeId::Plant => {}
             }
         }
 

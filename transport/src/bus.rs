@@ -1,8 +1,9 @@
 //! One node's connection to the run: its iceoryx2 node and the ports it opens.
 
 use crate::error::err;
-use crate::{Topic, TransportError, Wake};
+use crate::{Topic, TransportError};
 use iceoryx2::prelude::*;
+use schedule::NodeId;
 use std::time::Duration;
 
 type Ipc = ipc::Service;
@@ -182,22 +183,22 @@ impl Bus {
 
     fn event(
         &self,
-        wake: Wake,
+        wake: NodeId,
     ) -> Result<iceoryx2::service::port_factory::event::PortFactory<Ipc>, TransportError> {
         self.node
-            .service_builder(&Self::service_name(wake.name())?)
+            .service_builder(&Self::service_name(wake.wake_event())?)
             .event()
             .open_or_create()
-            .map_err(|e| err(format!("event `{}`", wake.name()), e))
+            .map_err(|e| err(format!("event `{}`", wake.wake_event()), e))
     }
 
     /// Wakes `wake`'s node.
-    pub fn notifier(&self, wake: Wake) -> Result<Notifier, TransportError> {
+    pub fn notifier(&self, wake: NodeId) -> Result<Notifier, TransportError> {
         let service = self.event(wake)?;
         let port = service
             .notifier_builder()
             .create()
-            .map_err(|e| err(format!("notifier on `{}`", wake.name()), e))?;
+            .map_err(|e| err(format!("notifier on `{}`", wake.wake_event()), e))?;
         Ok(Notifier {
             port,
             _service: service,
@@ -205,12 +206,12 @@ impl Bus {
     }
 
     /// Sleeps until woken as `wake`.
-    pub fn listener(&self, wake: Wake) -> Result<Listener, TransportError> {
+    pub fn listener(&self, wake: NodeId) -> Result<Listener, TransportError> {
         let service = self.event(wake)?;
         let port = service
             .listener_builder()
             .create()
-            .map_err(|e| err(format!("listener on `{}`", wake.name()), e))?;
+            .map_err(|e| err(format!("listener on `{}`", wake.wake_event()), e))?;
         Ok(Listener {
             port,
             _service: service,

@@ -23,4 +23,4 @@ pub use bus::{
 };
 pub use error::TransportError;
 pub use loop_stats::LoopStats;
-pub use topic::{PLANT_FROM_ARM, PLANT_FROM_PASSIVITY, Topic, Wake};
+pub use topic::Topic;

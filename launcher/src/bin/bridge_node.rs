@@ -25,12 +25,13 @@ use anyhow::{Context, Result, anyhow, bail};
 use bridge::{CommandMsg, Kind, Payload, StopMsg, StopReason, wire};
 use clap::Parser;
 use launcher::node::{Mode, NodeArgs, NodeShell, POLL, Trigger};
+use launcher::plant_handover::PlantHandover;
 use launcher::plant_inputs::{PlantInputs, Taken};
 use messages::PlantState;
 use sim::{RunFiles, TickMaker, guard};
 use std::net::SocketAddr;
 use std::time::{Duration, Instant};
-use transport::{Bus, LoopStats, PLANT_FROM_ARM, PLANT_FROM_PASSIVITY, Publisher, Wake, deadline};
+use transport::{Bus, LoopStats, Publisher, deadline};
 
 #[derive(Parser, Debug)]
 struct Args {
@@ -228,10 +229,7 @@ impl Bridge<'_> {
     fn lockstep(&mut self, first: wire::StateMsg) -> Result<Ending> {
         self.shell.pin_lockstep("bridge");
         let setup = self.setup;
-        let arm_wake = self.bus.notifier(Wake::Arm)?;
-        let pc_wake = self.bus.notifier(Wake::Passivity)?;
-        let wake = self.bus.listener(Wake::Plant)?;
-        let (from_arm, from_pc) = (1u64 << PLANT_FROM_ARM, 1u64 << PLANT_FROM_PASSIVITY);
+        let handover = PlantHandover::lockstep(setup, &self.bus)?;
         let mut state = first.to_plant();
         loop {
             if self.shell.stopped() {
@@ -239,20 +237,12 @@ impl Bridge<'_> {
             }
             state.stamp_ns = deadline::now_ns();
             self.state_out.send(&state)?;
-            // As the plant node: on update periods the chain ends at the observer, otherwise
-            // the arm and the observer both answer.
-            let expect = if state.tick.is_multiple_of(u64::from(setup.ratio)) {
-                arm_wake.notify()?;
-                from_pc
-            } else {
-                arm_wake.notify()?;
-                pc_wake.notify()?;
-                from_arm | from_pc
-            };
+            // As the plant node: the schedule's hand-over for this period.
+            let expect = handover.start_period(state.tick)?;
             let asked = Instant::now();
             let mut got = 0;
             while got & expect != expect {
-                got |= wake.wait_ids(POLL)?;
+                got |= handover.wait_answers(POLL)?;
                 if self.shell.stopped() {
                     return Ok(Ending::Interrupted);
                 }
@@ -338,10 +328,7 @@ impl Bridge<'_> {
         // What the last send point took (recorded with the state of its period).
         let mut sent = Taken::default();
         let events = match self.shell.args.trigger {
-            Trigger::State => Some((
-                self.bus.notifier(Wake::Arm)?,
-                self.bus.notifier(Wake::Passivity)?,
-            )),
+            Trigger::State => Some(PlantHandover::state_event(setup, &self.bus)?),
             Trigger::Deadline => None,
         };
         let mut too_long = 0u32;
@@ -457,9 +444,8 @@ impl Bridge<'_> {
                     uses += 1;
                     if let Some(shown) = shown {
                         self.state_out.send(&shown)?;
-                        if let Some((arm, pc)) = &events {
-                            arm.notify()?;
-                            pc.notify()?;
+                        if let Some(e) = &events {
+                            e.announce_state()?;
                         }
                         current = Some(shown);
                     }

@@ -3,11 +3,12 @@
 
 use anyhow::{Context, Result, bail};
 use launcher::node::{Mode, NodeShell, POLL, Trigger};
+use launcher::plant_handover::PlantHandover;
 use launcher::plant_inputs::{PlantInputs, Taken};
 use messages::PlantState;
 use sim::{RunFiles, TickMaker, guard};
 use std::time::{Duration, Instant};
-use transport::{Bus, LoopStats, PLANT_FROM_ARM, PLANT_FROM_PASSIVITY, Wake, deadline};
+use transport::{Bus, LoopStats, deadline};
 
 /// A lock-step period that takes longer than this means a peer is gone.
 const PEER_TIMEOUT: Duration = Duration::from_secs(5);
@@ -67,29 +68,20 @@ fn main() -> Result<()> {
     match shell.args.mode {
         Mode::Lockstep => {
             shell.pin_lockstep("plant");
-            let arm_wake = bus.notifier(Wake::Arm)?;
-            let pc_wake = bus.notifier(Wake::Passivity)?;
-            let wake = bus.listener(Wake::Plant)?;
-            let (from_arm, from_pc) = (1u64 << PLANT_FROM_ARM, 1u64 << PLANT_FROM_PASSIVITY);
+            let handover = PlantHandover::lockstep(setup, &bus)?;
             shell.ready("plant");
             while k < setup.ticks && !shell.stopped() {
                 let state = plant.message();
                 state_out.send(&state)?;
-                // Update period: the chain arm -> base -> observer ends at the observer.
-                // Otherwise the arm and the observer run side by side and both answer.
-                let expect = if k % u64::from(setup.ratio) == 0 {
-                    arm_wake.notify()?;
-                    from_pc
-                } else {
-                    arm_wake.notify()?;
-                    pc_wake.notify()?;
-                    from_arm | from_pc
-                };
+                // The schedule's hand-over: on update periods the chain arm -> base ->
+                // observer ends at the observer; otherwise the arm and the observer run side
+                // by side and both answer.
+                let expect = handover.start_period(k)?;
                 let asked = Instant::now();
                 let mut got = 0;
                 while got & expect != expect && !shell.stopped() {
                     let before = got;
-                    got |= wake.wait_ids(POLL)?;
+                    got |= handover.wait_answers(POLL)?;
                     // Nothing for a whole POLL: a dead controller never answers, so its
                     // death goes on the record now (not on the hot path of a normal period).
                     if got == before {
@@ -120,7 +112,7 @@ fn main() -> Result<()> {
             sched = Some(launcher::rt_sched::describe());
             // With `--trigger state` the arm and the observer answer the plant's event.
             let wake = match shell.args.trigger {
-                Trigger::State => Some((bus.notifier(Wake::Arm)?, bus.notifier(Wake::Passivity)?)),
+                Trigger::State => Some(PlantHandover::state_event(setup, &bus)?),
                 Trigger::Deadline => None,
             };
             shell.ready("plant");
@@ -135,9 +127,8 @@ fn main() -> Result<()> {
                 let mut state = plant.message();
                 state.stamp_ns = deadline::now_ns();
                 state_out.send(&state)?;
-                if let Some((arm, pc)) = &wake {
-                    arm.notify()?;
-                    pc.notify()?;
+                if let Some(w) = &wake {
+                    w.announce_state()?;
                 }
                 next += period;
                 deadline::sleep_until(next);

@@ -1,0 +1,110 @@
+//! The base controller's ports: every `T_b`, the base wrench of eq. (16), held by its receivers.
+
+use crate::controller_ports::{ControllerPorts, PeriodDone};
+use crate::node::{NodeShell, Staleness};
+use anyhow::Result;
+use base_ctrl::BaseUnit;
+use impairment::ImpairedChannel;
+use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
+use scenario::Channel;
+use schedule::NodeId;
+use transport::{Bus, Publisher, Subscriber, deadline};
+
+pub struct BasePorts {
+    state_in: Subscriber<PlantState>,
+    arm_in: Subscriber<ArmCommand>,
+    pc_in: Subscriber<PcCommand>,
+    out: Publisher<BaseCommand>,
+    unit: BaseUnit,
+    state: ImpairedChannel<PlantState>,
+    arm: ImpairedChannel<ArmCommand>,
+    pc: ImpairedChannel<PcCommand>,
+    /// Its own period is `T_b`: stale after that many `T_b` without a fresh state.
+    stale: Staleness,
+    /// The newest period the plant has published.
+    tick: u64,
+}
+
+impl BasePorts {
+    pub fn open(shell: &NodeShell, bus: &Bus) -> Result<Self> {
+        let setup = &shell.setup;
+        let clock = shell.clock();
+        // Read once per T_b: the queues hold every message of a period T_b.
+        let n = u64::from(setup.ratio);
+        Ok(Self {
+            state_in: shell.subscriber(bus, Channel::StateToBase, n)?,
+            arm_in: shell.subscriber(bus, Channel::ArmToBase, n)?,
+            pc_in: shell.subscriber(bus, Channel::PcToBase, n)?,
+            out: bus.publisher()?,
+            unit: setup.base_unit(),
+            state: setup.channel_polled_every(Channel::StateToBase, clock, n),
+            arm: setup.channel_polled_every(Channel::ArmToBase, clock, n),
+            pc: setup.channel_polled_every(Channel::PcToBase, clock, n),
+            stale: Staleness::new("plant/state", setup.file.watchdog.base_stale_periods.into()),
+            tick: 0,
+        })
+    }
+}
+
+impl ControllerPorts for BasePorts {
+    fn id(&self) -> NodeId {
+        NodeId::Base
+    }
+
+    /// Lock-step (`wall_ns` `None`): the scheduled form, an update where the plan has one.
+    /// Real time: the free-running form, its own `T_b` deadline decides, receivers hold.
+    fn period(
+        &mut self,
+        wall_ns: Option<u64>,
+        schedule: &schedule::Schedule,
+    ) -> Result<PeriodDone> {
+        let (tick, state) = (&mut self.tick, &mut self.state);
+        let mut stamp = None;
+        self.state_in.drain(|s| {
+            *tick = s.tick;
+            stamp = Some(s.stamp_ns);
+            state.offer(s);
+        })?;
+        let (arm, pc) = (&mut self.arm, &mut self.pc);
+        self.arm_in.drain(|a| arm.offer(a))?;
+        self.pc_in.drain(|p| pc.offer(p))?;
+        let now = wall_ns.unwrap_or(self.tick);
+        self.arm.poll(now);
+        self.pc.poll(now);
+        let fresh = self.state.poll(now);
+        self.stale.period(fresh.is_some(), "base_ctrl");
+        let k = self.tick;
+        let due = wall_ns.is_some() || schedule.plan(k).computes(NodeId::Base);
+        let mut answered = None;
+        if due && let Some(s) = self.state.held() {
+            let a = self.arm.held().unwrap_or_default();
+            let p = self.pc.held().unwrap_or_default();
+            let mut cmd = match wall_ns {
+                None => self.unit.step(k, &s, &a, &p),
+                Some(_) => self.unit.update(&s, &a, &p),
+            };
+            cmd.tick = k;
+            cmd.stamp_ns = wall_ns.map_or(0, |_| deadline::now_ns());
+            self.out.send(&cmd)?;
+            answered = Some(s.tick);
+        }
+        Ok(PeriodDone {
+            tick: k,
+            answered,
+            state_stamp: stamp,
+        })
+    }
+
+    fn quiet_period(&mut self) {
+        self.stale.period(false, "base_ctrl");
+    }
+
+    fn report(&self, stats: &transport::LoopStats) -> serde_json::Value {
+        let channels = [
+            (Channel::StateToBase, self.state.counts),
+            (Channel::ArmToBase, self.arm.counts),
+            (Channel::PcToBase, self.pc.counts),
+        ];
+        crate::node::report(stats, &channels, &[&self.stale])
+    }
+}
