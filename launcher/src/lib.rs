@@ -12,6 +12,7 @@ pub mod observer_ports;
 pub mod out_dir;
 pub mod plant_handover;
 pub mod plant_inputs;
+pub mod plant_runner;
 pub mod progress;
 pub mod provenance;
 pub mod realtime_runner;

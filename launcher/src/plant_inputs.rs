@@ -128,3 +128,22 @@ impl PlantInputs {
         sim::inputs_report(self.guard.events(), &channels)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use schedule::NodeId;
+
+    #[test]
+    fn supervision_bits_and_plant_inputs_follow_the_node_ids() {
+        let pairs = [
+            (NodeId::Arm, Supervision::ARM, Input::Arm),
+            (NodeId::Base, Supervision::BASE, Input::Base),
+            (NodeId::Passivity, Supervision::PASSIVITY, Input::Passivity),
+        ];
+        for (id, bit, input) in pairs {
+            assert_eq!(id.supervision_bit(), bit, "{id}");
+            assert_eq!(id.input_index(), Some(input as usize), "{id}");
+        }
+    }
+}

@@ -62,14 +62,9 @@ struct Running {
     pidfd: Option<std::os::fd::OwnedFd>,
 }
 
-/// The supervision bit of a node (what the plant replaces when it dies).
+/// The supervision bit of a node (what the plant replaces when it dies; 0 for the plant).
 fn supervision_bit(name: &str) -> u32 {
-    match name {
-        "arm_ctrl" => messages::Supervision::ARM,
-        "base_ctrl" => messages::Supervision::BASE,
-        "passivity" => messages::Supervision::PASSIVITY,
-        _ => 0,
-    }
+    schedule::NodeId::from_name(name).map_or(0, schedule::NodeId::supervision_bit)
 }
 
 fn pidfd_open(pid: u32) -> Option<std::os::fd::OwnedFd> {

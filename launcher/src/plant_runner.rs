@@ -1,0 +1,227 @@
+//! The plant node's loops: integrates the robot every `T_m` under the commands it holds,
+//! publishes its state, watches its inputs, and records the run (the same files as
+//! `launcher sim`). Lock-step: the schedule's hand-overs ([`PlantHandover`]); real time: its
+//! own absolute deadlines at phase 0 of the shared grid.
+
+use crate::node::{Mode, NodeShell, POLL, Trigger};
+use crate::plant_handover::PlantHandover;
+use crate::plant_inputs::{PlantInputs, Taken};
+use anyhow::{Context, Result, bail};
+use messages::PlantState;
+use sim::{RunFiles, TickMaker, guard};
+use std::time::{Duration, Instant};
+use transport::{Bus, LoopStats, Publisher, deadline};
+
+/// A lock-step period that takes longer than this means a peer is gone.
+const PEER_TIMEOUT: Duration = Duration::from_secs(5);
+
+/// Everything one plant process owns.
+struct PlantLoop<'a> {
+    shell: &'a NodeShell,
+    bus: Bus,
+    state_out: Publisher<PlantState>,
+    inputs: PlantInputs,
+    files: RunFiles,
+    plant: plant::PlantUnit,
+    maker: TickMaker<'a>,
+    stats: LoopStats,
+    /// Periods run.
+    k: u64,
+    trip: Option<sim::GuardTrip>,
+}
+
+/// The plant node's `main`.
+pub fn plant_main() -> Result<()> {
+    let shell = NodeShell::start("plant")?;
+    let span = tracing::info_span!("node", node = "plant");
+    let _g = span.enter();
+    let setup = &shell.setup;
+    let bus = Bus::open("plant", &shell.args.prefix)?;
+    let mut p = PlantLoop {
+        state_out: bus.publisher::<PlantState>()?,
+        inputs: PlantInputs::open(&shell, &bus)?,
+        files: RunFiles::create(&shell.args.out, setup)?,
+        plant: setup.plant_unit(),
+        maker: TickMaker::new(setup),
+        stats: LoopStats::new("plant")?,
+        k: 0,
+        trip: None,
+        bus,
+        shell: &shell,
+    };
+    let start = Instant::now();
+    let sched = match shell.args.mode {
+        Mode::Lockstep => {
+            p.lockstep()?;
+            None
+        }
+        Mode::Realtime => Some(p.realtime()?),
+    };
+    p.finish(start.elapsed().as_secs_f64(), sched)
+}
+
+impl PlantLoop<'_> {
+    /// The end of a period, the same for both clocks: record it, judge it, and integrate
+    /// unless the divergence guard tripped (then the recording ends with the offending
+    /// period). True if the run goes on.
+    fn close_period(&mut self, state: PlantState, taken: &Taken) -> Result<bool> {
+        let (arm, base, pc) = self.inputs.raw;
+        let (a, b, p) = taken.commands;
+        self.plant.set_arm(&a);
+        self.plant.set_base(&b);
+        self.plant.set_pc(&p);
+        let tick = self
+            .maker
+            .make(&self.plant, state, arm, base, pc)
+            .with_inputs(&self.inputs.guard, taken.held);
+        self.files.add(&tick)?;
+        self.k += 1;
+        self.trip = guard(&self.shell.setup, &tick);
+        if self.trip.is_none() {
+            self.plant.step();
+        }
+        // Tells the launcher (its progress bar) how far the run is, every
+        // `PROGRESS_EVERY` periods: one short line, no per-period I/O.
+        if let Some(line) = crate::progress::progress_line(self.k) {
+            println!("{line}");
+        }
+        Ok(self.trip.is_none())
+    }
+
+    fn running(&self) -> bool {
+        self.k < self.shell.setup.ticks && !self.shell.stopped()
+    }
+
+    fn lockstep(&mut self) -> Result<()> {
+        self.shell.pin_lockstep("plant");
+        let handover = PlantHandover::lockstep(&self.shell.setup, &self.bus)?;
+        self.shell.ready("plant");
+        while self.running() {
+            let state = self.plant.message();
+            self.state_out.send(&state)?;
+            // The schedule's hand-over: on update periods the chain arm -> base -> observer
+            // ends at the observer; otherwise the arm and the observer run side by side and
+            // both answer.
+            let expect = handover.start_period(self.k)?;
+            let asked = Instant::now();
+            let mut got = 0;
+            while got & expect != expect && !self.shell.stopped() {
+                let before = got;
+                got |= handover.wait_answers(POLL)?;
+                // Nothing for a whole POLL: a dead controller never answers, so its death
+                // goes on the record now (not on the hot path of a normal period).
+                if got == before {
+                    self.inputs.note_supervision(&state, deadline::now_ns())?;
+                }
+                if asked.elapsed() > PEER_TIMEOUT {
+                    bail!(
+                        "no answer from the controllers for {PEER_TIMEOUT:?} at tick {}",
+                        self.k
+                    );
+                }
+            }
+            if self.shell.stopped() {
+                break;
+            }
+            let t0 = deadline::now_ns();
+            let taken = self.inputs.take(&state, self.k, &mut self.stats)?;
+            if !self.close_period(state, &taken)? {
+                break;
+            }
+            self.stats.work(t0, deadline::now_ns());
+        }
+        Ok(())
+    }
+
+    /// Returns the scheduling the loop ran under (for the timing report).
+    fn realtime(&mut self) -> Result<serde_json::Value> {
+        crate::node::realtime_setup("plant");
+        let sched = crate::rt_sched::describe();
+        let setup = &self.shell.setup;
+        // With `--trigger state` the arm and the observer answer the plant's event.
+        let wake = match self.shell.args.trigger {
+            Trigger::State => Some(PlantHandover::state_event(setup, &self.bus)?),
+            Trigger::Deadline => None,
+        };
+        self.shell.ready("plant");
+        let period = (setup.file.t_m_s * 1e9) as u64;
+        // Period 0 starts on the base controller's grid (a multiple of T_b of the monotonic
+        // clock), so that its updates fall on periods 0, n, 2n, ... as in `launcher sim`,
+        // not at whatever phase the run happened to start.
+        let t_b = (setup.file.t_b_s * 1e9) as u64;
+        let mut next = deadline::aligned_start(t_b, 0) - period;
+        deadline::sleep_until(next);
+        while self.running() {
+            let mut state = self.plant.message();
+            state.stamp_ns = deadline::now_ns();
+            self.state_out.send(&state)?;
+            if let Some(w) = &wake {
+                w.announce_state()?;
+            }
+            next += period;
+            deadline::sleep_until(next);
+            let woke = deadline::now_ns();
+            // Whatever arrived during the period, through the channel impairments.
+            let taken = self.inputs.take(&state, woke, &mut self.stats)?;
+            if !self.close_period(state, &taken)? {
+                break;
+            }
+            self.stats.cycle(next, woke, deadline::now_ns(), period);
+            if !self.catch_up(&mut next, period)? {
+                break;
+            }
+        }
+        Ok(sched)
+    }
+
+    /// Woken a whole period or more late (the host or this process stalled): the robot did
+    /// not wait. Each period whose window has gone by is integrated under what the plant
+    /// holds, through the watchdog (which replaces a command held past its limit by the safe
+    /// state), and recorded, but not published: no controller could answer it any more. Then
+    /// the loop goes on from the current period, on its grid. False if the guard tripped.
+    fn catch_up(&mut self, next: &mut u64, period: u64) -> Result<bool> {
+        loop {
+            let now = deadline::now_ns();
+            if self.k >= self.shell.setup.ticks || now < *next + period {
+                return Ok(true);
+            }
+            *next += period;
+            let state = self.plant.message();
+            let taken = self.inputs.take(&state, now, &mut self.stats)?;
+            let going = self.close_period(state, &taken)?;
+            self.stats.skip(1);
+            if !going {
+                return Ok(false);
+            }
+        }
+    }
+
+    /// Writes the run's files and the closing `timing` and `done` lines.
+    fn finish(mut self, wall: f64, sched: Option<serde_json::Value>) -> Result<()> {
+        if let Some(t) = &self.trip {
+            tracing::warn!("{t}; recording kept up to that point");
+        }
+        self.inputs.log_safe_events();
+        // How the run ended (`sim::RunEnd`): a signal counts only if it came before the last
+        // period.
+        let end = sim::RunEnd {
+            interrupted: self.shell.interruption(&self.files),
+            failure: self.inputs.failure(),
+            trip: self.trip.take(),
+        };
+        let report = self.inputs.report();
+        self.files
+            .finish(&self.shell.setup, end, wall, Some(("inputs", report)))
+            .with_context(|| {
+                format!("{}: writing the run's files", self.shell.args.out.display())
+            })?;
+        tracing::info!(ticks = self.k, wall_s = wall, "done");
+        let mut timing = self.stats.to_json();
+        if let (Some(obj), Some(sched)) = (timing.as_object_mut(), sched) {
+            obj.insert("sched".into(), sched);
+        }
+        println!("timing {timing}");
+        println!("done {}", self.k);
+        Ok(())
+    }
+}
