@@ -2,13 +2,19 @@
 //!
 //! The four units (plant, arm controller, base controller, passivity observer) are the very
 //! ones the node processes run; here they exchange messages through `impairment::ImpairedChannel`s on virtual time
-//! instead of shared memory. Within each fast period `T_m` the order is: the plant publishes `x(k)`; the
+//! instead of shared memory, in the order the schedule derives from the units' declarations
+//! (`schedule::paper_units`): within each fast period `T_m` the plant publishes `x(k)`; the
 //! arm controller computes `tau(k)`; on update periods (`k % n == 0`) the base controller computes
 //! `F_b(k_b)`; the passivity observer computes `E_obs(k)` and `F_pc(k)`; the plant integrates one
 //! period under the commands it holds. Same scenario, same numbers, bit for bit.
+//!
+//! * `in_process`: the runner ([`run`], [`run_until`]).
+//! * `schedule`: what a period produces ([`Tick`], [`TickMaker`]), the divergence [`guard`], the
+//!   plant's side of its inputs ([`plant_inputs`]).
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+mod in_process;
 mod mcap_recorder;
 mod mcap_thread;
 mod pose_errors;
@@ -19,6 +25,7 @@ mod schedule;
 mod summarize;
 mod summary;
 
+pub use in_process::{run, run_until};
 pub use mcap_recorder::{McapRecordError, McapRecorder, mcap_topics};
 pub use mcap_thread::McapThread;
 pub use pose_errors::{PoseErrors, pose_errors};
@@ -28,8 +35,7 @@ pub use run_end::{
 };
 pub use run_files::RunFiles;
 pub use schedule::{
-    GuardTrip, HeldInputs, Outcome, Tick, TickMaker, guard, inputs_report, plant_inputs, run,
-    run_until,
+    GuardTrip, HeldInputs, Outcome, Tick, TickMaker, guard, inputs_report, plant_inputs,
 };
 pub use summarize::summarize;
 pub use summary::{ErrorSummary, Summary, SummaryBuilder, Verdict};

@@ -1,13 +1,13 @@
-//! The deterministic schedule: every unit, every channel, every period.
+//! What one period produces and how it is judged: the [`Tick`] a recorder sees, the divergence
+//! guard, the plant's side of its inputs. The runner itself is `in_process`.
 
 use crate::{PoseErrors, pose_errors};
-use impairment::{ChannelCounts, Clock, ImpairedChannel};
+use impairment::{ChannelCounts, ImpairedChannel};
 use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
 use model::{Configuration, Data, forward_kinematics, kinetic_energy};
 use nalgebra::DVector;
 use plant::{Input, InputGuard, PlantUnit, SafeEvent};
-use scenario::{Channel, Setup};
-use schedule::NodeId;
+use scenario::Setup;
 
 /// The commands the plant holds: the last delivered of each input.
 pub type HeldInputs = (Option<ArmCommand>, Option<BaseCommand>, Option<PcCommand>);
@@ -253,159 +253,6 @@ pub fn guard(setup: &Setup, t: &Tick) -> Option<GuardTrip> {
         return Some(trip("plant", "joint or base angular rate", r));
     }
     None
-}
-
-/// Runs `setup` for its duration, handing every period to `sink` (which may stop the run with
-/// its own error, e.g. a failed write). Allocates only before the first period.
-///
-/// Messages travel through [`ImpairedChannel`]s on virtual time (one unit = one `T_m`); a unit
-/// publishes only when it computed something new (the arm and the observer on a fresh state,
-/// the base controller on its update ticks), and receivers hold the last message delivered.
-pub fn run<E>(setup: &Setup, sink: impl FnMut(&Tick) -> Result<(), E>) -> Result<Outcome, E> {
-    run_until(setup, || false, sink)
-}
-
-/// [`run`] that `stop` can end before the next period (a signal): the periods run so far are
-/// in the outcome, `interrupted` set.
-pub fn run_until<E>(
-    setup: &Setup,
-    stop: impl Fn() -> bool,
-    mut sink: impl FnMut(&Tick) -> Result<(), E>,
-) -> Result<Outcome, E> {
-    let clock = Clock::Virtual {
-        t_m_s: setup.file.t_m_s,
-    };
-    let mut plant = setup.plant_unit();
-    let mut arm = setup.arm_unit();
-    let mut base = setup.base_unit();
-    let mut passivity = setup.passivity_unit();
-    let mut maker = TickMaker::new(setup);
-    let mut inputs = setup.input_guard();
-    let schedule = setup.schedule();
-
-    let mut state_to_arm = setup.channel::<PlantState>(Channel::StateToArm, clock);
-    let mut state_to_base = setup.channel::<PlantState>(Channel::StateToBase, clock);
-    let mut state_to_pc = setup.channel::<PlantState>(Channel::StateToPassivity, clock);
-    let mut arm_to_plant = setup.channel::<ArmCommand>(Channel::ArmToPlant, clock);
-    let mut arm_to_base = setup.channel::<ArmCommand>(Channel::ArmToBase, clock);
-    let mut base_to_plant = setup.channel::<BaseCommand>(Channel::BaseToPlant, clock);
-    let mut base_to_pc = setup.channel::<BaseCommand>(Channel::BaseToPassivity, clock);
-    let mut pc_to_plant = setup.channel::<PcCommand>(Channel::PcToPlant, clock);
-    let mut pc_to_base = setup.channel::<PcCommand>(Channel::PcToBase, clock);
-
-    // What each unit last produced (what the recording shows as its output).
-    let mut arm_out = ArmCommand::default();
-    let mut base_out = BaseCommand::default();
-    let mut pc_out = PcCommand::default();
-    let mut trip = None;
-
-    let mut k = 0;
-    let mut interrupted = false;
-    while k < setup.ticks {
-        if stop() {
-            interrupted = true;
-            break;
-        }
-        let state = plant.message();
-        state_to_arm.offer(state);
-        state_to_base.offer(state);
-        state_to_pc.offer(state);
-
-        // Each controller's turn, in the schedule's order; it computes where the plan says
-        // so, and its inputs are taken every period either way (receivers hold).
-        let plan = schedule.plan(k);
-        let mut pc_error = None;
-        for unit in schedule.controllers() {
-            let due = plan.computes(unit);
-            match unit {
-                NodeId::Arm => {
-                    if let Some(s) = state_to_arm.poll(k).filter(|_| due) {
-                        arm_out = arm.step(&s);
-                        arm_out.tick = k;
-                        arm_to_plant.offer(arm_out);
-                        arm_to_base.offer(arm_out);
-                    }
-                }
-                NodeId::Base => {
-                    state_to_base.poll(k);
-                    arm_to_base.poll(k);
-                    pc_to_base.poll(k);
-                    if due && let Some(s) = state_to_base.held() {
-                        let a = arm_to_base.held().unwrap_or_default();
-                        let pc = pc_to_base.held().unwrap_or_default();
-                        base_out = base.step(k, &s, &a, &pc);
-                        base_out.tick = k;
-                        base_to_plant.offer(base_out);
-                        base_to_pc.offer(base_out);
-                    }
-                }
-                NodeId::Passivity => {
-                    base_to_pc.poll(k);
-                    if let Some(s) = state_to_pc.poll(k).filter(|_| due) {
-                        match passivity.step(&s, &base_to_pc.held().unwrap_or_default()) {
-                            Ok(out) => {
-                                pc_out = out;
-                                pc_out.tick = k;
-                                pc_to_plant.offer(pc_out);
-                                pc_to_base.offer(pc_out);
-                            }
-                            Err(e) => pc_error = Some(e),
-                        }
-                    }
-                }
-                NodeId::Plant => {}
-            }
-        }
-
-        let (held, _) = plant_inputs(
-            k,
-            k,
-            &mut inputs,
-            &mut arm_to_plant,
-            &mut base_to_plant,
-            &mut pc_to_plant,
-        );
-        inputs.check(&state, 0);
-        inputs.apply(&mut plant, &state, held);
-
-        let tick = maker
-            .make(&plant, state, arm_out, base_out, pc_out)
-            .with_inputs(&inputs, held);
-        sink(&tick)?;
-        trip = guard(setup, &tick).or_else(|| {
-            pc_error.map(|e| GuardTrip {
-                node: "passivity".into(),
-                signal: e.to_string(),
-                tick: k,
-                t_s: state.t_s,
-                value: f64::NAN,
-            })
-        });
-        if trip.is_some() {
-            k += 1;
-            break;
-        }
-        plant.step();
-        k += 1;
-    }
-    let channels = [
-        (Channel::StateToArm, state_to_arm.counts),
-        (Channel::StateToBase, state_to_base.counts),
-        (Channel::StateToPassivity, state_to_pc.counts),
-        (Channel::ArmToPlant, arm_to_plant.counts),
-        (Channel::ArmToBase, arm_to_base.counts),
-        (Channel::BaseToPlant, base_to_plant.counts),
-        (Channel::BaseToPassivity, base_to_pc.counts),
-        (Channel::PcToPlant, pc_to_plant.counts),
-        (Channel::PcToBase, pc_to_base.counts),
-    ];
-    Ok(Outcome {
-        ticks: k,
-        trip,
-        interrupted,
-        safe_events: inputs.events().copied().collect(),
-        channels: channels.map(|(c, n)| (c.name(), n)).into_iter().collect(),
-    })
 }
 
 /// The plant's side of its three input channels in period `k`, at channel time `now` (`k`
