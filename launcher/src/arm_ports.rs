@@ -1,35 +1,28 @@
 //! The arm controller's ports: plant state in, joint torques out, every `T_m` (eqs. 2, 7, 15).
 
 use crate::controller_ports::{ControllerPorts, PeriodDone};
-use crate::node::{NodeShell, Staleness};
+use crate::node::NodeShell;
+use crate::state_input::StateInput;
 use anyhow::Result;
 use arm_ctrl::ArmUnit;
-use impairment::ImpairedChannel;
-use messages::{ArmCommand, PlantState};
+use messages::ArmCommand;
 use scenario::Channel;
 use schedule::NodeId;
-use transport::{Bus, Publisher, Subscriber, deadline};
+use transport::{Bus, Publisher, deadline};
 
 pub struct ArmPorts {
-    state_in: Subscriber<PlantState>,
+    state: StateInput,
     out: Publisher<ArmCommand>,
     unit: ArmUnit,
-    state: ImpairedChannel<PlantState>,
-    stale: Staleness,
-    /// The newest period the plant has published (the tick this node's output belongs to).
-    tick: u64,
 }
 
 impl ArmPorts {
     pub fn open(shell: &NodeShell, bus: &Bus) -> Result<Self> {
-        let setup = &shell.setup;
+        let stale = shell.setup.file.watchdog.stale_periods.into();
         Ok(Self {
-            state_in: shell.subscriber(bus, Channel::StateToArm, 1)?,
+            state: StateInput::open(shell, bus, (Channel::StateToArm, NodeId::Arm), 1, stale)?,
             out: bus.publisher()?,
-            unit: setup.arm_unit(),
-            state: setup.channel(Channel::StateToArm, shell.clock()),
-            stale: Staleness::new("plant/state", setup.file.watchdog.stale_periods.into()),
-            tick: 0,
+            unit: shell.setup.arm_unit(),
         })
     }
 }
@@ -40,38 +33,24 @@ impl ControllerPorts for ArmPorts {
     }
 
     fn period(&mut self, wall_ns: Option<u64>, _: &schedule::Schedule) -> Result<PeriodDone> {
-        let (tick, state) = (&mut self.tick, &mut self.state);
-        let mut stamp = None;
-        self.state_in.drain(|s| {
-            *tick = s.tick;
-            stamp = Some(s.stamp_ns);
-            state.offer(s);
-        })?;
+        let stamp = self.state.drain()?;
         // Only the newest delivered state is answered; the plant holds the rest.
-        let fresh = self.state.poll(wall_ns.unwrap_or(self.tick));
+        let fresh = self.state.poll(self.state.now(wall_ns));
         if let Some(s) = fresh {
             let mut cmd = self.unit.step(&s);
-            cmd.tick = self.tick;
+            cmd.tick = self.state.tick();
             cmd.stamp_ns = wall_ns.map_or(0, |_| deadline::now_ns());
             self.out.send(&cmd)?;
         }
-        self.stale.period(fresh.is_some(), "arm_ctrl");
-        Ok(PeriodDone {
-            tick: self.tick,
-            answered: fresh.map(|s| s.tick),
-            state_stamp: stamp,
-        })
+        Ok(self.state.answered(fresh, stamp))
     }
 
     fn quiet_period(&mut self) {
-        self.stale.period(false, "arm_ctrl");
+        self.state.period(false);
     }
 
     fn report(&self, stats: &transport::LoopStats) -> serde_json::Value {
-        crate::node::report(
-            stats,
-            &[(Channel::StateToArm, self.state.counts)],
-            &[&self.stale],
-        )
+        let channels = [self.state.counts(Channel::StateToArm)];
+        crate::node::report(stats, &channels, &[self.state.staleness()])
     }
 }

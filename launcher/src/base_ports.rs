@@ -1,28 +1,25 @@
 //! The base controller's ports: every `T_b`, the base wrench of eq. (16), held by its receivers.
 
 use crate::controller_ports::{ControllerPorts, PeriodDone};
-use crate::node::{NodeShell, Staleness};
+use crate::node::NodeShell;
+use crate::state_input::StateInput;
 use anyhow::Result;
 use base_ctrl::BaseUnit;
 use impairment::ImpairedChannel;
-use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
+use messages::{ArmCommand, BaseCommand, PcCommand};
 use scenario::Channel;
 use schedule::NodeId;
 use transport::{Bus, Publisher, Subscriber, deadline};
 
 pub struct BasePorts {
-    state_in: Subscriber<PlantState>,
+    /// Its own period is `T_b`: stale after `base_stale_periods` `T_b` without a fresh state.
+    state: StateInput,
     arm_in: Subscriber<ArmCommand>,
     pc_in: Subscriber<PcCommand>,
-    out: Publisher<BaseCommand>,
-    unit: BaseUnit,
-    state: ImpairedChannel<PlantState>,
     arm: ImpairedChannel<ArmCommand>,
     pc: ImpairedChannel<PcCommand>,
-    /// Its own period is `T_b`: stale after that many `T_b` without a fresh state.
-    stale: Staleness,
-    /// The newest period the plant has published.
-    tick: u64,
+    out: Publisher<BaseCommand>,
+    unit: BaseUnit,
 }
 
 impl BasePorts {
@@ -31,17 +28,16 @@ impl BasePorts {
         let clock = shell.clock();
         // Read once per T_b: the queues hold every message of a period T_b.
         let n = u64::from(setup.ratio);
+        let stale = setup.file.watchdog.base_stale_periods.into();
+        let input = (Channel::StateToBase, NodeId::Base);
         Ok(Self {
-            state_in: shell.subscriber(bus, Channel::StateToBase, n)?,
+            state: StateInput::open(shell, bus, input, n, stale)?,
             arm_in: shell.subscriber(bus, Channel::ArmToBase, n)?,
             pc_in: shell.subscriber(bus, Channel::PcToBase, n)?,
-            out: bus.publisher()?,
-            unit: setup.base_unit(),
-            state: setup.channel_polled_every(Channel::StateToBase, clock, n),
             arm: setup.channel_polled_every(Channel::ArmToBase, clock, n),
             pc: setup.channel_polled_every(Channel::PcToBase, clock, n),
-            stale: Staleness::new("plant/state", setup.file.watchdog.base_stale_periods.into()),
-            tick: 0,
+            out: bus.publisher()?,
+            unit: setup.base_unit(),
         })
     }
 }
@@ -58,22 +54,16 @@ impl ControllerPorts for BasePorts {
         wall_ns: Option<u64>,
         schedule: &schedule::Schedule,
     ) -> Result<PeriodDone> {
-        let (tick, state) = (&mut self.tick, &mut self.state);
-        let mut stamp = None;
-        self.state_in.drain(|s| {
-            *tick = s.tick;
-            stamp = Some(s.stamp_ns);
-            state.offer(s);
-        })?;
+        let stamp = self.state.drain()?;
         let (arm, pc) = (&mut self.arm, &mut self.pc);
         self.arm_in.drain(|a| arm.offer(a))?;
         self.pc_in.drain(|p| pc.offer(p))?;
-        let now = wall_ns.unwrap_or(self.tick);
+        let now = self.state.now(wall_ns);
         self.arm.poll(now);
         self.pc.poll(now);
         let fresh = self.state.poll(now);
-        self.stale.period(fresh.is_some(), "base_ctrl");
-        let k = self.tick;
+        self.state.period(fresh.is_some());
+        let k = self.state.tick();
         let due = wall_ns.is_some() || schedule.plan(k).computes(NodeId::Base);
         let mut answered = None;
         if due && let Some(s) = self.state.held() {
@@ -96,15 +86,15 @@ impl ControllerPorts for BasePorts {
     }
 
     fn quiet_period(&mut self) {
-        self.stale.period(false, "base_ctrl");
+        self.state.period(false);
     }
 
     fn report(&self, stats: &transport::LoopStats) -> serde_json::Value {
         let channels = [
-            (Channel::StateToBase, self.state.counts),
+            self.state.counts(Channel::StateToBase),
             (Channel::ArmToBase, self.arm.counts),
             (Channel::PcToBase, self.pc.counts),
         ];
-        crate::node::report(stats, &channels, &[&self.stale])
+        crate::node::report(stats, &channels, &[self.state.staleness()])
     }
 }

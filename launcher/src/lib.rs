@@ -18,5 +18,6 @@ pub mod provenance;
 pub mod realtime_runner;
 pub mod rt_sched;
 pub mod signals;
+pub mod state_input;
 pub mod usage;
 pub mod verdict_text;
