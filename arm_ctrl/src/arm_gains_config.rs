@@ -2,8 +2,8 @@
 //! damping either as a diagonal `kd` (the paper's form) or as a damping ratio, from which
 //! `K_Dm` is computed on the end effector's operational-space inertia ([`crate::modal_damping`]).
 
-use control_types::ParamError;
 use control_types::PdGainsConfig;
+use control_types::{ParamError, ParamProblem};
 use serde::{Deserialize, Serialize};
 
 /// `kp = [6]` and exactly one of `kd = [6]` and `damping_ratio = ζ`.
@@ -45,21 +45,27 @@ impl ArmGainsConfig {
                 }
                 .validate()?;
                 if !(z.is_finite() && z > 0.0) {
-                    return Err(ParamError::Choice {
-                        field: "damping_ratio".into(),
-                        what: format!("must be a positive finite number, got {z}"),
-                    });
+                    return Err(ParamError::new(
+                        "damping_ratio",
+                        ParamProblem::Choice {
+                            what: format!("must be a positive finite number, got {z}"),
+                        },
+                    ));
                 }
                 Ok(ArmDamping::Ratio(z))
             }
-            (Some(_), Some(_)) => Err(ParamError::Choice {
-                field: "damping_ratio".into(),
-                what: "give either `kd` or `damping_ratio`, not both".into(),
-            }),
-            (None, None) => Err(ParamError::Choice {
-                field: "kd".into(),
-                what: "missing: give `kd` (a diagonal) or `damping_ratio`".into(),
-            }),
+            (Some(_), Some(_)) => Err(ParamError::new(
+                "damping_ratio",
+                ParamProblem::Choice {
+                    what: "give either `kd` or `damping_ratio`, not both".into(),
+                },
+            )),
+            (None, None) => Err(ParamError::new(
+                "kd",
+                ParamProblem::Choice {
+                    what: "missing: give `kd` (a diagonal) or `damping_ratio`".into(),
+                },
+            )),
         }
     }
 }

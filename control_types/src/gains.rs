@@ -1,7 +1,7 @@
 //! PD gains `K_P`, `K_D` (eqs. 8-9): validated 6×6 matrices, and the diagonal form that a
 //! scenario file holds.
 
-use crate::param_error::ParamError;
+use crate::param_error::{ParamError, ParamProblem};
 use nalgebra::{Matrix6, Vector6};
 use serde::{Deserialize, Serialize};
 
@@ -80,16 +80,16 @@ impl PdGains {
 fn check_diagonal(name: &str, d: &[f64; 6]) -> Result<(), ParamError> {
     for (i, &v) in d.iter().enumerate() {
         if !v.is_finite() {
-            return Err(ParamError::NonFinite {
-                field: format!("{name}[{i}]"),
-                value: v,
-            });
+            return Err(ParamError::new(
+                format!("{name}[{i}]"),
+                ParamProblem::NonFinite { value: v },
+            ));
         }
         if v < 0.0 {
-            return Err(ParamError::Negative {
-                field: format!("{name}[{i}]"),
-                value: v,
-            });
+            return Err(ParamError::new(
+                format!("{name}[{i}]"),
+                ParamProblem::Negative { value: v },
+            ));
         }
     }
     Ok(())
@@ -100,28 +100,28 @@ fn check_matrix(name: &str, m: &Matrix6<f64>) -> Result<(), ParamError> {
         for i in 0..6 {
             let v = m[(i, j)];
             if !v.is_finite() {
-                return Err(ParamError::NonFinite {
-                    field: format!("{name}[({i}, {j})]"),
-                    value: v,
-                });
+                return Err(ParamError::new(
+                    format!("{name}[({i}, {j})]"),
+                    ParamProblem::NonFinite { value: v },
+                ));
             }
         }
     }
     let scale = m.amax().max(f64::MIN_POSITIVE);
     let asym = (m - m.transpose()).amax();
     if asym > 1e-9 * scale {
-        return Err(ParamError::NotSymmetric {
-            field: name.to_owned(),
-            value: asym,
-        });
+        return Err(ParamError::new(
+            name,
+            ParamProblem::NotSymmetric { value: asym },
+        ));
     }
     let sym = (m + m.transpose()) * 0.5;
     let min_eig = sym.symmetric_eigenvalues().min();
     if min_eig < -1e-12 * scale {
-        return Err(ParamError::NotPositiveSemiDefinite {
-            field: name.to_owned(),
-            value: min_eig,
-        });
+        return Err(ParamError::new(
+            name,
+            ParamProblem::NotPositiveSemiDefinite { value: min_eig },
+        ));
     }
     Ok(())
 }
@@ -151,16 +151,13 @@ mod tests {
         let e = PdGainsConfig { kp: KP, kd }.validate().unwrap_err();
         assert_eq!(
             e,
-            ParamError::Negative {
-                field: "kd[4]".into(),
-                value: -1.0
-            }
+            ParamError::new("kd[4]", ParamProblem::Negative { value: -1.0 })
         );
         assert!(e.to_string().contains("kd[4]"));
         let mut kp = KP;
         kp[0] = f64::NAN;
         let e = PdGainsConfig { kp, kd: KD }.validate().unwrap_err();
-        assert!(matches!(e, ParamError::NonFinite { ref field, .. } if field == "kp[0]"));
+        assert!(e.field == "kp[0]" && matches!(e.problem, ParamProblem::NonFinite { .. }));
         kp[0] = f64::INFINITY;
         assert!(PdGainsConfig { kp, kd: KD }.validate().is_err());
     }
@@ -173,17 +170,17 @@ mod tests {
         assert!(PdGains::new(kp, Matrix6::identity()).is_ok());
         kp[(1, 0)] = 4.0;
         let e = PdGains::new(kp, Matrix6::identity()).unwrap_err();
-        assert!(matches!(e, ParamError::NotSymmetric { ref field, .. } if field == "kp"));
+        assert!(e.field == "kp" && matches!(e.problem, ParamProblem::NotSymmetric { .. }));
         let mut kd = Matrix6::identity();
         kd[(0, 1)] = 3.0;
         kd[(1, 0)] = 3.0; // eigenvalues 1 ± 3 -> -2
         let e = PdGains::new(Matrix6::identity(), kd).unwrap_err();
         assert!(
-            matches!(e, ParamError::NotPositiveSemiDefinite { ref field, .. } if field == "kd")
+            e.field == "kd" && matches!(e.problem, ParamProblem::NotPositiveSemiDefinite { .. })
         );
         kd[(2, 2)] = f64::NAN;
         let e = PdGains::new(Matrix6::identity(), kd).unwrap_err();
-        assert!(matches!(e, ParamError::NonFinite { ref field, .. } if field == "kd[(2, 2)]"));
+        assert!(e.field == "kd[(2, 2)]" && matches!(e.problem, ParamProblem::NonFinite { .. }));
     }
 
     #[test]

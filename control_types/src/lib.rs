@@ -19,5 +19,5 @@ mod pose_error;
 
 pub use gains::{PdGains, PdGainsConfig};
 pub use orientation_error::orientation_error;
-pub use param_error::ParamError;
+pub use param_error::{ParamError, ParamProblem};
 pub use pose_error::{pose_error, position_error};

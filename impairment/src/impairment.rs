@@ -45,33 +45,47 @@ impl Impairment {
     }
 
     /// Checks every field; the error names the field (the caller adds file and table).
-    pub fn validate(&self) -> Result<(), String> {
-        for (key, v) in [
+    pub fn validate(&self) -> Result<(), InvalidImpairment> {
+        for (field, v) in [
             ("delay_s", self.delay_s),
             ("jitter_s", self.jitter_s),
             ("outage_start_s", self.outage_start_s),
             ("outage_duration_s", self.outage_duration_s),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(format!(
-                    "`{key}` must be a finite number of seconds >= 0, got {v}"
-                ));
+                return Err(InvalidImpairment {
+                    field,
+                    reason: format!("must be a finite number of seconds >= 0, got {v}"),
+                });
             }
         }
         let p = self.drop_probability;
         if !(0.0..=1.0).contains(&p) {
-            return Err(format!(
-                "`drop_probability` must be between 0 and 1, got {p}"
-            ));
+            return Err(InvalidImpairment {
+                field: "drop_probability",
+                reason: format!("must be between 0 and 1, got {p}"),
+            });
         }
         if self.max_latency_s() > MAX_LATENCY_S {
-            return Err(format!(
-                "`delay_s` + `jitter_s` = {} s exceeds the {MAX_LATENCY_S} s a receiver can buffer",
-                self.max_latency_s()
-            ));
+            return Err(InvalidImpairment {
+                field: "delay_s",
+                reason: format!(
+                    "`delay_s` + `jitter_s` = {} s exceeds the {MAX_LATENCY_S} s a receiver can buffer",
+                    self.max_latency_s()
+                ),
+            });
         }
         Ok(())
     }
+}
+
+/// A refused [`Impairment`] field and why, as separate data (a scenario prefixes the field
+/// with its table, `channels.<name>`).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("`{field}` {reason}")]
+pub struct InvalidImpairment {
+    pub field: &'static str,
+    pub reason: String,
 }
 
 /// Longest delay plus jitter a channel supports: its queue is allocated once for this.
@@ -452,7 +466,8 @@ mod tests {
         ];
         for (imp, key) in bad {
             let e = imp.validate().unwrap_err();
-            assert!(e.contains(key), "{e}");
+            assert_eq!(e.field, key, "{e}");
+            assert!(e.to_string().starts_with(&format!("`{key}` ")), "{e}");
         }
         assert!(Impairment::default().validate().is_ok());
     }

@@ -11,5 +11,6 @@
 pub mod impairment;
 
 pub use impairment::{
-    ChannelCounts, ChannelPlan, Clock, Fate, ImpairedChannel, Impairment, MAX_BUFFER, MAX_LATENCY_S,
+    ChannelCounts, ChannelPlan, Clock, Fate, ImpairedChannel, Impairment, InvalidImpairment,
+    MAX_BUFFER, MAX_LATENCY_S,
 };

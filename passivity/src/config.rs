@@ -1,7 +1,9 @@
 //! Scenario-file configuration of the PO/PC pair.
 
 use crate::energy_budget::Budget;
-use crate::error::{PassivityError, require_cap, require_non_negative_finite, require_positive};
+use crate::error::{
+    ConfigProblem, PassivityError, require_cap, require_non_negative_finite, require_positive,
+};
 use crate::passivity_controller::Deficit;
 use crate::passivity_observer::EnergySampling;
 use crate::pc_application::PcApplication;
@@ -80,20 +82,24 @@ impl PassivityConfig {
         require_cap("f_max_angular", self.f_max_angular)?;
         if self.budget == Budget::Spring {
             if let Some(i) = self.e0.iter().position(|&e| e != 0.0) {
-                return Err(PassivityError::Conflict {
-                    field: format!("e0[{i}]"),
-                    message: "must be 0 with budget = \"spring\", which takes E(0) from the \
-                              base controller's spring"
-                        .into(),
-                });
+                return Err(PassivityError::config(
+                    format!("e0[{i}]"),
+                    ConfigProblem::Conflict {
+                        message: "must be 0 with budget = \"spring\", which takes E(0) from \
+                                  the base controller's spring"
+                            .into(),
+                    },
+                ));
             }
             if self.deficit != Deficit::Threshold {
-                return Err(PassivityError::Conflict {
-                    field: "deficit".into(),
-                    message: "must be \"threshold\" with budget = \"spring\" (the PC brings \
-                              the budget back to zero)"
-                        .into(),
-                });
+                return Err(PassivityError::config(
+                    "deficit",
+                    ConfigProblem::Conflict {
+                        message: "must be \"threshold\" with budget = \"spring\" (the PC \
+                                  brings the budget back to zero)"
+                            .into(),
+                    },
+                ));
             }
         }
         Ok(())

@@ -48,7 +48,7 @@ mod spring_energy;
 
 pub use config::PassivityConfig;
 pub use energy_budget::{Budget, spring_budget};
-pub use error::PassivityError;
+pub use error::{ConfigProblem, PassivityError};
 pub use passivity_controller::{Deficit, PassivityController, PcDof};
 pub use passivity_observer::{EnergySampling, PassivityObserver};
 pub use passivity_unit::PassivityUnit;

@@ -17,5 +17,5 @@ pub use dynamics_tool::{DynamicsInput, parse_input, run_dynamics_tool};
 pub use input_guard::{Input, InputGuard, SafeEvent, SafeReason};
 pub use plant_unit::PlantUnit;
 pub use rk4::Rk4;
-pub use safe_state::SafeState;
+pub use safe_state::{InvalidSafeState, SafeState};
 pub use state::PlantState;

@@ -57,25 +57,35 @@ impl SafeState {
     }
 
     /// Gains must be finite and non-negative; the error names the key.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), InvalidSafeState> {
         let d = self.joint_damping_nmsprad;
         if !(d.is_finite() && d >= 0.0) {
-            return Err(format!(
-                "`joint_damping_nmsprad` must be finite and >= 0, got {d}"
-            ));
+            return Err(InvalidSafeState {
+                field: "joint_damping_nmsprad".into(),
+                reason: format!("must be finite and >= 0, got {d}"),
+            });
         }
         if let Some(i) = self
             .base_damping
             .iter()
             .position(|x| !(x.is_finite() && *x >= 0.0))
         {
-            return Err(format!(
-                "`base_damping[{i}]` must be finite and >= 0, got {}",
-                self.base_damping[i]
-            ));
+            return Err(InvalidSafeState {
+                field: format!("base_damping[{i}]"),
+                reason: format!("must be finite and >= 0, got {}", self.base_damping[i]),
+            });
         }
         Ok(())
     }
+}
+
+/// A refused [`SafeState`] gain and why, as separate data (a scenario prefixes the field with
+/// its table, `watchdog.safe_state`).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("`{field}` {reason}")]
+pub struct InvalidSafeState {
+    pub field: String,
+    pub reason: String,
 }
 
 #[cfg(test)]
@@ -104,10 +114,11 @@ mod tests {
     fn negative_gain_names_the_key() {
         let mut s = SafeState::default();
         s.base_damping[4] = -1.0;
+        let e = s.validate().expect_err("rejected");
+        assert_eq!(e.field, "base_damping[4]");
         assert!(
-            s.validate()
-                .expect_err("rejected")
-                .contains("base_damping[4]")
+            e.to_string().contains("`base_damping[4]` must be finite"),
+            "{e}"
         );
     }
 }

@@ -1,6 +1,7 @@
 //! The hardware bridge's settings: the scenario's optional `[bridge]` table. They live with the
 //! scenario (which validates them with the rest of the file); the `bridge` crate uses them.
 
+use crate::FieldError;
 use serde::{Deserialize, Serialize};
 use std::net::SocketAddr;
 
@@ -89,43 +90,63 @@ pub struct StartTolerance {
 pub const LINK_DELAY_ENV: &str = "SATBOT_LINK_DELAY_MS";
 
 impl BridgeConfig {
-    /// Checks the values against the fast period `t_m_s`; the error names the key.
-    pub fn validate(&self, t_m_s: f64) -> Result<(), String> {
+    /// Checks the values against the fast period `t_m_s`; the error names the key within
+    /// the table.
+    pub fn validate(&self, t_m_s: f64) -> Result<(), FieldError> {
         let d = self.link_delay_s;
         if !(d.is_finite() && (0.0..=1.0).contains(&d)) {
-            return Err(format!("`link_delay_s` must be within 0 and 1 s, got {d}"));
+            return Err(FieldError::new(
+                "link_delay_s",
+                format!("must be within 0 and 1 s, got {d}"),
+            ));
         }
         let h = self.hardware_timeout_s;
         if !(h.is_finite() && h > 0.0) {
-            return Err(format!("`hardware_timeout_s` must be positive, got {h}"));
+            return Err(FieldError::new(
+                "hardware_timeout_s",
+                format!("must be positive, got {h}"),
+            ));
         }
         // A round trip must fit in the timeout, or the robot would never leave its safe state.
         let round_trip = (2.0 * d / t_m_s).ceil() as u64 + 2;
         if u64::from(self.command_timeout_periods) <= round_trip {
-            return Err(format!(
-                "`command_timeout_periods` must exceed the round trip of {round_trip} periods, got {}",
-                self.command_timeout_periods
+            return Err(FieldError::new(
+                "command_timeout_periods",
+                format!(
+                    "must exceed the round trip of {round_trip} periods, got {}",
+                    self.command_timeout_periods
+                ),
             ));
         }
         let m = self.max_prediction_periods;
         if !(1..=1000).contains(&m) {
-            return Err(format!(
-                "`max_prediction_periods` must be within 1 and 1000, got {m}"
+            return Err(FieldError::new(
+                "max_prediction_periods",
+                format!("must be within 1 and 1000, got {m}"),
             ));
         }
         if self.prediction == Prediction::Model && round_trip > u64::from(m) {
-            return Err(format!(
-                "`max_prediction_periods` must cover the round trip of {round_trip} periods that `link_delay_s` makes, got {m}"
+            return Err(FieldError::new(
+                "max_prediction_periods",
+                format!(
+                    "must cover the round trip of {round_trip} periods that `link_delay_s` makes, got {m}"
+                ),
             ));
         }
         let k = self.emulator_mass_scale;
         if !(k.is_finite() && k > 0.0) {
-            return Err(format!("`emulator_mass_scale` must be positive, got {k}"));
+            return Err(FieldError::new(
+                "emulator_mass_scale",
+                format!("must be positive, got {k}"),
+            ));
         }
         let s = self.startup_timeout_s;
         if !(s.is_finite() && s > 0.0 && s <= 15.0) {
-            return Err(format!(
-                "`startup_timeout_s` must be within 0 and 15 s (the launcher waits 20 s for the bridge), got {s}"
+            return Err(FieldError::new(
+                "startup_timeout_s",
+                format!(
+                    "must be within 0 and 15 s (the launcher waits 20 s for the bridge), got {s}"
+                ),
             ));
         }
         for (key, v) in [
@@ -134,11 +155,17 @@ impl BridgeConfig {
             ("start_tolerance_rate", self.start_tolerance_rate),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("`{key}` must be finite and >= 0, got {v}"));
+                return Err(FieldError::new(
+                    key,
+                    format!("must be finite and >= 0, got {v}"),
+                ));
             }
         }
         if self.bridge_addr == self.hardware_addr {
-            return Err("`hardware_addr` must differ from `bridge_addr`".into());
+            return Err(FieldError::new(
+                "hardware_addr",
+                "must differ from `bridge_addr`",
+            ));
         }
         Ok(())
     }
@@ -187,15 +214,11 @@ mod tests {
             link_delay_s: 0.1,
             ..BridgeConfig::default()
         };
-        assert!(
-            c.validate(1e-3)
-                .unwrap_err()
-                .contains("command_timeout_periods")
-        );
+        assert_eq!(c.validate(1e-3).unwrap_err().key, "command_timeout_periods");
         let c = BridgeConfig {
             link_delay_s: -1.0,
             ..BridgeConfig::default()
         };
-        assert!(c.validate(1e-3).unwrap_err().contains("link_delay_s"));
+        assert_eq!(c.validate(1e-3).unwrap_err().key, "link_delay_s");
     }
 }

@@ -1,12 +1,12 @@
 //! The scenario file format. Keys carry their unit in their name (`_s`, `_m`, `_rad`, ...);
 //! unknown keys are errors.
 
-use crate::Channels;
+use crate::{Channels, ScenarioError};
 use arm_ctrl::{ArmGainsConfig, PdGainsConfig};
 use passivity::PassivityConfig;
 use plant::SafeState;
 use serde::{Deserialize, Serialize};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// One scenario, as written in TOML.
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -173,5 +173,15 @@ impl Default for Record {
             every: 1,
             mcap: true,
         }
+    }
+}
+
+impl ScenarioFile {
+    /// Parses scenario text; `path` names the file in errors.
+    pub fn parse(text: &str, path: &Path) -> Result<ScenarioFile, ScenarioError> {
+        toml::from_str(text).map_err(|e| ScenarioError::Parse {
+            path: path.to_path_buf(),
+            message: e.to_string().trim_end().to_string(),
+        })
     }
 }

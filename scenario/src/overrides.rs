@@ -29,7 +29,7 @@ impl ScenarioError {
     /// file (the file as written is valid).
     pub fn blame_flag(self, flag: impl Into<String>) -> ScenarioError {
         let message = match self {
-            ScenarioError::Invalid { key, message, .. } => format!("`{key}`: {message}"),
+            ScenarioError::Invalid { field, .. } => field.to_string(),
             ScenarioError::Argument { message, .. } => message,
             other => other.to_string(),
         };

@@ -148,7 +148,10 @@ fn table_of_broken_scenarios() {
         (
             "seed = 1\n",
             "seed = 1\narm_to_base = { delay_s = 3.0 }\n",
-            &["channels.arm_to_base.delay_s", "buffer"],
+            &[
+                "`channels.arm_to_base.delay_s`: `delay_s` + `jitter_s` = 3 s exceeds",
+                "buffer",
+            ],
         ),
         (
             "seed = 1\n",

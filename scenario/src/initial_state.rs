@@ -1,0 +1,31 @@
+//! The plant's state at `t = 0` from `[initial]`: base pose and twist, joint angles and rates
+//! (frames of [`model::conventions`]: base position of its centre of mass and base twist
+//! `[v; omega]` in world, orientation from roll, pitch, yaw about fixed world x, y, z).
+
+use crate::Initial;
+use messages::ARM_DOF;
+use model::Model;
+use nalgebra::{DVector, UnitQuaternion, Vector3};
+use plant::PlantState;
+
+/// The state `(q, nu)` of eq. (1) that `ini` describes, for `model`.
+pub(crate) fn initial_state(model: &Model, ini: &Initial) -> PlantState {
+    let mut initial = PlantState::rest(model);
+    initial.cfg.base_pos = Vector3::from(ini.base_pos_m);
+    let [roll, pitch, yaw] = ini.base_rpy_rad;
+    initial.cfg.base_quat = UnitQuaternion::from_euler_angles(roll, pitch, yaw);
+    initial.cfg.q = DVector::from_column_slice(&ini.q_rad);
+    initial
+        .nu
+        .fixed_rows_mut::<3>(0)
+        .copy_from_slice(&ini.base_vel_mps);
+    initial
+        .nu
+        .fixed_rows_mut::<3>(3)
+        .copy_from_slice(&ini.base_omega_radps);
+    initial
+        .nu
+        .rows_mut(6, ARM_DOF)
+        .copy_from_slice(&ini.dq_radps);
+    initial
+}
