@@ -1,0 +1,153 @@
+//! The moving bodies of a URDF tree: a depth-first walk from the floating base that starts a
+//! body at each revolute or continuous joint and merges the links behind fixed joints into the
+//! body they hang from (their inertias summed, each link kept as a [`Frame`]).
+
+use super::link_inertia::link_inertia;
+use super::tree::Tree;
+use super::{bad, finite3, pose};
+use crate::spatial::{Inertia, Se3};
+use crate::{AxisKind, Body, Frame, ModelError, ModelOptions};
+use nalgebra::Vector3;
+use std::path::Path;
+
+/// What the walk makes: bodies parents first (the base is body 0), frames, per-joint limits.
+pub(super) struct Bodies {
+    pub bodies: Vec<Body>,
+    pub frames: Vec<Frame>,
+    /// `(lower, upper)` (rad) per joint; infinite for continuous joints.
+    pub joint_limits: Vec<(f64, f64)>,
+    pub effort_limits: Vec<f64>,
+    pub velocity_limits: Vec<f64>,
+    /// The accepted links whose inertia no rigid body has, with why.
+    pub nonphysical_inertia: Vec<String>,
+    /// Which links the walk reached.
+    pub visited: Vec<bool>,
+}
+
+/// Walks `tree` from its base; errors name the file and the link or joint.
+pub(super) fn walk(
+    robot: &urdf_rs::Robot,
+    tree: &Tree,
+    path: &Path,
+    options: &ModelOptions,
+) -> Result<Bodies, ModelError> {
+    let mut out = Bodies {
+        bodies: vec![Body {
+            name: robot.links[tree.base_link].name.clone(),
+            parent: None,
+            placement: Se3::identity(),
+            axis: Vector3::z(),
+            axis_kind: AxisKind::General,
+            placement_is_translation: true,
+            inertia: Inertia::zero(),
+            joint_name: String::new(),
+        }],
+        frames: Vec::new(),
+        joint_limits: Vec::new(),
+        effort_limits: Vec::new(),
+        velocity_limits: Vec::new(),
+        nonphysical_inertia: Vec::new(),
+        visited: vec![false; robot.links.len()],
+    };
+    // Depth-first, so bodies come parents first. Entries: (link, body, link pose in body).
+    let mut stack = vec![(tree.base_link, 0usize, Se3::identity())];
+    while let Some((li, bi, x_link)) = stack.pop() {
+        out.visited[li] = true;
+        let link = &robot.links[li];
+        let inertia = link_inertia(
+            path,
+            link,
+            &options.accept_nonphysical_inertia,
+            &mut out.nonphysical_inertia,
+        )?;
+        out.bodies[bi].inertia += x_link.act_inertia(&inertia);
+        out.frames.push(Frame {
+            name: link.name.clone(),
+            body: bi,
+            placement: x_link,
+        });
+        // Reverse so that the first child in the file is expanded first.
+        for &j in tree.children[li].iter().rev() {
+            let joint = &robot.joints[j];
+            let child = tree.link_index[joint.child.link.as_str()];
+            let x_joint = x_link * pose(path, "joint", &joint.name, &joint.origin)?;
+            match joint.joint_type {
+                urdf_rs::JointType::Fixed => stack.push((child, bi, x_joint)),
+                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+                    out.add_moving(path, joint, bi, x_joint)?;
+                    stack.push((child, out.bodies.len() - 1, Se3::identity()));
+                }
+                ref other => {
+                    return Err(ModelError::UnsupportedJoint {
+                        path: path.to_path_buf(),
+                        joint: joint.name.clone(),
+                        kind: format!("{other:?}").to_lowercase(),
+                    });
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+impl Bodies {
+    /// A body behind the revolute or continuous `joint`, child of body `parent`, its joint
+    /// frame at `placement` in the parent's frame; with the joint's limits.
+    fn add_moving(
+        &mut self,
+        path: &Path,
+        joint: &urdf_rs::Joint,
+        parent: usize,
+        placement: Se3,
+    ) -> Result<(), ModelError> {
+        let a = joint.axis.xyz.0;
+        let axis = Vector3::from(a);
+        let n = axis.norm();
+        if !finite3(&a) || n < 1e-12 {
+            return Err(ModelError::BadAxis {
+                path: path.to_path_buf(),
+                joint: joint.name.clone(),
+                axis: a,
+            });
+        }
+        self.effort_limits
+            .push(rate_limit(path, &joint.name, "effort", joint.limit.effort)?);
+        self.velocity_limits.push(rate_limit(
+            path,
+            &joint.name,
+            "velocity",
+            joint.limit.velocity,
+        )?);
+        let limits = if joint.joint_type == urdf_rs::JointType::Continuous {
+            (f64::NEG_INFINITY, f64::INFINITY)
+        } else {
+            (joint.limit.lower, joint.limit.upper)
+        };
+        self.bodies.push(Body {
+            name: joint.child.link.clone(),
+            parent: Some(parent),
+            placement,
+            axis: axis / n,
+            axis_kind: AxisKind::of(&(axis / n)),
+            placement_is_translation: false,
+            inertia: Inertia::zero(),
+            joint_name: joint.name.clone(),
+        });
+        self.joint_limits.push(limits);
+        Ok(())
+    }
+}
+
+/// A joint's `<limit effort>` (N m) or `velocity` (rad/s): a positive bound, or none (`inf`)
+/// where the file gives 0 or leaves it out (URDF makes both optional for continuous joints).
+pub(super) fn rate_limit(path: &Path, joint: &str, key: &str, v: f64) -> Result<f64, ModelError> {
+    if !(v.is_finite() && v >= 0.0) {
+        return Err(bad(
+            path,
+            "joint",
+            joint,
+            format!("limit {key} must be finite and >= 0, got {v}"),
+        ));
+    }
+    Ok(if v == 0.0 { f64::INFINITY } else { v })
+}
