@@ -19,6 +19,17 @@ pub fn aba<'a>(
     gen_force: &DVector<f64>,
 ) -> &'a DVector<f64> {
     velocity_pass(model, data, cfg, nu);
+    bias_pass(model, data, nu, gen_force);
+    articulated_pass(model, data, gen_force);
+    acceleration_pass(model, data);
+    &data.ddq
+}
+
+/// Per body: the rigid-body inertia as a 6x6 matrix, the bias force `v x* I v` (less gravity)
+/// and the velocity-product acceleration `c = v x S qdot`; the external wrench `F_b` on the
+/// base, world to base coordinates.
+#[inline(always)]
+fn bias_pass(model: &Model, data: &mut Data, nu: &DVector<f64>, gen_force: &DVector<f64>) {
     let with_gravity = model.gravity != Vector3::zeros();
     if with_gravity {
         gravity_pass(model, data);
@@ -45,7 +56,12 @@ pub fn aba<'a>(
         r.tr_mul(&gen_force.fixed_rows::<3>(0).into_owned()),
     );
     data.f[0] -= fb;
+}
 
+/// Leaves to root: each joint's articulated inertia and bias force, projected past its joint
+/// (`U = I^A S`, `D = S^T U`, `u = tau - S^T p^A`) and added to its parent's.
+#[inline(always)]
+fn articulated_pass(model: &Model, data: &mut Data, gen_force: &DVector<f64>) {
     for i in (1..model.bodies.len()).rev() {
         let body = &model.bodies[i];
         let s = &body.axis;
@@ -64,7 +80,13 @@ pub fn aba<'a>(
         let fp = m.act_force(&Force::from_vector(&pa));
         data.f[parent] += fp;
     }
+}
 
+/// Root to leaves: the base's acceleration from its articulated inertia, then each joint's
+/// `qddot`, into `data.ddq` with the base part in world ([`crate::conventions`]).
+#[inline(always)]
+fn acceleration_pass(model: &Model, data: &mut Data) {
+    let r = data.o_m[0].rotation;
     let rhs = -data.f[0].to_vector();
     // The base's articulated inertia is positive definite for any model with a massive base
     // (checked at load), so the Cholesky factorization exists.
@@ -90,5 +112,4 @@ pub fn aba<'a>(
     let alpha = r * a0.angular;
     data.ddq.fixed_rows_mut::<3>(0).copy_from(&a_com);
     data.ddq.fixed_rows_mut::<3>(3).copy_from(&alpha);
-    &data.ddq
 }

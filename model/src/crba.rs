@@ -26,8 +26,6 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 // unit (not inlined there: ABA 8 % slower).
 #[inline]
 pub fn crba<'a>(model: &Model, data: &'a mut Data, cfg: &Configuration) -> &'a DMatrix<f64> {
-    let nb = model.bodies.len();
-    let nv = model.nv();
     let r = *cfg.base_quat.to_rotation_matrix().matrix();
     let Data {
         li_m,
@@ -37,12 +35,55 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, cfg: &Configuration) -> &'a D
         h,
         ..
     } = data;
-    // Column-major `nv x nv`; joint `i` (body `i`) is row and column `5 + i`.
-    let hs = h.as_mut_slice();
+    let mut sweep = Sweep {
+        nv: model.nv(),
+        r,
+        hs: h.as_mut_slice(),
+    };
     ycrb[0] = model.bodies[0].inertia;
     // The joint transforms first: libm's sincos saves and restores the rounding mode, which
     // stalls the floating-point work around it, so it stays out of the sweep.
-    for i in 1..nb {
+    joint_transforms(model, cfg, li_m, ycrb, fcrb_at);
+    for j in (1..model.bodies.len()).rev() {
+        let body = &model.bodies[j];
+        let p = body.parent.unwrap_or(0);
+        let (head, tail) = ycrb.split_at_mut(j);
+        let cols = Columns {
+            fcrb: &mut fcrb[j..],
+            at: &mut fcrb_at[j..],
+            j,
+            p,
+        };
+        let step = Step {
+            body,
+            parent: &model.bodies[p],
+            x: &li_m[j],
+            yj: &tail[0],
+            yp: &mut head[p],
+            cols,
+        };
+        match plane(body).filter(|_| p != 0) {
+            Some(k) => sweep.plane_joint(step, &k),
+            None => sweep.general_joint(step),
+        }
+    }
+    // Joints on different branches of a tree do not couple: those entries are never written
+    // and keep the zeros `Data::new` put there.
+    sweep.base_block(&ycrb[0]);
+    h
+}
+
+/// `X_j` (body `j` to its parent) for every joint at `cfg`, into `li_m`; each composite inertia
+/// `Y_j` starts as the body's own, each column force as still in its body's coordinates.
+#[inline(always)]
+fn joint_transforms(
+    model: &Model,
+    cfg: &Configuration,
+    li_m: &mut [Se3],
+    ycrb: &mut [Inertia],
+    fcrb_at: &mut [usize],
+) {
+    for i in 1..model.bodies.len() {
         let body = &model.bodies[i];
         ycrb[i] = body.inertia;
         fcrb_at[i] = i;
@@ -60,121 +101,152 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, cfg: &Configuration) -> &'a D
             None => joint_transform_into(body, cfg.q[i - 1], x),
         }
     }
-    for j in (1..nb).rev() {
-        let body = &model.bodies[j];
-        let p = body.parent.unwrap_or(0);
-        let (head, tail) = ycrb.split_at_mut(j);
-        let (yj, yp) = (&tail[0], &mut head[p]);
-        let cj = 5 + j;
-        let cols = Columns {
-            fcrb: &mut fcrb[j..],
-            at: &mut fcrb_at[j..],
-            j,
-            p,
+}
+
+/// The mass matrix being filled: column-major `nv x nv`, joint `i` (body `i`) is row and
+/// column `5 + i`; `r` rotates base coordinates to world.
+struct Sweep<'a> {
+    nv: usize,
+    r: Matrix3<f64>,
+    hs: &'a mut [f64],
+}
+
+/// One backward step at body `j` (`body`), child of `parent`, `X_j` = `x`: its complete
+/// composite inertia `yj`, its parent's `yp`, and the columns of its subtree.
+struct Step<'a> {
+    body: &'a Body,
+    parent: &'a Body,
+    x: &'a Se3,
+    yj: &'a Inertia,
+    yp: &'a mut Inertia,
+    cols: Columns<'a>,
+}
+
+impl Sweep<'_> {
+    /// `H_pi = S_p . F_i` and its mirror, for the column `i` of the joint below `parent`
+    /// (body `p`).
+    #[inline(always)]
+    fn put(hs: &mut [f64], nv: usize, parent: &Body, p: usize, i: usize, f: &Force) {
+        let v = match parent.axis_kind {
+            AxisKind::Coordinate { index, sign } => sign * f.angular[index],
+            AxisKind::General => parent.axis.dot(&f.angular),
         };
-        let x = &li_m[j];
-        let parent = &model.bodies[p];
         let cp = 5 + p;
-        // `H_pi = S_p . F_i` and its mirror.
-        let put = |hs: &mut [f64], i: usize, f: &Force| {
-            let v = match parent.axis_kind {
-                AxisKind::Coordinate { index, sign } => sign * f.angular[index],
-                AxisKind::General => parent.axis.dot(&f.angular),
-            };
-            hs[(5 + i) * nv + cp] = v;
-            hs[cp * nv + 5 + i] = v;
+        hs[(5 + i) * nv + cp] = v;
+        hs[cp * nv + 5 + i] = v;
+    }
+
+    /// A plane joint (not on the base): `S_j = sign e_k`, so `Y_j S_j` is a column of the
+    /// inertia (in `plane_step`) and `H_jj = io_kk`.
+    #[inline(always)]
+    fn plane_joint(&mut self, step: Step<'_>, k: &Plane) {
+        let Step {
+            body,
+            parent,
+            x,
+            yj,
+            yp,
+            cols,
+        } = step;
+        let (nv, cj, p) = (self.nv, 5 + cols.j, cols.p);
+        let hs = &mut *self.hs;
+        hs[cj * nv + cj] = yj.io[(k.k, k.k)];
+        let cs = (x.rotation[(k.a, k.a)], x.rotation[(k.b, k.a)]);
+        let t = &body.placement.translation;
+        let mut put = |i: usize, f: &Force| Self::put(hs, nv, parent, p, i, f);
+        // The shift along one coordinate axis (`T`), or any (`T = 3`).
+        let tk = match (t.x != 0.0, t.y != 0.0, t.z != 0.0) {
+            (_, false, false) => 0,
+            (false, true, false) => 1,
+            (false, false, true) => 2,
+            _ => 3,
         };
-        match plane(body).filter(|_| p != 0) {
-            Some(k) => {
-                // S_j = sign e_k: Y_j S_j is a column of the inertia (in `plane_step`) and
-                // H_jj = io_kk.
-                hs[cj * nv + cj] = yj.io[(k.k, k.k)];
-                let cs = (x.rotation[(k.a, k.a)], x.rotation[(k.b, k.a)]);
-                let t = &body.placement.translation;
-                let mut put = |i: usize, f: &Force| put(hs, i, f);
-                // The shift along one coordinate axis (`T`), or any (`T = 3`).
-                let tk = match (t.x != 0.0, t.y != 0.0, t.z != 0.0) {
-                    (_, false, false) => 0,
-                    (false, true, false) => 1,
-                    (false, false, true) => 2,
-                    _ => 3,
-                };
-                macro_rules! step {
-                    ($k:literal) => {
-                        match tk {
-                            0 => plane_step::<$k, 0>(cs, k.sign, t, yj, yp, cols, &mut put),
-                            1 => plane_step::<$k, 1>(cs, k.sign, t, yj, yp, cols, &mut put),
-                            2 => plane_step::<$k, 2>(cs, k.sign, t, yj, yp, cols, &mut put),
-                            _ => plane_step::<$k, 3>(cs, k.sign, t, yj, yp, cols, &mut put),
-                        }
-                    };
+        macro_rules! step {
+            ($k:literal) => {
+                match tk {
+                    0 => plane_step::<$k, 0>(cs, k.sign, t, yj, yp, cols, &mut put),
+                    1 => plane_step::<$k, 1>(cs, k.sign, t, yj, yp, cols, &mut put),
+                    2 => plane_step::<$k, 2>(cs, k.sign, t, yj, yp, cols, &mut put),
+                    _ => plane_step::<$k, 3>(cs, k.sign, t, yj, yp, cols, &mut put),
                 }
-                match k.k {
-                    0 => step!(0),
-                    1 => step!(1),
-                    _ => step!(2),
-                }
-            }
-            None => {
-                // Y_j S_j for a revolute joint: the first three columns of the spatial
-                // inertia times the axis.
-                let s = &body.axis;
-                let fj = Force::new(yj.io * s, s.cross(&yj.h));
-                hs[cj * nv + cj] = s.dot(&fj.angular);
-                cols.fcrb[0] = fj;
-                add_transformed(x, yj, yp);
-                if p == 0 {
-                    // Base rows: the forces in base coordinates, rotated to world, in one
-                    // transform.
-                    let xw = Se3::new(r * x.rotation, r * x.translation);
-                    cols.for_each(|i, f| {
-                        let f = xw.act_force(f);
-                        let ci = 5 + i;
-                        for k in 0..3 {
-                            hs[ci * nv + k] = f.linear[k];
-                            hs[ci * nv + 3 + k] = f.angular[k];
-                            hs[k * nv + ci] = f.linear[k];
-                            hs[(3 + k) * nv + ci] = f.angular[k];
-                        }
-                    });
-                } else {
-                    cols.for_each(|i, f| {
-                        *f = x.act_force(f);
-                        put(hs, i, f);
-                    });
-                }
-            }
+            };
+        }
+        match k.k {
+            0 => step!(0),
+            1 => step!(1),
+            _ => step!(2),
         }
     }
-    // Joints on different branches of a tree do not couple: those entries are never written
-    // and keep the zeros `Data::new` put there.
-    // Base block: the composite inertia of the whole robot about the base centre of mass,
-    // rotated to world and reordered to [linear; angular].
-    let y0 = &ycrb[0];
-    let hw = r * y0.h;
-    let io = r * y0.io * r.transpose();
-    // [r h]x in the lower-left block, its transpose in the upper-right one.
-    let hx = [
-        (0, 1, -hw.z),
-        (0, 2, hw.y),
-        (1, 0, hw.z),
-        (1, 2, -hw.x),
-        (2, 0, -hw.y),
-        (2, 1, hw.x),
-    ];
-    for c in 0..3 {
-        for rr in 0..3 {
-            hs[c * nv + rr] = if rr == c { y0.mass } else { 0.0 };
-            hs[(3 + c) * nv + 3 + rr] = io[(rr, c)];
-            hs[c * nv + 3 + rr] = 0.0;
-            hs[(3 + c) * nv + rr] = 0.0;
+
+    /// Any other revolute joint: `Y_j S_j` is the first three columns of the spatial inertia
+    /// times the axis. Below the base, the forces are carried to the parent; at the base, they
+    /// give the base rows, rotated to world in the same transform.
+    #[inline(always)]
+    fn general_joint(&mut self, step: Step<'_>) {
+        let Step {
+            body,
+            parent,
+            x,
+            yj,
+            yp,
+            cols,
+        } = step;
+        let (nv, cj, p) = (self.nv, 5 + cols.j, cols.p);
+        let hs = &mut *self.hs;
+        let s = &body.axis;
+        let fj = Force::new(yj.io * s, s.cross(&yj.h));
+        hs[cj * nv + cj] = s.dot(&fj.angular);
+        cols.fcrb[0] = fj;
+        add_transformed(x, yj, yp);
+        if p == 0 {
+            let xw = Se3::new(self.r * x.rotation, self.r * x.translation);
+            cols.for_each(|i, f| {
+                let f = xw.act_force(f);
+                let ci = 5 + i;
+                for k in 0..3 {
+                    hs[ci * nv + k] = f.linear[k];
+                    hs[ci * nv + 3 + k] = f.angular[k];
+                    hs[k * nv + ci] = f.linear[k];
+                    hs[(3 + k) * nv + ci] = f.angular[k];
+                }
+            });
+        } else {
+            cols.for_each(|i, f| {
+                *f = x.act_force(f);
+                Self::put(hs, nv, parent, p, i, f);
+            });
         }
     }
-    for (rr, c, v) in hx {
-        hs[c * nv + 3 + rr] = v;
-        hs[(3 + rr) * nv + c] = v;
+
+    /// Base block: the composite inertia `y0` of the whole robot about the base centre of
+    /// mass, rotated to world and reordered to [linear; angular].
+    #[inline(always)]
+    fn base_block(&mut self, y0: &Inertia) {
+        let (nv, r, hs) = (self.nv, self.r, &mut *self.hs);
+        let hw = r * y0.h;
+        let io = r * y0.io * r.transpose();
+        // [r h]x in the lower-left block, its transpose in the upper-right one.
+        let hx = [
+            (0, 1, -hw.z),
+            (0, 2, hw.y),
+            (1, 0, hw.z),
+            (1, 2, -hw.x),
+            (2, 0, -hw.y),
+            (2, 1, hw.x),
+        ];
+        for c in 0..3 {
+            for rr in 0..3 {
+                hs[c * nv + rr] = if rr == c { y0.mass } else { 0.0 };
+                hs[(3 + c) * nv + 3 + rr] = io[(rr, c)];
+                hs[c * nv + 3 + rr] = 0.0;
+                hs[(3 + c) * nv + rr] = 0.0;
+            }
+        }
+        for (rr, c, v) in hx {
+            hs[c * nv + 3 + rr] = v;
+            hs[(3 + rr) * nv + c] = v;
+        }
     }
-    h
 }
 
 /// A joint whose body-to-parent transform is a rotation in the coordinate plane `(a, b)` (about
