@@ -3,6 +3,11 @@
 
 pub mod arm_ports;
 pub mod base_ports;
+mod bridge_lockstep;
+mod bridge_realtime;
+mod bridge_recording;
+mod bridge_report;
+pub mod bridge_runner;
 pub mod controller_main;
 pub mod controller_ports;
 pub mod lockstep_runner;

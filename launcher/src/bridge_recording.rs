@@ -1,0 +1,50 @@
+//! The run's files as the bridge sees the run: what it measured, with the controllers' outputs
+//! and the commands it sent for each state (the files of `launcher sim`).
+
+use crate::node::NodeShell;
+use crate::plant_inputs::{PlantInputs, Taken};
+use anyhow::Result;
+use messages::PlantState;
+use sim::{RunFiles, TickMaker, guard};
+
+pub struct Recording<'a> {
+    setup: &'a scenario::Setup,
+    pub(crate) files: RunFiles,
+    maker: TickMaker<'a>,
+    /// Tick of the last state recorded.
+    pub(crate) last: Option<u64>,
+    pub(crate) trip: Option<sim::GuardTrip>,
+}
+
+impl<'a> Recording<'a> {
+    pub fn create(shell: &'a NodeShell) -> Result<Self> {
+        let setup = &shell.setup;
+        Ok(Self {
+            setup,
+            files: RunFiles::create(&shell.args.out, setup)?,
+            maker: TickMaker::new(setup),
+            last: None,
+            trip: None,
+        })
+    }
+
+    /// Records `state` with the controllers' outputs and the commands sent for it (`taken`);
+    /// `true` when the run is over (its last period, or the divergence guard tripped).
+    pub fn record(
+        &mut self,
+        state: PlantState,
+        inputs: &PlantInputs,
+        taken: &Taken,
+    ) -> Result<bool> {
+        let (arm, base, pc) = inputs.raw;
+        let (_, b, p) = &taken.commands;
+        let tick = self
+            .maker
+            .make_from_message_applied(state, arm, base, pc, (b, p))
+            .with_inputs(&inputs.guard, taken.held);
+        self.files.add(&tick)?;
+        self.last = Some(state.tick);
+        self.trip = guard(self.setup, &tick);
+        Ok(self.trip.is_some() || state.tick + 1 >= self.setup.ticks)
+    }
+}
