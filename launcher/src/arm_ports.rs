@@ -8,16 +8,16 @@ use arm_ctrl::ArmUnit;
 use messages::ArmCommand;
 use scenario::Channel;
 use schedule::NodeId;
-use transport::{Bus, Publisher, deadline};
+use transport::{Bus, Publish, Transport, deadline};
 
-pub struct ArmPorts {
-    state: StateInput,
-    out: Publisher<ArmCommand>,
+pub struct ArmPorts<B: Transport = Bus> {
+    state: StateInput<B>,
+    out: B::Publisher<ArmCommand>,
     unit: ArmUnit,
 }
 
-impl ArmPorts {
-    pub fn open(shell: &NodeShell, bus: &Bus) -> Result<Self> {
+impl<B: Transport> ArmPorts<B> {
+    pub fn open(shell: &NodeShell, bus: &B) -> Result<Self> {
         let stale = shell.setup.file.watchdog.stale_periods.into();
         Ok(Self {
             state: StateInput::open(shell, bus, (Channel::StateToArm, NodeId::Arm), 1, stale)?,
@@ -27,7 +27,7 @@ impl ArmPorts {
     }
 }
 
-impl ControllerPorts for ArmPorts {
+impl<B: Transport> ControllerPorts for ArmPorts<B> {
     fn id(&self) -> NodeId {
         NodeId::Arm
     }

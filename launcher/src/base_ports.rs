@@ -9,21 +9,21 @@ use impairment::ImpairedChannel;
 use messages::{ArmCommand, BaseCommand, PcCommand};
 use scenario::Channel;
 use schedule::NodeId;
-use transport::{Bus, Publisher, Subscriber, deadline};
+use transport::{Bus, Drain, Publish, Transport, deadline};
 
-pub struct BasePorts {
+pub struct BasePorts<B: Transport = Bus> {
     /// Its own period is `T_b`: stale after `base_stale_periods` `T_b` without a fresh state.
-    state: StateInput,
-    arm_in: Subscriber<ArmCommand>,
-    pc_in: Subscriber<PcCommand>,
+    state: StateInput<B>,
+    arm_in: B::Subscriber<ArmCommand>,
+    pc_in: B::Subscriber<PcCommand>,
     arm: ImpairedChannel<ArmCommand>,
     pc: ImpairedChannel<PcCommand>,
-    out: Publisher<BaseCommand>,
+    out: B::Publisher<BaseCommand>,
     unit: BaseUnit,
 }
 
-impl BasePorts {
-    pub fn open(shell: &NodeShell, bus: &Bus) -> Result<Self> {
+impl<B: Transport> BasePorts<B> {
+    pub fn open(shell: &NodeShell, bus: &B) -> Result<Self> {
         let setup = &shell.setup;
         let clock = shell.clock();
         // Read once per T_b: the queues hold every message of a period T_b.
@@ -42,7 +42,7 @@ impl BasePorts {
     }
 }
 
-impl ControllerPorts for BasePorts {
+impl<B: Transport> ControllerPorts for BasePorts<B> {
     fn id(&self) -> NodeId {
         NodeId::Base
     }

@@ -39,3 +39,92 @@ pub trait ControllerPorts {
     /// stale, on top of the runner's loop timing.
     fn report(&self, stats: &transport::LoopStats) -> serde_json::Value;
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::arm_ports::ArmPorts;
+    use crate::base_ports::BasePorts;
+    use crate::node::{Mode, NodeArgs, NodeShell, Trigger};
+    use crate::observer_ports::ObserverPorts;
+    use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
+    use transport::{Drain, MemoryBus, Publish, Transport};
+
+    fn shell(impair: &[&str], duration_s: f64) -> NodeShell {
+        let scenario = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../scenarios/paper_passivity.toml");
+        let overrides = scenario::Overrides {
+            impair: impair.iter().map(|s| s.to_string()).collect(),
+            duration_s: Some(duration_s),
+        };
+        let setup = scenario::Setup::load_with_overrides(&scenario, &overrides).unwrap();
+        NodeShell {
+            args: NodeArgs {
+                scenario,
+                mode: Mode::Lockstep,
+                prefix: "unused_".into(),
+                out: "unused".into(),
+                impair: vec![],
+                trigger: Trigger::State,
+                cpu: None,
+                duration: None,
+            },
+            setup,
+        }
+    }
+
+    /// The three controllers' ports over the in-process transport, woken in the schedule's
+    /// order with the states `launcher sim` recorded: each period's outputs must be the
+    /// simulation's, bit for bit. No process, no shared memory: what the lock-step runner does
+    /// between its wake-ups.
+    fn ports_reproduce_the_simulation(impair: &[&str]) {
+        // 1.2 s: three base updates (periods 0, 500, 1000).
+        let shell = shell(impair, 1.2);
+        let mut ticks = vec![];
+        sim::run(&shell.setup, |t| {
+            ticks.push(*t);
+            Ok::<_, ()>(())
+        })
+        .unwrap();
+        let bus = MemoryBus::new();
+        let state_out = bus.publisher::<PlantState>().unwrap();
+        let arm_in = bus.subscriber_buffered::<ArmCommand>(1).unwrap();
+        let base_in = bus.subscriber_buffered::<BaseCommand>(1).unwrap();
+        let pc_in = bus.subscriber_buffered::<PcCommand>(1).unwrap();
+        let mut arm = ArmPorts::open(&shell, &bus).unwrap();
+        let mut base = BasePorts::open(&shell, &bus).unwrap();
+        let mut pc = ObserverPorts::open(&shell, &bus).unwrap();
+        let schedule = shell.setup.schedule();
+        let (mut a, mut b, mut p) = Default::default();
+        for t in &ticks {
+            let k = t.state.tick;
+            state_out.send(&t.state).unwrap();
+            for unit in schedule.plan(k).order() {
+                let done = match unit {
+                    NodeId::Arm => arm.period(None, &schedule),
+                    NodeId::Base => base.period(None, &schedule),
+                    NodeId::Passivity => pc.period(None, &schedule),
+                    NodeId::Plant => unreachable!(),
+                }
+                .unwrap();
+                assert_eq!(done.tick, k);
+            }
+            arm_in.drain(|c| a = c).unwrap();
+            base_in.drain(|c| b = c).unwrap();
+            pc_in.drain(|c| p = c).unwrap();
+            assert_eq!((a, b, p), (t.arm, t.base, t.pc), "period {k} ({impair:?})");
+        }
+        assert_eq!(ticks.len(), 1200);
+        assert_ne!(b, BaseCommand::default(), "the base controller ran");
+    }
+
+    #[test]
+    fn the_controllers_ports_compute_what_the_simulation_computes() {
+        ports_reproduce_the_simulation(&[]);
+    }
+
+    #[test]
+    fn through_impaired_channels_too() {
+        ports_reproduce_the_simulation(&["all:delay_s=0.003", "base:drop_probability=0.2"]);
+    }
+}

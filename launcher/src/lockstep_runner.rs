@@ -6,12 +6,12 @@ use crate::controller_ports::ControllerPorts;
 use crate::node::{NodeShell, POLL};
 use anyhow::Result;
 use schedule::NodeId;
-use transport::{Bus, LoopStats, Notifier, deadline};
+use transport::{Listen, LoopStats, Notify, Transport, deadline};
 
 /// Runs `node` until the stop flag rises.
-pub fn run_lockstep(
+pub fn run_lockstep<B: Transport>(
     shell: &NodeShell,
-    bus: &Bus,
+    bus: &B,
     node: &mut impl ControllerPorts,
     stats: &mut LoopStats,
 ) -> Result<()> {
@@ -20,7 +20,7 @@ pub fn run_lockstep(
     let schedule = shell.setup.schedule();
     let wake = bus.listener(id)?;
     // A notifier for every unit it hands over to in some period.
-    let mut to: [Option<Notifier>; NodeId::ALL.len()] = Default::default();
+    let mut to: [Option<B::Notifier>; NodeId::ALL.len()] = Default::default();
     for (slot, target) in to.iter_mut().zip(NodeId::ALL) {
         if schedule.may_wake(id, target) {
             *slot = Some(bus.notifier(target)?);

@@ -154,12 +154,12 @@ impl NodeShell {
 
     /// A subscriber for channel `c` deep enough for every message its impairment may hold back,
     /// for a node that reads it every `periods` periods `T_m` (the base controller: `n`).
-    pub fn subscriber<T: transport::Topic>(
+    pub fn subscriber<T: transport::Topic, B: transport::Transport>(
         &self,
-        bus: &transport::Bus,
+        bus: &B,
         c: scenario::Channel,
         periods: u64,
-    ) -> Result<transport::Subscriber<T>> {
+    ) -> Result<B::Subscriber<T>> {
         Ok(bus.subscriber_buffered(self.setup.queue_depth(c, periods))?)
     }
 

@@ -9,20 +9,20 @@ use messages::{BaseCommand, PcCommand};
 use passivity::PassivityUnit;
 use scenario::Channel;
 use schedule::NodeId;
-use transport::{Bus, Publisher, Subscriber, deadline};
+use transport::{Bus, Drain, Publish, Transport, deadline};
 
-pub struct ObserverPorts {
-    state: StateInput,
-    base_in: Subscriber<BaseCommand>,
+pub struct ObserverPorts<B: Transport = Bus> {
+    state: StateInput<B>,
+    base_in: B::Subscriber<BaseCommand>,
     base: ImpairedChannel<BaseCommand>,
-    out: Publisher<PcCommand>,
+    out: B::Publisher<PcCommand>,
     unit: PassivityUnit,
     /// The unit's error has been logged (once; the plant holds the last command).
     warned: bool,
 }
 
-impl ObserverPorts {
-    pub fn open(shell: &NodeShell, bus: &Bus) -> Result<Self> {
+impl<B: Transport> ObserverPorts<B> {
+    pub fn open(shell: &NodeShell, bus: &B) -> Result<Self> {
         let setup = &shell.setup;
         let stale = setup.file.watchdog.stale_periods.into();
         let input = (Channel::StateToPassivity, NodeId::Passivity);
@@ -37,7 +37,7 @@ impl ObserverPorts {
     }
 }
 
-impl ControllerPorts for ObserverPorts {
+impl<B: Transport> ControllerPorts for ObserverPorts<B> {
     fn id(&self) -> NodeId {
         NodeId::Passivity
     }

@@ -5,20 +5,20 @@
 
 use anyhow::Result;
 use schedule::{NodeId, Schedule};
-use transport::{Bus, Listener, Notifier};
+use transport::{Bus, Listen, Notify, Transport};
 
-pub struct PlantHandover {
+pub struct PlantHandover<B: Transport = Bus> {
     schedule: Schedule,
     /// A notifier for each unit the robot side wakes in some period (lock-step), or for each
     /// unit of period `T_m` (real time, the state event).
-    to: [Option<Notifier>; NodeId::ALL.len()],
+    to: [Option<B::Notifier>; NodeId::ALL.len()],
     /// Lock-step only: where the controllers' answers arrive.
-    answers: Option<Listener>,
+    answers: Option<B::Listener>,
 }
 
-impl PlantHandover {
+impl<B: Transport> PlantHandover<B> {
     /// Lock-step: notifiers for whom the schedule lets the plant wake, and its listener.
-    pub fn lockstep(setup: &scenario::Setup, bus: &Bus) -> Result<Self> {
+    pub fn lockstep(setup: &scenario::Setup, bus: &B) -> Result<Self> {
         let schedule = setup.schedule();
         let to = Self::notifiers(bus, |t| schedule.may_wake(NodeId::Plant, t))?;
         Ok(Self {
@@ -29,7 +29,7 @@ impl PlantHandover {
     }
 
     /// Real time with `--trigger state`: notifiers for the controllers that run every `T_m`.
-    pub fn state_event(setup: &scenario::Setup, bus: &Bus) -> Result<Self> {
+    pub fn state_event(setup: &scenario::Setup, bus: &B) -> Result<Self> {
         let schedule = setup.schedule();
         let to = Self::notifiers(bus, |t| t != NodeId::Plant && schedule.unit(t).every == 1)?;
         Ok(Self {
@@ -40,10 +40,10 @@ impl PlantHandover {
     }
 
     fn notifiers(
-        bus: &Bus,
+        bus: &B,
         wanted: impl Fn(NodeId) -> bool,
-    ) -> Result<[Option<Notifier>; NodeId::ALL.len()]> {
-        let mut to: [Option<Notifier>; NodeId::ALL.len()] = Default::default();
+    ) -> Result<[Option<B::Notifier>; NodeId::ALL.len()]> {
+        let mut to: [Option<B::Notifier>; NodeId::ALL.len()] = Default::default();
         for (slot, target) in to.iter_mut().zip(NodeId::ALL) {
             if wanted(target) {
                 *slot = Some(bus.notifier(target)?);
@@ -53,7 +53,7 @@ impl PlantHandover {
     }
 
     /// Lock-step: wakes the units that start period `k`; returns the answers that end it (a
-    /// mask of [`NodeId::answer_id`] bits, as [`Listener::wait_ids`] reports them).
+    /// mask of [`NodeId::answer_id`] bits, as [`Listen::wait_ids`] reports them).
     pub fn start_period(&self, k: u64) -> Result<u64> {
         let plan = self.schedule.plan(k);
         for t in plan.wakes(NodeId::Plant) {

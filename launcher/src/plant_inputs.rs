@@ -9,13 +9,13 @@ use messages::{ArmCommand, BaseCommand, PcCommand, PlantState, Supervision};
 use plant::{Input, InputGuard};
 use scenario::Channel;
 use sim::HeldInputs;
-use transport::{Bus, LoopStats, Subscriber, deadline};
+use transport::{Bus, Drain, LoopStats, Transport, deadline};
 
-pub struct PlantInputs {
-    arm_in: Subscriber<ArmCommand>,
-    base_in: Subscriber<BaseCommand>,
-    pc_in: Subscriber<PcCommand>,
-    supervision: Subscriber<Supervision>,
+pub struct PlantInputs<B: Transport = Bus> {
+    arm_in: B::Subscriber<ArmCommand>,
+    base_in: B::Subscriber<BaseCommand>,
+    pc_in: B::Subscriber<PcCommand>,
+    supervision: B::Subscriber<Supervision>,
     arm: ImpairedChannel<ArmCommand>,
     base: ImpairedChannel<BaseCommand>,
     pc: ImpairedChannel<PcCommand>,
@@ -35,14 +35,14 @@ pub struct Taken {
     pub fresh: bool,
 }
 
-impl PlantInputs {
-    pub fn open(shell: &NodeShell, bus: &Bus) -> Result<Self> {
+impl<B: Transport> PlantInputs<B> {
+    pub fn open(shell: &NodeShell, bus: &B) -> Result<Self> {
         let (setup, clock) = (&shell.setup, shell.clock());
         Ok(Self {
             arm_in: shell.subscriber(bus, Channel::ArmToPlant, 1)?,
             base_in: shell.subscriber(bus, Channel::BaseToPlant, 1)?,
             pc_in: shell.subscriber(bus, Channel::PcToPlant, 1)?,
-            supervision: bus.subscriber()?,
+            supervision: bus.subscriber_buffered(1)?,
             arm: setup.channel(Channel::ArmToPlant, clock),
             base: setup.channel(Channel::BaseToPlant, clock),
             pc: setup.channel(Channel::PcToPlant, clock),

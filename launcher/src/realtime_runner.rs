@@ -7,16 +7,16 @@ use crate::controller_ports::ControllerPorts;
 use crate::node::{NodeShell, Trigger};
 use anyhow::Result;
 use std::time::Duration;
-use transport::{Bus, LoopStats, deadline};
+use transport::{Listen, LoopStats, Transport, deadline};
 
 /// A long sleep is cut into slices this long, so that a stop request is seen promptly (the
 /// base controller sleeps 0.5 s).
 const SLICE_NS: u64 = 100_000_000;
 
 /// Runs `node` until the stop flag rises.
-pub fn run_realtime(
+pub fn run_realtime<B: Transport>(
     shell: &NodeShell,
-    bus: &Bus,
+    bus: &B,
     node: &mut impl ControllerPorts,
     stats: &mut LoopStats,
 ) -> Result<()> {

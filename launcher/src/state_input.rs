@@ -8,10 +8,10 @@ use impairment::ImpairedChannel;
 use messages::PlantState;
 use scenario::Channel;
 use schedule::NodeId;
-use transport::{Bus, Subscriber};
+use transport::{Drain, Transport};
 
-pub struct StateInput {
-    sub: Subscriber<PlantState>,
+pub struct StateInput<B: Transport> {
+    sub: B::Subscriber<PlantState>,
     channel: ImpairedChannel<PlantState>,
     stale: Staleness,
     node: &'static str,
@@ -19,12 +19,12 @@ pub struct StateInput {
     tick: u64,
 }
 
-impl StateInput {
+impl<B: Transport> StateInput<B> {
     /// Channel `c` into `node`, read every `periods` periods `T_m` (the queue holds what the
     /// channel's delay needs over that span); stale after `stale_limit` of the node's periods.
     pub fn open(
         shell: &NodeShell,
-        bus: &Bus,
+        bus: &B,
         (c, node): (Channel, NodeId),
         periods: u64,
         stale_limit: u64,

@@ -1,5 +1,8 @@
 //! How the nodes talk: iceoryx2 zero-copy shared memory.
 //!
+//! * [`Transport`] and its ports ([`Publish`], [`Drain`], [`Notify`], [`Listen`]): the one
+//!   interface the runners use; [`Bus`] (iceoryx2) and [`MemoryBus`] (one process, tests)
+//!   implement it.
 //! * [`Topic`]: each message type has one topic, named `<run>/<node>/<what>`.
 //! * [`Bus`]: a node's iceoryx2 node with the run's isolated configuration; opens a publisher,
 //!   a latest-value subscriber, a wake-up notifier or listener in one line each.
@@ -15,6 +18,8 @@ mod bus;
 pub mod deadline;
 mod error;
 mod loop_stats;
+mod memory_bus;
+mod ports;
 mod topic;
 
 pub use bus::{
@@ -23,4 +28,8 @@ pub use bus::{
 };
 pub use error::TransportError;
 pub use loop_stats::LoopStats;
+pub use memory_bus::{
+    MemoryBus, MemoryListener, MemoryNotifier, MemoryPublisher, MemorySubscriber,
+};
+pub use ports::{Drain, Listen, Notify, Publish, Transport};
 pub use topic::Topic;

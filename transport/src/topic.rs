@@ -2,7 +2,7 @@ use iceoryx2::prelude::ZeroCopySend;
 use messages::{ArmCommand, BaseCommand, PcCommand, PlantState, Supervision};
 
 /// A message type and the topic it travels on (`<run>/<NAME>`).
-pub trait Topic: ZeroCopySend + std::fmt::Debug + Copy + Default + 'static {
+pub trait Topic: ZeroCopySend + std::fmt::Debug + Copy + Default + Send + Sync + 'static {
     const NAME: &'static str;
 }
 
