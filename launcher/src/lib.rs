@@ -1,6 +1,8 @@
 //! What the node binaries share: their command line, the stop flag, logging, and the two
 //! clocks. Each node binary (`src/bin/*_node.rs`) is a thin loop around its unit.
 
+#![cfg_attr(test, allow(clippy::unwrap_used))]
+
 pub mod arm_ports;
 pub mod base_ports;
 mod bridge_lockstep;
