@@ -18,7 +18,7 @@ pub struct ArmPorts<B: Transport = Bus> {
 
 impl<B: Transport> ArmPorts<B> {
     pub fn open(shell: &NodeShell, bus: &B) -> Result<Self> {
-        let stale = shell.setup.file.watchdog.stale_periods.into();
+        let stale = shell.setup.watchdog().stale_periods.into();
         Ok(Self {
             state: StateInput::open(shell, bus, (Channel::StateToArm, NodeId::Arm), 1, stale)?,
             out: bus.publisher()?,

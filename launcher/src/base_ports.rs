@@ -27,8 +27,8 @@ impl<B: Transport> BasePorts<B> {
         let setup = &shell.setup;
         let clock = shell.clock();
         // Read once per T_b: the queues hold every message of a period T_b.
-        let n = u64::from(setup.ratio);
-        let stale = setup.file.watchdog.base_stale_periods.into();
+        let n = u64::from(setup.ratio());
+        let stale = setup.watchdog().base_stale_periods.into();
         let input = (Channel::StateToBase, NodeId::Base);
         Ok(Self {
             state: StateInput::open(shell, bus, input, n, stale)?,

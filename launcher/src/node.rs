@@ -145,7 +145,7 @@ impl NodeShell {
 
     /// The clock the node's channels run on: periods in lock-step, nanoseconds in real time.
     pub fn clock(&self) -> impairment::Clock {
-        let t_m_s = self.setup.file.t_m_s;
+        let t_m_s = self.setup.t_m_s();
         match self.args.mode {
             Mode::Lockstep => impairment::Clock::Virtual { t_m_s },
             Mode::Realtime => impairment::Clock::Wall { t_m_s },

@@ -24,7 +24,7 @@ pub struct ObserverPorts<B: Transport = Bus> {
 impl<B: Transport> ObserverPorts<B> {
     pub fn open(shell: &NodeShell, bus: &B) -> Result<Self> {
         let setup = &shell.setup;
-        let stale = setup.file.watchdog.stale_periods.into();
+        let stale = setup.watchdog().stale_periods.into();
         let input = (Channel::StateToPassivity, NodeId::Passivity);
         Ok(Self {
             state: StateInput::open(shell, bus, input, 1, stale)?,

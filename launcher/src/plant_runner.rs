@@ -89,7 +89,7 @@ impl PlantLoop<'_> {
     }
 
     fn running(&self) -> bool {
-        self.k < self.shell.setup.ticks && !self.shell.stopped()
+        self.k < self.shell.setup.ticks() && !self.shell.stopped()
     }
 
     fn lockstep(&mut self) -> Result<()> {
@@ -144,11 +144,11 @@ impl PlantLoop<'_> {
             Trigger::Deadline => None,
         };
         self.shell.ready("plant");
-        let period = (setup.file.t_m_s * 1e9) as u64;
+        let period = (setup.t_m_s() * 1e9) as u64;
         // Period 0 starts on the base controller's grid (a multiple of T_b of the monotonic
         // clock), so that its updates fall on periods 0, n, 2n, ... as in `launcher sim`,
         // not at whatever phase the run happened to start.
-        let t_b = (setup.file.t_b_s * 1e9) as u64;
+        let t_b = (setup.t_b_s() * 1e9) as u64;
         let mut next = deadline::aligned_start(t_b, 0) - period;
         deadline::sleep_until(next);
         while self.running() {
@@ -182,7 +182,7 @@ impl PlantLoop<'_> {
     fn catch_up(&mut self, next: &mut u64, period: u64) -> Result<bool> {
         loop {
             let now = deadline::now_ns();
-            if self.k >= self.shell.setup.ticks || now < *next + period {
+            if self.k >= self.shell.setup.ticks() || now < *next + period {
                 return Ok(true);
             }
             *next += period;

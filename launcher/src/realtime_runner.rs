@@ -24,7 +24,7 @@ pub fn run_realtime<B: Transport>(
     crate::node::realtime_setup(id.name());
     let schedule = shell.setup.schedule();
     let decl = *schedule.unit(id);
-    let t_m = (shell.setup.file.t_m_s * 1e9) as u64;
+    let t_m = (shell.setup.t_m_s() * 1e9) as u64;
     let period = t_m * decl.every;
     let wake = match shell.args.trigger {
         Trigger::State if decl.every == 1 => Some(bus.listener(id)?),

@@ -360,7 +360,7 @@ fn supervise(
     for (name, bin) in node_list(o.plant, o.robot.is_some()) {
         let (running, stdout, stderr) = spawn(name, bin, o, out, perm)?;
         nodes.push(running);
-        forward(name, stdout, tx.clone(), (bar.clone(), setup.file.t_m_s));
+        forward(name, stdout, tx.clone(), (bar.clone(), setup.t_m_s()));
         logs.push(forward_stderr(stderr));
         // Wait for this node's ready report before the next (the plant last).
         let t0 = Instant::now();
@@ -386,7 +386,7 @@ fn supervise(
         }
         tracing::debug!(node = name, "ready");
     }
-    tracing::info!(node = "launcher", scenario = %setup.file.name, mode = ?o.mode, "all nodes ready, running");
+    tracing::info!(node = "launcher", scenario = %setup.name(), mode = ?o.mode, "all nodes ready, running");
     // The supervision below is on the dead-node path (the plant's safe state waits for it):
     // under SCHED_FIFO, at the base controller's priority and on its CPUs, for as long as it
     // runs (threads started before keep their scheduling; the figures after are drawn on the
@@ -471,7 +471,7 @@ fn scheduling_report(o: &RunOptions, perm: Option<&Permission>) -> Value {
 
 pub fn run(o: &RunOptions) -> Result<ExitCode> {
     let setup = Setup::load_with_overrides(o.scenario, &o.overrides)?;
-    for w in &setup.model.nonphysical_inertia {
+    for w in &setup.model().nonphysical_inertia {
         tracing::warn!(
             "{}: {w}; loaded as `accept_nonphysical_inertia` asks",
             o.scenario.display()
@@ -480,12 +480,8 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
     let prefix = o.prefix;
     // Before any shared memory or process: a run that cannot write its recording, or would
     // mix its files with an earlier run's, is refused.
-    let out = launcher::out_dir::prepare(
-        o.out,
-        &setup.file.name,
-        o.force,
-        &launcher::out_dir::RUN_FILES,
-    )?;
+    let out =
+        launcher::out_dir::prepare(o.out, setup.name(), o.force, &launcher::out_dir::RUN_FILES)?;
     let out = out.as_path();
     let config = transport::run_config(prefix)?;
     let removed = transport::cleanup_stale(&config)?;
@@ -515,7 +511,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
     let perm = probe_realtime(o);
     let baseline = (o.mode == Mode::Realtime).then(|| {
         let stop = baseline_stop.clone();
-        let period = (setup.file.t_m_s * 1e9) as u64;
+        let period = (setup.t_m_s() * 1e9) as u64;
         let plan = perm
             .as_ref()
             .map_or_else(Plan::default, |p| plan("baseline", o.rt, o.placement, p));
@@ -548,7 +544,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
         logs: Vec::new(),
         tx,
         rx,
-        bar: launcher::progress::run_bar(setup.ticks, setup.file.t_m_s),
+        bar: launcher::progress::run_bar(setup.ticks(), setup.t_m_s()),
         supervision: bus.publisher::<messages::Supervision>()?,
         start: Instant::now(),
     };
@@ -606,7 +602,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
     let plant_wrote = written.is_some();
     let mut summary = written.unwrap_or_else(|| {
         json!({
-            "scenario": setup.file.name,
+            "scenario": setup.name(),
             "verdict": "failed",
             "stopped": null,
             "interrupted": null,
@@ -663,7 +659,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
                     "wall_s": wall_s,
                     // Where the plant had got to by its last progress report (every 1000
                     // periods): a lower bound of the simulated time when no input records it.
-                    "last_reported_t_s": LAST_REPORT.load(Ordering::Relaxed) as f64 * setup.file.t_m_s,
+                    "last_reported_t_s": LAST_REPORT.load(Ordering::Relaxed) as f64 * setup.t_m_s(),
                 });
             }
             summary["verdict"] = json!("failed");
@@ -735,7 +731,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
     let text = launcher::verdict_text::verdict_text(&summary);
     launcher::progress::eprint_line(&format!(
         "launcher: {}: {text}; files in {}",
-        setup.file.name,
+        setup.name(),
         out.display()
     ));
     Ok(ExitCode::from(sim::exit_status(

@@ -24,13 +24,13 @@ pub struct SimOptions<'a> {
 /// stopped it (files finished, verdict `interrupted`), 1 for a failed run.
 pub fn sim(o: &SimOptions) -> Result<ExitCode> {
     let setup = Setup::load_with_overrides(o.scenario, &o.overrides)?;
-    for w in &setup.model.nonphysical_inertia {
+    for w in &setup.model().nonphysical_inertia {
         tracing::warn!(
             "{}: {w}; loaded as `accept_nonphysical_inertia` asks",
             o.scenario.display()
         );
     }
-    let out = out_dir::prepare(o.out, &setup.file.name, o.force, &out_dir::RUN_FILES)?;
+    let out = out_dir::prepare(o.out, setup.name(), o.force, &out_dir::RUN_FILES)?;
     let out = out.as_path();
     let mut files = RunFiles::create(out, &setup).with_context(|| {
         format!(
@@ -38,9 +38,9 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
             out.display()
         )
     })?;
-    let span = tracing::info_span!("sim", node = "launcher", scenario = %setup.file.name);
+    let span = tracing::info_span!("sim", node = "launcher", scenario = %setup.name());
     let _guard = span.enter();
-    tracing::info!(ticks = setup.ticks, ratio = setup.ratio, out = %out.display(), "running");
+    tracing::info!(ticks = setup.ticks(), ratio = setup.ratio(), out = %out.display(), "running");
     // SIGINT or SIGTERM ends the run before the next period with its files finished (CSV
     // flushed, MCAP indexed, summary of the periods run), as `launcher run` does.
     launcher::signals::install().context("installing the SIGINT/SIGTERM handler")?;
@@ -89,7 +89,7 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
     println!("{json}");
     eprintln!(
         "launcher: {}: {}; files in {}",
-        setup.file.name,
+        setup.name(),
         launcher::verdict_text::verdict_text(&value),
         out.display()
     );

@@ -184,7 +184,7 @@ fn cell(
 ) -> Result<SweepCell> {
     let setup = Setup::new(cell_file(base, axis, x, y, pc), path)?;
     let s = sim::summarize(&setup);
-    let rule = &setup.file.verdict;
+    let rule = setup.verdict();
     Ok(SweepCell {
         x,
         y,
@@ -229,7 +229,7 @@ pub fn sweep(a: &SweepArgs) -> Result<ExitCode> {
         duration_s: a.duration,
     };
     let setup = Setup::load_with_overrides(&a.scenario, &overrides)?;
-    let file = setup.file.clone();
+    let file = setup.file().clone();
     if a.x_steps.saturating_mul(a.y_steps) > MAX_CELLS {
         bail!(UsageError(format!(
             "--x-steps {} x --y-steps {}: {} cells per map; at most {MAX_CELLS}",
@@ -247,11 +247,11 @@ pub fn sweep(a: &SweepArgs) -> Result<ExitCode> {
     };
     // Every x and every y of the grid makes a valid scenario (the error names the flag).
     for &x in &xs {
-        Setup::new(cell_file(&file, a.y, x, ys[0], PcVariant::On), &setup.path)
+        Setup::new(cell_file(&file, a.y, x, ys[0], PcVariant::On), setup.path())
             .map_err(|e| e.blame_flag(format!("--tb-min/--tb-max: T_b = {x} s")))?;
     }
     for &y in &ys {
-        Setup::new(cell_file(&file, a.y, xs[0], y, PcVariant::On), &setup.path)
+        Setup::new(cell_file(&file, a.y, xs[0], y, PcVariant::On), setup.path())
             .map_err(|e| e.blame_flag(format!("--y-min/--y-max: {y_label} = {y}")))?;
     }
     launcher::out_dir::prepare(
@@ -311,7 +311,7 @@ pub fn sweep(a: &SweepArgs) -> Result<ExitCode> {
                     let t = next.fetch_add(1, Ordering::Relaxed);
                     let Some(&(i, pc)) = tasks.get(t) else { break };
                     let (x, y) = (xs[i % xs.len()], ys[i / xs.len()]);
-                    let r = cell(&file, &setup.path, a.y, x, y, pc);
+                    let r = cell(&file, setup.path(), a.y, x, y, pc);
                     if let Ok(mut v) = results.lock() {
                         v[t] = Some(r);
                     }

@@ -11,8 +11,8 @@ fn main() -> Result<()> {
         .context("usage: arm_loop SCENARIO.toml")?;
     let setup = scenario::Setup::load(&path)?;
     let r = scenario::analyse_arm_loop(&setup, 200)?;
-    let t_m_ms = setup.file.t_m_s * 1e3;
-    println!("{path}: arm kp {:?}", setup.file.arm.kp);
+    let t_m_ms = setup.t_m_s() * 1e3;
+    println!("{path}: arm kp {:?}", setup.file().arm.kp);
     println!("{path}: arm K_D (N s/m, N m s/rad; from the table or by modal damping):");
     for row in setup.arm_gains().kd().row_iter() {
         println!("  {:10.4?}", row.iter().collect::<Vec<_>>());

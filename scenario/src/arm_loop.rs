@@ -30,11 +30,11 @@ pub struct ArmLoopReport {
 
 /// Linearises the scenario's robot at its initial configuration and analyses the arm loop.
 pub fn analyse(setup: &Setup, limit: usize) -> Result<ArmLoopReport, SingularInertia> {
-    let (robot, lambda_floating) = linearize(&setup.model, &setup.initial.cfg)?;
+    let (robot, lambda_floating) = linearize(setup.model(), &setup.initial().cfg)?;
     let lambda_fixed = operational_space_inertia_fixed_base(&robot.h, &robot.jm)?;
     let arm = setup.arm_gains();
     let base = setup.base_gains();
-    let t_m = setup.file.t_m_s;
+    let t_m = setup.t_m_s();
     Ok(ArmLoopReport {
         modes: task_modes(&lambda_floating, arm),
         lambda_floating,

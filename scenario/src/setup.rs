@@ -5,7 +5,9 @@ use crate::desired_poses::desired_poses;
 use crate::initial_state::initial_state;
 use crate::robot::load_robot;
 use crate::validation::validate;
-use crate::{Channel, FieldError, ScenarioError, ScenarioFile};
+use crate::{
+    BridgeConfig, Channel, FieldError, Record, ScenarioError, ScenarioFile, VerdictRule, Watchdog,
+};
 use arm_ctrl::{ArmController, ArmUnit};
 use base_ctrl::{BaseController, BaseUnit};
 use impairment::{Clock, ImpairedChannel};
@@ -17,6 +19,10 @@ use plant::{InputGuard, PlantState, PlantUnit};
 use std::path::{Path, PathBuf};
 
 /// A scenario checked in full, with its robot loaded and its set-points computed.
+///
+/// Read it through the accessors ([`Setup::t_m_s`], [`Setup::model`], ...). The fields are
+/// still public for the bridge's and the emulator's runners in `launcher`, which read them
+/// directly; once those use the accessors too, the fields become private.
 #[derive(Clone, Debug)]
 pub struct Setup {
     pub file: ScenarioFile,
@@ -110,6 +116,81 @@ impl Setup {
             base_desired: desired.base,
             ee_desired: desired.ee,
         })
+    }
+
+    /// The scenario as written (validated); the accessors below name what most readers need.
+    pub fn file(&self) -> &ScenarioFile {
+        &self.file
+    }
+
+    /// The scenario file (for messages and for resolving `robot`).
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The scenario's short name (figure titles, output folders).
+    pub fn name(&self) -> &str {
+        &self.file.name
+    }
+
+    /// `T_m` (s): the period of the arm controller and the observer, and the plant's step.
+    pub fn t_m_s(&self) -> f64 {
+        self.file.t_m_s
+    }
+
+    /// `T_b = n T_m` (s): the base controller's period.
+    pub fn t_b_s(&self) -> f64 {
+        self.file.t_b_s
+    }
+
+    /// `n = T_b / T_m`.
+    pub fn ratio(&self) -> u32 {
+        self.ratio
+    }
+
+    /// Number of fast periods to run.
+    pub fn ticks(&self) -> u64 {
+        self.ticks
+    }
+
+    /// The robot, loaded from the scenario's URDF.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The plant's state at `t = 0`.
+    pub fn initial(&self) -> &PlantState {
+        &self.initial
+    }
+
+    /// The base's desired pose (its centre of mass in world), eq. (16).
+    pub fn base_desired(&self) -> &(Vector3<f64>, UnitQuaternion<f64>) {
+        &self.base_desired
+    }
+
+    /// The end effector's desired pose in world, eq. (15).
+    pub fn ee_desired(&self) -> &(Vector3<f64>, UnitQuaternion<f64>) {
+        &self.ee_desired
+    }
+
+    /// How the run is judged.
+    pub fn verdict(&self) -> &VerdictRule {
+        &self.file.verdict
+    }
+
+    /// What is written per period.
+    pub fn record(&self) -> &Record {
+        &self.file.record
+    }
+
+    /// When an input is stale, and the safe state.
+    pub fn watchdog(&self) -> &Watchdog {
+        &self.file.watchdog
+    }
+
+    /// The hardware bridge's settings.
+    pub fn bridge(&self) -> &BridgeConfig {
+        &self.file.bridge
     }
 
     /// The arm controller's validated gains `K_Pm`, `K_Dm` (eq. 15).

@@ -48,7 +48,7 @@ fn the_paper_scenarios_load() {
     ] {
         let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../scenarios/{name}.toml"));
         let s = Setup::load(&p).expect("loads");
-        assert_eq!(s.ticks, 60_000);
+        assert_eq!(s.ticks(), 60_000);
     }
 }
 

@@ -157,8 +157,8 @@ proptest! {
             && let Ok(setup) = Setup::new(file, &path)
         {
             // What a valid setup promises the rest of the stack.
-            prop_assert!(setup.ticks >= 1 && setup.ratio >= 1);
-            prop_assert!(setup.file.t_m_s.is_finite() && setup.file.t_m_s >= scenario::MIN_T_M_S);
+            prop_assert!(setup.ticks() >= 1 && setup.ratio() >= 1);
+            prop_assert!(setup.t_m_s().is_finite() && setup.t_m_s() >= scenario::MIN_T_M_S);
             // Each channel's queue is allocated up front: what it must hold stays bounded.
             for c in [scenario::Channel::StateToArm, scenario::Channel::BaseToPlant,
                       scenario::Channel::PcToBase] {
@@ -167,7 +167,7 @@ proptest! {
             }
             let _ = (setup.arm_unit(), setup.base_unit(), setup.passivity_unit(), setup.plant_unit());
             // A few periods of the units the setup builds, however wild its numbers.
-            let mut file = setup.file.clone();
+            let mut file = setup.file().clone();
             file.duration_s = file.duration_s.min(10.0 * file.t_m_s);
             if let Ok(short) = Setup::new(file, &path) {
                 run_a_few_periods(&short);
@@ -186,7 +186,7 @@ fn run_a_few_periods(setup: &Setup) {
         messages::BaseCommand::default(),
         messages::PcCommand::default(),
     );
-    for k in 0..setup.ticks {
+    for k in 0..setup.ticks() {
         let s = plant.message();
         let a = arm.step(&s);
         if base.is_update_tick(k) {

@@ -38,7 +38,7 @@ struct Controllers {
 impl Controllers {
     fn new(setup: &Setup) -> Self {
         let clock = Clock::Virtual {
-            t_m_s: setup.file.t_m_s,
+            t_m_s: setup.t_m_s(),
         };
         Self {
             arm: setup.arm_unit(),
@@ -148,7 +148,7 @@ pub fn run_until<E>(
     let mut trip = None;
     let mut k = 0;
     let mut interrupted = false;
-    while k < setup.ticks {
+    while k < setup.ticks() {
         if stop() {
             interrupted = true;
             break;

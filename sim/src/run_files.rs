@@ -33,14 +33,14 @@ impl RunFiles {
         let file = File::create(&csv).map_err(io(&csv))?;
         let recorder = CsvRecorder::new(
             BufWriter::with_capacity(1 << 20, file),
-            setup.file.record.every,
+            setup.record().every,
         )
         .map_err(io(&csv))?;
-        let mcap = if setup.file.record.mcap {
+        let mcap = if setup.record().mcap {
             let path = dir.join("recording.mcap");
             let file = File::create(&path).map_err(io(&path))?;
             let w = BufWriter::with_capacity(1 << 20, file);
-            Some(McapThread::start(w, setup.file.record.every).map_err(mcap_io(&path))?)
+            Some(McapThread::start(w, setup.record().every).map_err(mcap_io(&path))?)
         } else {
             None
         };
@@ -98,7 +98,7 @@ impl RunFiles {
         }
         let summary = self
             .summary
-            .finish(&setup.file.name, &setup.file.verdict, end, wall_s);
+            .finish(setup.name(), setup.verdict(), end, wall_s);
         let mut value = serde_json::to_value(&summary).map_err(std::io::Error::other)?;
         if let Some(obj) = value.as_object_mut() {
             for (key, v) in extra {

@@ -69,8 +69,8 @@ impl<'a> TickMaker<'a> {
     pub fn new(setup: &'a Setup) -> Self {
         Self {
             setup,
-            data: Data::new(&setup.model),
-            from_message: setup.initial.clone(),
+            data: Data::new(setup.model()),
+            from_message: setup.initial().clone(),
         }
     }
 
@@ -142,17 +142,17 @@ impl<'a> TickMaker<'a> {
         (arm, base, pc): (ArmCommand, BaseCommand, PcCommand),
         (base_wrench, pc_applied): ([f64; 6], [f64; 6]),
     ) -> Tick {
-        let model = &setup.model;
+        let model = setup.model();
         forward_kinematics(model, data, cfg);
         let base_err = pose_errors(
-            &setup.base_desired.0,
-            &setup.base_desired.1,
+            &setup.base_desired().0,
+            &setup.base_desired().1,
             &cfg.base_pos,
             &data.o_m[0].rotation,
         );
         let ee_err = pose_errors(
-            &setup.ee_desired.0,
-            &setup.ee_desired.1,
+            &setup.ee_desired().0,
+            &setup.ee_desired().1,
             &data.ee.translation,
             &data.ee.rotation,
         );
@@ -211,7 +211,7 @@ pub struct Outcome {
 /// The divergence guard on one period; `None` when all is well. Checks every number of every
 /// message (a NaN or an infinity names its sender and field), then the bounds of `[verdict]`.
 pub fn guard(setup: &Setup, t: &Tick) -> Option<GuardTrip> {
-    let rule = &setup.file.verdict;
+    let rule = setup.verdict();
     let trip = |node: &str, signal: &str, value: f64| GuardTrip {
         node: node.to_string(),
         signal: signal.to_string(),

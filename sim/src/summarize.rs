@@ -17,5 +17,5 @@ pub fn summarize(setup: &Setup) -> Summary {
         failure: Failure::from_safe_events(&outcome.safe_events),
         ..RunEnd::from(outcome.trip)
     };
-    b.finish(&setup.file.name, &setup.file.verdict, end, 0.0)
+    b.finish(setup.name(), setup.verdict(), end, 0.0)
 }

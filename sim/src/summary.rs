@@ -146,7 +146,7 @@ impl SummaryBuilder {
 
     /// For a run of `setup`.
     pub fn for_setup(setup: &scenario::Setup) -> Self {
-        let f = &setup.file;
+        let f = setup.file();
         Self::new(f.duration_s, f.verdict.settle_window_s, f.t_m_s)
     }
 

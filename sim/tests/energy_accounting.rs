@@ -75,7 +75,7 @@ fn run_gap(setup: &Setup) -> Gap {
     })
     .expect("no sink errors");
     g.verdict = b
-        .finish(&setup.file.name, &setup.file.verdict, outcome.trip, 0.0)
+        .finish(setup.name(), setup.verdict(), outcome.trip, 0.0)
         .verdict;
     g
 }
@@ -155,8 +155,8 @@ fn the_paper_observer_against_the_true_work() {
 #[test]
 fn paper_passivity_printed_runs_eqs_19_to_21_as_printed() {
     let setup = setup_with("paper_passivity_printed", |f| f.duration_s = 20.0);
-    let p = setup.file.passivity;
-    let t_m = setup.file.t_m_s;
+    let p = setup.file().passivity;
+    let t_m = setup.t_m_s();
     let (mut e, mut v_prev) = ([0.0f64; 6], [0.0f64; 6]);
     let mut periods = 0u64;
     sim::run(&setup, |t| {

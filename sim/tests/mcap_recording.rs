@@ -125,7 +125,7 @@ fn record_every_and_the_off_switch_apply_to_the_mcap_file() {
     let _ = std::fs::remove_dir_all(&dir);
 
     let setup = short_setup(0.3, 1, false);
-    assert!(!setup.file.record.mcap);
+    assert!(!setup.record().mcap);
     let dir = temp_dir("off");
     record(&setup, &dir);
     assert!(dir.join("recording.csv").exists());

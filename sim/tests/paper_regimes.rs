@@ -32,7 +32,7 @@ fn simulate_with(name: &str, change: impl FnOnce(&mut ScenarioFile)) -> Summary 
         Ok::<(), ()>(())
     })
     .expect("no sink errors");
-    let s = b.finish(&setup.file.name, &setup.file.verdict, outcome.trip, 0.0);
+    let s = b.finish(setup.name(), setup.verdict(), outcome.trip, 0.0);
     eprintln!("{name}: {}", serde_json::to_string(&s).unwrap_or_default());
     s
 }

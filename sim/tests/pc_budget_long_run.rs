@@ -29,7 +29,7 @@ struct Run {
 
 fn run(setup: &Setup) -> Run {
     let mut b = SummaryBuilder::for_setup(setup);
-    let end = setup.file.duration_s;
+    let end = setup.file().duration_s;
     let mut initial: Option<[f64; 4]> = None;
     let (mut last_above, mut max_a, mut max_b, mut pc) = (0.0f64, 0.0f64, 0.0f64, 0u64);
     let outcome = sim::run(setup, |t| {
@@ -58,12 +58,12 @@ fn run(setup: &Setup) -> Run {
         Ok::<(), ()>(())
     })
     .expect("no sink errors");
-    let summary = b.finish(&setup.file.name, &setup.file.verdict, outcome.trip, 0.0);
+    let summary = b.finish(setup.name(), setup.verdict(), outcome.trip, 0.0);
     eprintln!(
         "{} (t_b {} s, PC {}): {}",
-        setup.file.name,
-        setup.file.t_b_s,
-        setup.file.passivity.enabled,
+        setup.name(),
+        setup.t_b_s(),
+        setup.file().passivity.enabled,
         serde_json::to_string(&summary).unwrap_or_default()
     );
     Run {
