@@ -70,6 +70,7 @@ mod tests {
                 duration: None,
             },
             setup,
+            stop: Default::default(),
         }
     }
 

@@ -60,6 +60,9 @@ pub struct NodeArgs {
 pub struct NodeShell {
     pub args: NodeArgs,
     pub setup: Setup,
+    /// Raised to stop this node's loop alone (nodes run as threads of one process, in tests);
+    /// a process's nodes stop on SIGINT and SIGTERM.
+    pub stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
 }
 
 /// Phases of the real-time loops on the shared grid of the monotonic clock, in percent of
@@ -127,11 +130,15 @@ impl NodeShell {
         };
         let setup = Setup::load_with_overrides(&args.scenario, &overrides)?;
         tracing::debug!(node = name, "scenario loaded");
-        Ok(NodeShell { args, setup })
+        Ok(NodeShell {
+            args,
+            setup,
+            stop: Default::default(),
+        })
     }
 
     pub fn stopped(&self) -> bool {
-        crate::signals::stopped()
+        crate::signals::stopped() || self.stop.load(std::sync::atomic::Ordering::Relaxed)
     }
 
     /// What stopped the run, for its summary: the signal, if one came before the run's last

@@ -10,17 +10,17 @@ use anyhow::{Context, Result, bail};
 use messages::PlantState;
 use sim::{RunFiles, TickMaker, guard};
 use std::time::{Duration, Instant};
-use transport::{Bus, LoopStats, Publisher, deadline};
+use transport::{Bus, LoopStats, Publish, Transport, deadline};
 
 /// A lock-step period that takes longer than this means a peer is gone.
 const PEER_TIMEOUT: Duration = Duration::from_secs(5);
 
 /// Everything one plant process owns.
-struct PlantLoop<'a> {
+struct PlantLoop<'a, B: Transport> {
     shell: &'a NodeShell,
-    bus: Bus,
-    state_out: Publisher<PlantState>,
-    inputs: PlantInputs,
+    bus: &'a B,
+    state_out: B::Publisher<PlantState>,
+    inputs: PlantInputs<B>,
     files: RunFiles,
     plant: plant::PlantUnit,
     maker: TickMaker<'a>,
@@ -35,11 +35,17 @@ pub fn plant_main() -> Result<()> {
     let shell = NodeShell::start("plant")?;
     let span = tracing::info_span!("node", node = "plant");
     let _g = span.enter();
-    let setup = &shell.setup;
     let bus = Bus::open("plant", &shell.args.prefix)?;
+    run_plant(&shell, &bus)
+}
+
+/// The plant's loop of `shell`'s mode over transport `bus`, until the run's last period or a
+/// stop; then its files and closing lines.
+pub fn run_plant<B: Transport>(shell: &NodeShell, bus: &B) -> Result<()> {
+    let setup = &shell.setup;
     let mut p = PlantLoop {
         state_out: bus.publisher::<PlantState>()?,
-        inputs: PlantInputs::open(&shell, &bus)?,
+        inputs: PlantInputs::open(shell, bus)?,
         files: RunFiles::create(&shell.args.out, setup)?,
         plant: setup.plant_unit(),
         maker: TickMaker::new(setup),
@@ -47,7 +53,7 @@ pub fn plant_main() -> Result<()> {
         k: 0,
         trip: None,
         bus,
-        shell: &shell,
+        shell,
     };
     let start = Instant::now();
     let sched = match shell.args.mode {
@@ -60,7 +66,7 @@ pub fn plant_main() -> Result<()> {
     p.finish(start.elapsed().as_secs_f64(), sched)
 }
 
-impl PlantLoop<'_> {
+impl<B: Transport> PlantLoop<'_, B> {
     /// The end of a period, the same for both clocks: record it, judge it, and integrate
     /// unless the divergence guard tripped (then the recording ends with the offending
     /// period). True if the run goes on.
@@ -94,7 +100,7 @@ impl PlantLoop<'_> {
 
     fn lockstep(&mut self) -> Result<()> {
         self.shell.pin_lockstep("plant");
-        let handover = PlantHandover::lockstep(&self.shell.setup, &self.bus)?;
+        let handover = PlantHandover::lockstep(&self.shell.setup, self.bus)?;
         self.shell.ready("plant");
         while self.running() {
             let state = self.plant.message();
@@ -140,7 +146,7 @@ impl PlantLoop<'_> {
         let setup = &self.shell.setup;
         // With `--trigger state` the arm and the observer answer the plant's event.
         let wake = match self.shell.args.trigger {
-            Trigger::State => Some(PlantHandover::state_event(setup, &self.bus)?),
+            Trigger::State => Some(PlantHandover::state_event(setup, self.bus)?),
             Trigger::Deadline => None,
         };
         self.shell.ready("plant");
