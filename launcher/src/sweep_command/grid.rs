@@ -1,0 +1,112 @@
+//! The grid of a map: log-spaced `T_b` values (multiples of `t_m_s`) by linear y values, each
+//! checked to make a valid scenario before anything runs (a usage error naming the flag).
+
+use super::cell::{PcVariant, cell_file};
+use super::{MAX_CELLS, SweepArgs, YAxis};
+use anyhow::{Result, bail};
+use launcher::usage::UsageError;
+use scenario::Setup;
+
+/// The x (`T_b`) and y values of a map, and what y is.
+pub(super) struct Grid {
+    pub(super) xs: Vec<f64>,
+    pub(super) ys: Vec<f64>,
+    pub(super) y_label: String,
+}
+
+impl Grid {
+    /// The number of cells.
+    pub(super) fn len(&self) -> usize {
+        self.xs.len() * self.ys.len()
+    }
+
+    /// `(x, y)` of cell `i` (row-major: y outer, x inner).
+    pub(super) fn at(&self, i: usize) -> (f64, f64) {
+        (self.xs[i % self.xs.len()], self.ys[i / self.xs.len()])
+    }
+}
+
+/// The grid the flags ask for, refused with the flag named when it is too large, empty, or
+/// makes an invalid scenario.
+pub(super) fn grid(a: &SweepArgs, setup: &Setup) -> Result<Grid> {
+    let file = &setup.file;
+    if a.x_steps.saturating_mul(a.y_steps) > MAX_CELLS {
+        bail!(UsageError(format!(
+            "--x-steps {} x --y-steps {}: {} cells per map; at most {MAX_CELLS}",
+            a.x_steps,
+            a.y_steps,
+            a.x_steps as u128 * a.y_steps as u128
+        )));
+    }
+    let xs = grid_x(a, file.t_m_s)?;
+    let ys = grid_y(a)?;
+    let y_label = match a.y {
+        YAxis::KdScale => "base kd scale [-]".to_string(),
+        YAxis::BaseDelay => "base command delay [ms]".to_string(),
+    };
+    // Every x and every y of the grid makes a valid scenario (the error names the flag).
+    for &x in &xs {
+        Setup::new(cell_file(file, a.y, x, ys[0], PcVariant::On), &setup.path)
+            .map_err(|e| e.blame_flag(format!("--tb-min/--tb-max: T_b = {x} s")))?;
+    }
+    for &y in &ys {
+        Setup::new(cell_file(file, a.y, xs[0], y, PcVariant::On), &setup.path)
+            .map_err(|e| e.blame_flag(format!("--y-min/--y-max: {y_label} = {y}")))?;
+    }
+    Ok(Grid { xs, ys, y_label })
+}
+
+fn grid_x(a: &SweepArgs, t_m: f64) -> Result<Vec<f64>> {
+    if !(a.tb_min > 0.0 && a.tb_max >= a.tb_min && a.tb_max.is_finite()) || a.x_steps == 0 {
+        bail!(UsageError(
+            "--tb-min/--tb-max/--x-steps: need 0 < tb-min <= tb-max and at least one step".into()
+        ));
+    }
+    let mut xs: Vec<f64> = (0..a.x_steps)
+        .map(|i| {
+            let f = if a.x_steps == 1 {
+                0.0
+            } else {
+                i as f64 / (a.x_steps - 1) as f64
+            };
+            let t = a.tb_min * (a.tb_max / a.tb_min).powf(f);
+            (t / t_m).round().max(1.0) * t_m
+        })
+        .collect();
+    xs.dedup_by(|a, b| (*a - *b).abs() < 0.5 * t_m);
+    Ok(xs)
+}
+
+fn grid_y(a: &SweepArgs) -> Result<Vec<f64>> {
+    if !(a.y_min.is_finite() && a.y_max >= a.y_min && a.y_max.is_finite()) || a.y_steps == 0 {
+        bail!(UsageError(
+            "--y-min/--y-max/--y-steps: need y-min <= y-max and at least one step".into()
+        ));
+    }
+    if matches!(a.y, YAxis::KdScale) && a.y_min < 0.0 {
+        bail!(UsageError(format!(
+            "--y-min {}: a damping scale must be >= 0",
+            a.y_min
+        )));
+    }
+    if matches!(a.y, YAxis::BaseDelay) && a.y_min < 0.0 {
+        bail!(UsageError(format!(
+            "--y-min {}: a delay must be >= 0 ms",
+            a.y_min
+        )));
+    }
+    let n = a.y_steps;
+    let mut ys: Vec<f64> = (0..n)
+        .map(|i| {
+            a.y_min
+                + (a.y_max - a.y_min)
+                    * if n == 1 {
+                        0.0
+                    } else {
+                        i as f64 / (n - 1) as f64
+                    }
+        })
+        .collect();
+    ys.dedup();
+    Ok(ys)
+}
