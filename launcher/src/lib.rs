@@ -3,8 +3,16 @@
 
 pub mod arm_ports;
 pub mod base_ports;
+mod bridge_lockstep;
+mod bridge_realtime;
+mod bridge_recording;
+mod bridge_report;
+pub mod bridge_runner;
 pub mod controller_main;
 pub mod controller_ports;
+mod emulator_lockstep;
+pub mod emulator_realtime;
+pub mod emulator_runner;
 pub mod lockstep_runner;
 pub mod logging;
 pub mod node;
