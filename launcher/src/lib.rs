@@ -1,5 +1,9 @@
-//! What the node binaries share: their command line, the stop flag, logging, and the two
-//! clocks. Each node binary (`src/bin/*_node.rs`) is a thin loop around its unit.
+//! The node runtime: the runners (`lockstep_runner`, `realtime_runner`, `plant_runner`, the
+//! bridge's and the emulator's), each controller's ports (`arm_ports`, `base_ports`,
+//! `observer_ports`, over `state_input`), the robot side's intake and hand-over
+//! (`plant_inputs`, `plant_handover`), and what every node shares (`node`: command line, stop
+//! flag, clocks; logging; signals; real-time scheduling). Each node binary
+//! (`src/bin/*_node.rs`) is a `main` of a few lines that calls into it.
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
