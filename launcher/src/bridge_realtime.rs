@@ -10,10 +10,10 @@ use crate::plant_inputs::Taken;
 use anyhow::{Result, anyhow};
 use bridge::{Payload, wire};
 use messages::PlantState;
-use transport::deadline;
+use transport::{Publish, Transport, deadline};
 
 /// The loop's state between wake-ups.
-struct Realtime {
+struct Realtime<B: Transport> {
     period: u64,
     timeout_ns: u64,
     send_phases: [u64; 3],
@@ -33,12 +33,12 @@ struct Realtime {
     current: Option<PlantState>,
     /// What the last send point took (recorded with the state of its period).
     sent: Taken,
-    events: Option<PlantHandover>,
+    events: Option<PlantHandover<B>>,
     too_long: u32,
     predictor: Option<bridge::Predictor>,
 }
 
-impl Realtime {
+impl<B: Transport> Realtime<B> {
     /// Offset of point `i` in the period (ns).
     fn point_ns(&self, i: usize) -> u64 {
         if i == 0 {
@@ -49,7 +49,7 @@ impl Realtime {
     }
 }
 
-impl Bridge<'_> {
+impl<B: Transport> Bridge<'_, B> {
     /// Real time: publish at the start of each bus period, send at the send points.
     pub(crate) fn realtime(
         &mut self,
@@ -91,7 +91,7 @@ impl Bridge<'_> {
         ending
     }
 
-    fn realtime_loop(&mut self, r: &mut Realtime) -> Result<Ending> {
+    fn realtime_loop(&mut self, r: &mut Realtime<B>) -> Result<Ending> {
         loop {
             if self.shell.stopped() {
                 return Ok(Ending::Interrupted);
@@ -117,7 +117,7 @@ impl Bridge<'_> {
 
     /// Every state that arrived is recorded; only the newest is published. True when the
     /// recording is over.
-    fn receive(&mut self, r: &mut Realtime, now: u64) -> Result<bool> {
+    fn receive(&mut self, r: &mut Realtime<B>, now: u64) -> Result<bool> {
         while let Some(p) = self.link.recv(now) {
             let Payload::State(s) = p.payload else {
                 continue;
@@ -154,7 +154,7 @@ impl Bridge<'_> {
 
     /// Which bridge period's command the robot adopted, against its tick: where the robot's
     /// cycle sits on the send point, the send points move ([`bridge::RobotPhase`]).
-    fn adoption(&mut self, r: &mut Realtime, s: &wire::StateMsg, header: &wire::Header) {
+    fn adoption(&mut self, r: &mut Realtime<B>, s: &wire::StateMsg, header: &wire::Header) {
         let offset = s.tick as i64
             - (header.echo_send_ns / r.period) as i64
             - header.echo_age_periods(r.period) as i64;
@@ -173,7 +173,7 @@ impl Bridge<'_> {
     }
 
     /// The point `r.point` of the period, due at `woke`; the ending if the run is over.
-    fn point(&mut self, r: &mut Realtime, woke: u64) -> Result<Option<Ending>> {
+    fn point(&mut self, r: &mut Realtime<B>, woke: u64) -> Result<Option<Ending>> {
         if r.point == 0 {
             self.publish(r)?;
         } else if let Some(cur) = r.current {
@@ -200,7 +200,7 @@ impl Bridge<'_> {
     }
 
     /// The publish point: the state from which this period's command will act.
-    fn publish(&mut self, r: &mut Realtime) -> Result<()> {
+    fn publish(&mut self, r: &mut Realtime<B>) -> Result<()> {
         if r.uses >= MAX_REUSE {
             return Ok(());
         }
@@ -246,7 +246,7 @@ impl Bridge<'_> {
 
     /// The period's last send point: record the state it began with, watch the robot's
     /// silence, and move to the next period (skipping whole periods the host lost).
-    fn end_of_period(&mut self, r: &mut Realtime, woke: u64) -> Result<Option<Ending>> {
+    fn end_of_period(&mut self, r: &mut Realtime<B>, woke: u64) -> Result<Option<Ending>> {
         if let Some(state) = r.pending.take()
             && self.rec.record(state, &self.inputs, &r.sent)?
         {

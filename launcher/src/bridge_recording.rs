@@ -30,10 +30,10 @@ impl<'a> Recording<'a> {
 
     /// Records `state` with the controllers' outputs and the commands sent for it (`taken`);
     /// `true` when the run is over (its last period, or the divergence guard tripped).
-    pub fn record(
+    pub fn record<B: transport::Transport>(
         &mut self,
         state: PlantState,
-        inputs: &PlantInputs,
+        inputs: &PlantInputs<B>,
         taken: &Taken,
     ) -> Result<bool> {
         let (arm, base, pc) = inputs.raw;

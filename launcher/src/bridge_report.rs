@@ -5,8 +5,9 @@
 use crate::bridge_runner::{Bridge, Ending, StopReport};
 use crate::node::Mode;
 use anyhow::{Context, Result};
+use transport::Transport;
 
-impl Bridge<'_> {
+impl<B: Transport> Bridge<'_, B> {
     /// Writes the run's files and the closing lines; the bridge's own failure is the result.
     pub(crate) fn finish(self, ending: Ending, stop: &StopReport, wall: f64) -> Result<()> {
         let (shell, setup, cfg) = (self.shell, self.setup, self.cfg);

@@ -28,7 +28,7 @@ use bridge::{CommandMsg, Kind, Payload, StopMsg, StopReason, wire};
 use messages::PlantState;
 use std::net::SocketAddr;
 use std::time::{Duration, Instant};
-use transport::{Bus, LoopStats, Publisher, deadline};
+use transport::{Bus, LoopStats, Transport, deadline};
 
 pub use crate::bridge_recording::Recording;
 
@@ -78,13 +78,13 @@ pub(crate) enum Ending {
 }
 
 /// Everything the bridge's loops share.
-pub(crate) struct Bridge<'a> {
+pub(crate) struct Bridge<'a, B: Transport = Bus> {
     pub(crate) shell: &'a NodeShell,
     pub(crate) setup: &'a scenario::Setup,
     pub(crate) cfg: bridge::BridgeConfig,
-    pub(crate) bus: Bus,
-    pub(crate) state_out: Publisher<PlantState>,
-    pub(crate) inputs: PlantInputs,
+    pub(crate) bus: B,
+    pub(crate) state_out: B::Publisher<PlantState>,
+    pub(crate) inputs: PlantInputs<B>,
     pub(crate) link: bridge::Link,
     pub(crate) rec: Recording<'a>,
     pub(crate) stats: LoopStats,
@@ -107,7 +107,7 @@ pub(crate) struct StopReport {
     pub(crate) ack_ms: Option<f64>,
 }
 
-impl Bridge<'_> {
+impl<B: Transport> Bridge<'_, B> {
     pub(crate) fn state_of(p: bridge::Packet) -> Option<wire::StateMsg> {
         match p.payload {
             Payload::State(s) => Some(s),
@@ -223,7 +223,18 @@ pub fn bridge_main() -> Result<()> {
         }
         cfg.hardware_addr = robot;
     }
-    let mut b = Bridge::open(&shell, cfg)?;
+    let bus = Bus::open("bridge", &shell.args.prefix)?;
+    run_bridge(&shell, cfg, bus)
+}
+
+/// The bridge between the robot at `cfg`'s address and the controllers on `bus`: the start
+/// check, the loop of `shell`'s mode, the stop, the files.
+pub fn run_bridge<B: Transport>(
+    shell: &NodeShell,
+    cfg: bridge::BridgeConfig,
+    bus: B,
+) -> Result<()> {
+    let mut b = Bridge::open(shell, cfg, bus)?;
     crate::node::realtime_setup("bridge");
     // Ready once the robot answers, from where the scenario starts: the link works both ways
     // before the run counts.
@@ -266,12 +277,11 @@ pub fn bridge_main() -> Result<()> {
     b.finish(ending, &stop, start.elapsed().as_secs_f64())
 }
 
-impl<'a> Bridge<'a> {
+impl<'a, B: Transport> Bridge<'a, B> {
     /// The bus side (the plant's topics) and the link to the robot at `cfg`'s addresses.
-    fn open(shell: &'a NodeShell, cfg: bridge::BridgeConfig) -> Result<Self> {
+    fn open(shell: &'a NodeShell, cfg: bridge::BridgeConfig, bus: B) -> Result<Self> {
         let setup = &shell.setup;
         let lockstep = shell.args.mode == Mode::Lockstep;
-        let bus = Bus::open("bridge", &shell.args.prefix)?;
         let link = bridge::Link::bind(
             cfg.bridge_addr,
             cfg.hardware_addr,

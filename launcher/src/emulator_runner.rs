@@ -52,15 +52,7 @@ pub fn emulator_main() -> Result<()> {
     let _g = span.enter();
     let setup = &shell.setup;
     let lockstep = shell.args.mode == Mode::Lockstep;
-    let cfg = setup.file.bridge;
-    let mut link = bridge::Link::bind(
-        cfg.hardware_addr,
-        cfg.bridge_addr,
-        Kind::Command,
-        if lockstep { 0 } else { cfg.link_delay_ns() },
-        cfg.in_flight(setup.file.t_m_s),
-    )
-    .with_context(|| format!("binding the hardware address {}", cfg.hardware_addr))?;
+    let mut link = robot_link(setup, lockstep)?;
     let mut emu = robot(setup);
     match args.rt_priority {
         Some(p) => {
@@ -88,6 +80,20 @@ pub fn emulator_main() -> Result<()> {
     crate::emulator_realtime::realtime_loop(&shell, clock, &mut link, &mut emu)
 }
 
+/// The robot's end of the link, at the scenario's `[bridge] hardware_addr` (lock-step has its
+/// delays in `[channels]`, on virtual time, so none on the link).
+pub(crate) fn robot_link(setup: &scenario::Setup, lockstep: bool) -> Result<bridge::Link> {
+    let cfg = setup.file.bridge;
+    bridge::Link::bind(
+        cfg.hardware_addr,
+        cfg.bridge_addr,
+        Kind::Command,
+        if lockstep { 0 } else { cfg.link_delay_ns() },
+        cfg.in_flight(setup.file.t_m_s),
+    )
+    .with_context(|| format!("binding the hardware address {}", cfg.hardware_addr))
+}
+
 /// The flags' ranges, each named.
 fn check(args: &EmulatorArgs) -> Result<()> {
     if !(args.phase.is_finite() && (0.0..1.0).contains(&args.phase)) {
@@ -113,7 +119,7 @@ fn check(args: &EmulatorArgs) -> Result<()> {
 /// The robot the emulator plays: the scenario's, or one whose arm is heavier or lighter than
 /// the model the controllers and the bridge's predictor use (`emulator_mass_scale`); its safe
 /// state has the scenario's `[watchdog.safe_state]` gains.
-fn robot(setup: &scenario::Setup) -> Emulator {
+pub(crate) fn robot(setup: &scenario::Setup) -> Emulator {
     let cfg = setup.file.bridge;
     let mut robot = setup.model.clone();
     if cfg.emulator_mass_scale != 1.0 {

@@ -16,7 +16,7 @@ mod bridge_report;
 pub mod bridge_runner;
 pub mod controller_main;
 pub mod controller_ports;
-mod emulator_lockstep;
+pub(crate) mod emulator_lockstep;
 pub mod emulator_realtime;
 pub mod emulator_runner;
 pub mod lockstep_runner;
@@ -33,5 +33,7 @@ pub mod realtime_runner;
 pub mod rt_sched;
 pub mod signals;
 pub mod state_input;
+#[cfg(test)]
+mod test_nodes;
 pub mod usage;
 pub mod verdict_text;

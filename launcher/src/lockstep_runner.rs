@@ -50,92 +50,28 @@ pub fn run_lockstep<B: Transport>(
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-    use crate::node::{Mode, NodeArgs, Trigger};
-    use std::path::PathBuf;
+    use crate::test_nodes::{controllers, shell, sim_recording};
     use std::sync::atomic::{AtomicBool, Ordering};
     use std::sync::{Arc, Barrier};
     use transport::MemoryBus;
-
-    fn shell(out: &std::path::Path, stop: &Arc<AtomicBool>, impair: &[&str]) -> NodeShell {
-        let scenario =
-            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity.toml");
-        let overrides = scenario::Overrides {
-            impair: impair.iter().map(|s| s.to_string()).collect(),
-            duration_s: Some(1.2),
-        };
-        NodeShell {
-            args: NodeArgs {
-                scenario: scenario.clone(),
-                mode: Mode::Lockstep,
-                prefix: "unused_".into(),
-                out: out.to_path_buf(),
-                impair: vec![],
-                trigger: Trigger::State,
-                cpu: None,
-                duration: None,
-            },
-            setup: scenario::Setup::load_with_overrides(&scenario, &overrides).unwrap(),
-            stop: stop.clone(),
-        }
-    }
-
-    fn controller<P: ControllerPorts + Send + 'static>(
-        shell: NodeShell,
-        bus: MemoryBus,
-        start: Arc<Barrier>,
-        open: fn(&NodeShell, &MemoryBus) -> Result<P>,
-    ) -> std::thread::JoinHandle<()> {
-        std::thread::spawn(move || {
-            let mut ports = open(&shell, &bus).unwrap();
-            let mut stats = LoopStats::new(ports.id().name()).unwrap();
-            start.wait();
-            run_lockstep(&shell, &bus, &mut ports, &mut stats).unwrap();
-        })
-    }
 
     /// The four nodes as threads of this process over the in-process transport, the runners
     /// and ports the node processes use: the plant's recording is `launcher sim`'s, byte for
     /// byte. What the multi-process test shows with iceoryx2, here without processes.
     fn threads_record_what_the_simulation_records(impair: &[&str], name: &str) {
-        let dir =
-            std::env::temp_dir().join(format!("lockstep_threads_{name}_{}", std::process::id()));
+        let dir = std::env::temp_dir().join(format!("lockstep_{name}_{}", std::process::id()));
         let (sim_out, run_out) = (dir.join("sim"), dir.join("run"));
         let stop = Arc::new(AtomicBool::new(false));
-        let s = shell(&sim_out, &stop, impair);
-        let mut files = sim::RunFiles::create(&sim_out, &s.setup).unwrap();
-        sim::run(&s.setup, |t| files.add(t)).unwrap();
-        drop(files);
-
+        let a = sim_recording(&shell(&sim_out, &stop, impair, 1.2), &sim_out);
         let bus = MemoryBus::new();
         let start = Arc::new(Barrier::new(4));
-        let nodes = [
-            controller(
-                shell(&run_out, &stop, impair),
-                bus.clone(),
-                start.clone(),
-                crate::arm_ports::ArmPorts::open,
-            ),
-            controller(
-                shell(&run_out, &stop, impair),
-                bus.clone(),
-                start.clone(),
-                crate::base_ports::BasePorts::open,
-            ),
-            controller(
-                shell(&run_out, &stop, impair),
-                bus.clone(),
-                start.clone(),
-                crate::observer_ports::ObserverPorts::open,
-            ),
-        ];
+        let nodes = controllers(|| shell(&run_out, &stop, impair, 1.2), &bus, &start);
         start.wait();
-        crate::plant_runner::run_plant(&shell(&run_out, &stop, impair), &bus).unwrap();
+        crate::plant_runner::run_plant(&shell(&run_out, &stop, impair, 1.2), &bus).unwrap();
         stop.store(true, Ordering::Relaxed);
         for n in nodes {
             n.join().unwrap();
         }
-        let a = std::fs::read(sim_out.join("recording.csv")).unwrap();
         let b = std::fs::read(run_out.join("recording.csv")).unwrap();
         assert!(a.len() > 100_000, "{} bytes", a.len());
         assert!(
