@@ -45,34 +45,9 @@ mod tests {
     use super::*;
     use crate::arm_ports::ArmPorts;
     use crate::base_ports::BasePorts;
-    use crate::node::{Mode, NodeArgs, NodeShell, Trigger};
     use crate::observer_ports::ObserverPorts;
     use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
     use transport::{Drain, MemoryBus, Publish, Transport};
-
-    fn shell(impair: &[&str], duration_s: f64) -> NodeShell {
-        let scenario = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("../scenarios/paper_passivity.toml");
-        let overrides = scenario::Overrides {
-            impair: impair.iter().map(|s| s.to_string()).collect(),
-            duration_s: Some(duration_s),
-        };
-        let setup = scenario::Setup::load_with_overrides(&scenario, &overrides).unwrap();
-        NodeShell {
-            args: NodeArgs {
-                scenario,
-                mode: Mode::Lockstep,
-                prefix: "unused_".into(),
-                out: "unused".into(),
-                impair: vec![],
-                trigger: Trigger::State,
-                cpu: None,
-                duration: None,
-            },
-            setup,
-            stop: Default::default(),
-        }
-    }
 
     /// The three controllers' ports over the in-process transport, woken in the schedule's
     /// order with the states `launcher sim` recorded: each period's outputs must be the
@@ -80,7 +55,8 @@ mod tests {
     /// between its wake-ups.
     fn ports_reproduce_the_simulation(impair: &[&str]) {
         // 1.2 s: three base updates (periods 0, 500, 1000).
-        let shell = shell(impair, 1.2);
+        let stop = Default::default();
+        let shell = crate::test_nodes::shell(std::path::Path::new("unused"), &stop, impair, 1.2);
         let mut ticks = vec![];
         sim::run(&shell.setup, |t| {
             ticks.push(*t);

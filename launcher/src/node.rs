@@ -60,9 +60,11 @@ pub struct NodeArgs {
 pub struct NodeShell {
     pub args: NodeArgs,
     pub setup: Setup,
-    /// Raised to stop this node's loop alone (nodes run as threads of one process, in tests);
-    /// a process's nodes stop on SIGINT and SIGTERM.
+    /// Raised to stop this node's loop alone (nodes run as threads of one process, in tests).
     pub stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    /// The process's SIGINT and SIGTERM stop it too (a node process); not for a node that is a
+    /// thread of a test, whose process-wide signal state other tests touch.
+    pub signals: bool,
 }
 
 /// Phases of the real-time loops on the shared grid of the monotonic clock, in percent of
@@ -134,17 +136,19 @@ impl NodeShell {
             args,
             setup,
             stop: Default::default(),
+            signals: true,
         })
     }
 
     pub fn stopped(&self) -> bool {
-        crate::signals::stopped() || self.stop.load(std::sync::atomic::Ordering::Relaxed)
+        (self.signals && crate::signals::stopped())
+            || self.stop.load(std::sync::atomic::Ordering::Relaxed)
     }
 
     /// What stopped the run, for its summary: the signal, if one came before the run's last
     /// period (`files` has not recorded it).
     pub fn interruption(&self, files: &sim::RunFiles) -> Option<sim::Interruption> {
-        if files.complete() {
+        if files.complete() || !self.signals {
             return None;
         }
         crate::signals::received().map(|sig| files.interruption(sig))

@@ -32,6 +32,7 @@ pub fn shell(out: &Path, stop: &Arc<AtomicBool>, impair: &[&str], duration_s: f6
         },
         setup: scenario::Setup::load_with_overrides(&scenario, &overrides).unwrap(),
         stop: stop.clone(),
+        signals: false,
     }
 }
 
