@@ -77,7 +77,6 @@ impl<B: Transport> Bridge<'_, B> {
 
 #[cfg(test)]
 mod tests {
-    use crate::node::NodeShell;
     use crate::test_nodes::{controllers, shell, sim_recording};
     use std::sync::atomic::{AtomicBool, Ordering};
     use std::sync::{Arc, Barrier};
@@ -127,16 +126,17 @@ mod tests {
                 .unwrap()
         };
         let (bridge_addr, hardware_addr) = (free(), free());
-        let with_addrs = |mut s: NodeShell| {
-            s.setup.file.bridge.bridge_addr = bridge_addr;
-            s.setup.file.bridge.hardware_addr = hardware_addr;
-            s
-        };
         let a = sim_recording(&shell(&sim_out, &stop, &[], 1.2), &sim_out);
         let robot = {
-            let s = with_addrs(shell(&run_out, &robot_stop, &[], 1.2));
+            let s = shell(&run_out, &robot_stop, &[], 1.2);
+            let cfg = bridge::BridgeConfig {
+                bridge_addr,
+                hardware_addr,
+                ..*s.setup.bridge()
+            };
             std::thread::spawn(move || {
-                let mut link = crate::emulator_runner::robot_link(&s.setup, true).unwrap();
+                let t_m_s = s.setup.t_m_s();
+                let mut link = crate::emulator_runner::robot_link(&cfg, t_m_s, true).unwrap();
                 let mut emu = crate::emulator_runner::robot(&s.setup);
                 crate::emulator_lockstep::lockstep_loop(&s, &mut link, &mut emu).unwrap();
             })
@@ -145,8 +145,13 @@ mod tests {
         let start = Arc::new(Barrier::new(4));
         let nodes = controllers(|| shell(&run_out, &stop, &[], 1.2), &bus, &start);
         start.wait();
-        let b = with_addrs(shell(&run_out, &stop, &[], 1.2));
-        crate::bridge_runner::run_bridge(&b, b.setup.file.bridge, bus).unwrap();
+        let b = shell(&run_out, &stop, &[], 1.2);
+        let cfg = bridge::BridgeConfig {
+            bridge_addr,
+            hardware_addr,
+            ..*b.setup.bridge()
+        };
+        crate::bridge_runner::run_bridge(&b, cfg, bus).unwrap();
         stop.store(true, Ordering::Relaxed);
         robot_stop.store(true, Ordering::Relaxed);
         for n in nodes {

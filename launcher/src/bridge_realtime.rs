@@ -57,7 +57,7 @@ impl<B: Transport> Bridge<'_, B> {
         first_header: wire::Header,
     ) -> Result<Ending> {
         let (setup, cfg) = (self.setup, self.cfg);
-        let period = (setup.file.t_m_s * 1e9) as u64;
+        let period = (setup.t_m_s() * 1e9) as u64;
         let period_start = deadline::aligned_start(period, 0);
         let mut r = Realtime {
             period,
@@ -80,8 +80,8 @@ impl<B: Transport> Bridge<'_, B> {
             too_long: 0,
             predictor: (cfg.prediction == bridge::Prediction::Model).then(|| {
                 bridge::Predictor::new(
-                    setup.model.clone(),
-                    setup.file.t_m_s,
+                    setup.model().clone(),
+                    setup.t_m_s(),
                     u64::from(cfg.max_prediction_periods),
                 )
             }),

@@ -45,6 +45,6 @@ impl<'a> Recording<'a> {
         self.files.add(&tick)?;
         self.last = Some(state.tick);
         self.trip = guard(self.setup, &tick);
-        Ok(self.trip.is_some() || state.tick + 1 >= self.setup.ticks)
+        Ok(self.trip.is_some() || state.tick + 1 >= self.setup.ticks())
     }
 }

@@ -38,7 +38,7 @@ impl<B: Transport> Bridge<'_, B> {
                 Ending::Failed(e) => Some(sim::Failure {
                     node: "hardware".into(),
                     reason: e.to_string(),
-                    t_s: Some(k as f64 * setup.file.t_m_s),
+                    t_s: Some(k as f64 * setup.t_m_s()),
                     status: None,
                 }),
                 _ => None,

@@ -216,7 +216,7 @@ pub fn bridge_main() -> Result<()> {
     let shell = NodeShell::start_with("bridge", args.node)?;
     let span = tracing::info_span!("node", node = "bridge");
     let _g = span.enter();
-    let mut cfg = shell.setup.file.bridge;
+    let mut cfg = *shell.setup.bridge();
     if let Some(robot) = args.robot {
         if robot == cfg.bridge_addr {
             bail!("--robot {robot} is the bridge's own address (`[bridge] bridge_addr`)");
@@ -288,7 +288,7 @@ impl<'a, B: Transport> Bridge<'a, B> {
             Kind::State,
             // Lock-step has its delays in `[channels]`, on virtual time.
             if lockstep { 0 } else { cfg.link_delay_ns() },
-            cfg.in_flight(setup.file.t_m_s),
+            cfg.in_flight(setup.t_m_s()),
         )
         .with_context(|| format!("binding the bridge address {}", cfg.bridge_addr))?;
         Ok(Bridge {
@@ -301,8 +301,8 @@ impl<'a, B: Transport> Bridge<'a, B> {
             link,
             rec: Recording::create(shell)?,
             stats: LoopStats::new("bridge")?,
-            limits: bridge::Limits::of_model(&setup.model, &setup.file.watchdog.safe_state),
-            phase: bridge::RobotPhase::new((setup.file.t_m_s * 1e9) as u64),
+            limits: bridge::Limits::of_model(&setup.model(), &setup.watchdog().safe_state),
+            phase: bridge::RobotPhase::new((setup.t_m_s() * 1e9) as u64),
             pc_every_period: setup.pc_every_period(),
             last_tick: 0,
             prediction: None,
@@ -315,7 +315,7 @@ impl<'a, B: Transport> Bridge<'a, B> {
     fn check_start(&self, first: &wire::StateMsg) -> Result<()> {
         let setup = self.setup;
         let joint_names: Vec<String> = setup
-            .model
+            .model()
             .bodies
             .iter()
             .skip(1)

@@ -89,7 +89,7 @@ pub(crate) fn realtime_loop(
         skipped: 0,
         stop_logged: false,
     };
-    let timeout = shell.setup.file.bridge.command_timeout_periods;
+    let timeout = shell.setup.bridge().command_timeout_periods;
     let mut grace = Grace::default();
     while !grace.over(shell) {
         n += 1;

@@ -52,7 +52,7 @@ pub fn emulator_main() -> Result<()> {
     let _g = span.enter();
     let setup = &shell.setup;
     let lockstep = shell.args.mode == Mode::Lockstep;
-    let mut link = robot_link(setup, lockstep)?;
+    let mut link = robot_link(setup.bridge(), setup.t_m_s(), lockstep)?;
     let mut emu = robot(setup);
     match args.rt_priority {
         Some(p) => {
@@ -72,7 +72,7 @@ pub fn emulator_main() -> Result<()> {
         return crate::emulator_lockstep::lockstep_loop(&shell, &mut link, &mut emu);
     }
     let clock = crate::emulator_realtime::RobotClock::new(
-        setup.file.t_m_s,
+        setup.t_m_s(),
         args.phase,
         args.drift_ppm,
         args.report_first,
@@ -80,16 +80,19 @@ pub fn emulator_main() -> Result<()> {
     crate::emulator_realtime::realtime_loop(&shell, clock, &mut link, &mut emu)
 }
 
-/// The robot's end of the link, at the scenario's `[bridge] hardware_addr` (lock-step has its
-/// delays in `[channels]`, on virtual time, so none on the link).
-pub(crate) fn robot_link(setup: &scenario::Setup, lockstep: bool) -> Result<bridge::Link> {
-    let cfg = setup.file.bridge;
+/// The robot's end of the link, at `cfg`'s `hardware_addr`, for a period `t_m_s` (lock-step
+/// has its delays in `[channels]`, on virtual time, so none on the link).
+pub(crate) fn robot_link(
+    cfg: &bridge::BridgeConfig,
+    t_m_s: f64,
+    lockstep: bool,
+) -> Result<bridge::Link> {
     bridge::Link::bind(
         cfg.hardware_addr,
         cfg.bridge_addr,
         Kind::Command,
         if lockstep { 0 } else { cfg.link_delay_ns() },
-        cfg.in_flight(setup.file.t_m_s),
+        cfg.in_flight(t_m_s),
     )
     .with_context(|| format!("binding the hardware address {}", cfg.hardware_addr))
 }
@@ -120,8 +123,8 @@ fn check(args: &EmulatorArgs) -> Result<()> {
 /// the model the controllers and the bridge's predictor use (`emulator_mass_scale`); its safe
 /// state has the scenario's `[watchdog.safe_state]` gains.
 pub(crate) fn robot(setup: &scenario::Setup) -> Emulator {
-    let cfg = setup.file.bridge;
-    let mut robot = setup.model.clone();
+    let cfg = setup.bridge();
+    let mut robot = setup.model().clone();
     if cfg.emulator_mass_scale != 1.0 {
         for body in robot.bodies.iter_mut().skip(1) {
             body.inertia.scale(cfg.emulator_mass_scale);
@@ -133,9 +136,9 @@ pub(crate) fn robot(setup: &scenario::Setup) -> Emulator {
     }
     Emulator::new(
         robot,
-        setup.initial.clone(),
-        setup.file.t_m_s,
-        setup.file.watchdog.safe_state,
+        setup.initial().clone(),
+        setup.t_m_s(),
+        setup.watchdog().safe_state,
         cfg.command_timeout_periods,
     )
 }

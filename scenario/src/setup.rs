@@ -20,22 +20,21 @@ use std::path::{Path, PathBuf};
 
 /// A scenario checked in full, with its robot loaded and its set-points computed.
 ///
-/// Read it through the accessors ([`Setup::t_m_s`], [`Setup::model`], ...). The fields are
-/// still public for the bridge's and the emulator's runners in `launcher`, which read them
-/// directly; once those use the accessors too, the fields become private.
+/// Read it through the accessors ([`Setup::t_m_s`], [`Setup::model`], ...): the fields are the
+/// scenario crate's, so that a `Setup` is always one that passed every check.
 #[derive(Clone, Debug)]
 pub struct Setup {
-    pub file: ScenarioFile,
+    pub(crate) file: ScenarioFile,
     /// The scenario file (for messages and for resolving `robot`).
-    pub path: PathBuf,
-    pub model: Model,
+    pub(crate) path: PathBuf,
+    pub(crate) model: Model,
     /// `n = T_b / T_m`.
-    pub ratio: u32,
+    pub(crate) ratio: u32,
     /// Number of fast periods to run.
-    pub ticks: u64,
-    pub initial: PlantState,
-    pub base_desired: (Vector3<f64>, UnitQuaternion<f64>),
-    pub ee_desired: (Vector3<f64>, UnitQuaternion<f64>),
+    pub(crate) ticks: u64,
+    pub(crate) initial: PlantState,
+    pub(crate) base_desired: (Vector3<f64>, UnitQuaternion<f64>),
+    pub(crate) ee_desired: (Vector3<f64>, UnitQuaternion<f64>),
     /// The controllers as configured, built once here so that building them is the check.
     arm: ArmController,
     base: BaseController,
