@@ -301,7 +301,7 @@ impl<'a, B: Transport> Bridge<'a, B> {
             link,
             rec: Recording::create(shell)?,
             stats: LoopStats::new("bridge")?,
-            limits: bridge::Limits::of_model(&setup.model(), &setup.watchdog().safe_state),
+            limits: bridge::Limits::of_model(setup.model(), &setup.watchdog().safe_state),
             phase: bridge::RobotPhase::new((setup.t_m_s() * 1e9) as u64),
             pc_every_period: setup.pc_every_period(),
             last_tick: 0,
