@@ -39,33 +39,7 @@ where
             path: path.to_path_buf(),
         });
     }
-    let header: Vec<&str> = line
-        .trim_start_matches('\u{feff}')
-        .trim_end_matches(['\r', '\n'])
-        .split(',')
-        .map(str::trim)
-        .collect();
-
-    let header_len = header.len();
-    // slot_of_field[i] = position in `columns` of header field i, if requested.
-    let mut field_of_slot = Vec::with_capacity(columns.len());
-    for &name in columns {
-        let idx =
-            header
-                .iter()
-                .position(|&h| h == name)
-                .ok_or_else(|| ReportError::MissingColumn {
-                    path: path.to_path_buf(),
-                    column: name.to_string(),
-                })?;
-        field_of_slot.push(idx);
-    }
-    let n_fields_needed = field_of_slot.iter().map(|&i| i + 1).max().unwrap_or(0);
-    let mut slot_of_field: Vec<Option<usize>> = vec![None; n_fields_needed];
-    for (slot, &field) in field_of_slot.iter().enumerate() {
-        slot_of_field[field] = Some(slot);
-    }
-
+    let (header_len, slot_of_field) = header_slots(path, &line, columns)?;
     let mut values = vec![f64::NAN; columns.len()];
     let mut line_no: u64 = 1;
     let mut rows: u64 = 0;
@@ -92,18 +66,79 @@ where
                 unterminated,
             });
         }
-        // One pass over the line: commas are ASCII, so every byte index found
-        // is a char boundary; only requested fields are parsed.
+        let row = Row {
+            path,
+            text,
+            line: line_no,
+            columns,
+        };
+        row.parse(&slot_of_field, &mut values)?;
+        on_row(&values);
+        rows += 1;
+    }
+    Ok(rows)
+}
+
+/// The header's field count, and for each header field up to the last one requested, the
+/// position in `columns` it fills (`None`: not requested).
+fn header_slots(
+    path: &Path,
+    line: &str,
+    columns: &[&str],
+) -> Result<(usize, Vec<Option<usize>>), ReportError> {
+    let header: Vec<&str> = line
+        .trim_start_matches('\u{feff}')
+        .trim_end_matches(['\r', '\n'])
+        .split(',')
+        .map(str::trim)
+        .collect();
+    let mut field_of_slot = Vec::with_capacity(columns.len());
+    for &name in columns {
+        let idx =
+            header
+                .iter()
+                .position(|&h| h == name)
+                .ok_or_else(|| ReportError::MissingColumn {
+                    path: path.to_path_buf(),
+                    column: name.to_string(),
+                })?;
+        field_of_slot.push(idx);
+    }
+    let n_fields_needed = field_of_slot.iter().map(|&i| i + 1).max().unwrap_or(0);
+    let mut slot_of_field: Vec<Option<usize>> = vec![None; n_fields_needed];
+    for (slot, &field) in field_of_slot.iter().enumerate() {
+        slot_of_field[field] = Some(slot);
+    }
+    Ok((header.len(), slot_of_field))
+}
+
+/// One data line of the file, for its errors.
+struct Row<'a> {
+    path: &'a Path,
+    text: &'a str,
+    line: u64,
+    columns: &'a [&'a str],
+}
+
+impl Row<'_> {
+    /// Parses the requested fields into `values`. One pass over the line: commas are ASCII, so
+    /// every byte index found is a char boundary; only requested fields are parsed.
+    fn parse(
+        &self,
+        slot_of_field: &[Option<usize>],
+        values: &mut [f64],
+    ) -> Result<(), ReportError> {
+        let (text, needed) = (self.text, slot_of_field.len());
         let mut field = 0;
         let mut start = 0;
-        while field < n_fields_needed {
+        while field < needed {
             let end = find_comma(&text.as_bytes()[start..]).map_or(text.len(), |off| start + off);
             if let Some(slot) = slot_of_field[field] {
                 let raw = text[start..end].trim();
                 values[slot] = raw.parse::<f64>().map_err(|_| ReportError::BadNumber {
-                    path: path.to_path_buf(),
-                    line: line_no,
-                    column: columns[slot].to_string(),
+                    path: self.path.to_path_buf(),
+                    line: self.line,
+                    column: self.columns[slot].to_string(),
                     value: raw.to_string(),
                 })?;
             }
@@ -113,22 +148,20 @@ where
             }
             start = end + 1;
         }
-        if field < n_fields_needed {
+        if field < needed {
             let column = slot_of_field[field..]
                 .iter()
                 .flatten()
                 .next()
-                .map_or_else(String::new, |&slot| columns[slot].to_string());
+                .map_or_else(String::new, |&slot| self.columns[slot].to_string());
             return Err(ReportError::ShortRow {
-                path: path.to_path_buf(),
-                line: line_no,
+                path: self.path.to_path_buf(),
+                line: self.line,
                 column,
             });
         }
-        on_row(&values);
-        rows += 1;
+        Ok(())
     }
-    Ok(rows)
 }
 
 /// Index of the first `,` in `bytes`, eight bytes at a time (fields are short,
