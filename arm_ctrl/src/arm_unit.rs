@@ -3,7 +3,7 @@
 use crate::{ArmController, ArmInput};
 use messages::{ARM_DOF, ArmCommand, PlantState};
 use model::{Configuration, Data, Model, ee_twist, jacobians};
-use nalgebra::{DVector, Quaternion, Rotation3, UnitQuaternion, Vector3};
+use nalgebra::{DVector, Rotation3, UnitQuaternion, Vector3};
 
 /// Kinematics (eq. 2) and the Cartesian PD with transposed Jacobian (eqs. 7, 15) on one
 /// message. Preallocated: [`ArmUnit::step`] does not allocate.
@@ -18,8 +18,7 @@ pub struct ArmUnit {
 /// Fills a model configuration and generalized velocity from a plant-state message.
 pub fn state_to_model(msg: &PlantState, cfg: &mut Configuration, nu: &mut DVector<f64>) {
     cfg.base_pos = Vector3::from(msg.base_pos);
-    let [w, x, y, z] = msg.base_quat;
-    cfg.base_quat = UnitQuaternion::new_normalize(Quaternion::new(w, x, y, z));
+    cfg.base_quat = control_types::message_quaternion(msg.base_quat);
     cfg.q.copy_from_slice(&msg.q);
     nu.fixed_rows_mut::<3>(0).copy_from_slice(&msg.base_vel);
     nu.fixed_rows_mut::<3>(3).copy_from_slice(&msg.base_omega);

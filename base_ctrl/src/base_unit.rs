@@ -3,7 +3,7 @@
 
 use crate::{BaseController, BaseInput};
 use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
-use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Vector3, Vector6};
 
 /// Eq. (16) on messages, plus eq. (22) as printed when the PC reaches the base at this rate.
 pub struct BaseUnit {
@@ -60,10 +60,9 @@ impl BaseUnit {
     }
 
     fn input(state: &PlantState, arm: &ArmCommand) -> BaseInput {
-        let [w, x, y, z] = state.base_quat;
         BaseInput {
             position: Vector3::from(state.base_pos),
-            orientation: UnitQuaternion::new_normalize(Quaternion::new(w, x, y, z)),
+            orientation: control_types::message_quaternion(state.base_quat),
             twist: Vector6::from(state.base_twist()),
             ee_position: Vector3::from(arm.ee_pos),
             f_m: Vector6::from(arm.f_m),

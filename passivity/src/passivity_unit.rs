@@ -2,7 +2,7 @@
 
 use crate::{BaseSpring, Budget, EnergySampling, PassivityError, PortPassivity, PortSample};
 use messages::{BaseCommand, PcCommand, PlantState};
-use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{UnitQuaternion, Vector3, Vector6};
 
 #[derive(Debug, Clone, Copy)]
 struct Previous {
@@ -44,8 +44,7 @@ impl PassivityUnit {
         base: &BaseCommand,
     ) -> Result<PcCommand, PassivityError> {
         let position = Vector3::from(state.base_pos);
-        let [w, x, y, z] = state.base_quat;
-        let orientation = UnitQuaternion::new_normalize(Quaternion::new(w, x, y, z));
+        let orientation = control_types::message_quaternion(state.base_quat);
         let mut sample = PortSample {
             f_b: Vector6::from(base.f_b),
             xdot_b: Vector6::from(state.base_twist()),

@@ -1,5 +1,5 @@
 use model::{Configuration, Model};
-use nalgebra::{DVector, Quaternion, UnitQuaternion};
+use nalgebra::DVector;
 
 /// The plant's state `(x, nu)`: configuration and generalized velocity
 /// (`[v_b; omega_b; dq]`, world frame, see [`model::conventions`]).
@@ -30,14 +30,7 @@ impl PlantState {
     /// node that knows the robot only by its messages: the bridge, its predictor).
     pub fn set_from_message(&mut self, m: &messages::PlantState) {
         self.cfg.base_pos = m.base_pos.into();
-        let [w, x, y, z] = m.base_quat;
-        let quat = Quaternion::new(w, x, y, z);
-        // Kept bit for bit when it is a unit quaternion (as the plant sends it).
-        self.cfg.base_quat = if (quat.norm_squared() - 1.0).abs() < 1e-12 {
-            UnitQuaternion::new_unchecked(quat)
-        } else {
-            UnitQuaternion::new_normalize(quat)
-        };
+        self.cfg.base_quat = control_types::message_quaternion(m.base_quat);
         self.cfg.q.copy_from_slice(&m.q);
         self.nu
             .fixed_rows_mut::<6>(0)

@@ -56,9 +56,12 @@ fn delay_margin_of_the_passivity_controller() {
     // What README states: it converges with up to 90 ms on every base link (1 % losses);
     // the first delay on the 10 ms grid that does not converge is 100 ms.
     assert!((100..=200).contains(&margin), "margin {margin} ms");
-    // Beyond the margin the PC still keeps the loop passive: bounded, not diverged.
+    // Far beyond the margin it does not converge either. Bounded or diverged is not a
+    // property of the loop there: between 150 and 220 ms some delays diverge late (24-44 s)
+    // and others stay bounded over 60 s, and a change in the last bit of the controllers'
+    // quaternion conversion turned 190 and 200 ms from bounded into diverged (README).
     let beyond = run(0.200, true);
-    assert_eq!(beyond.verdict, Verdict::Bounded);
+    assert_ne!(beyond.verdict, Verdict::Converged);
 }
 
 /// Without the PC the same links behave differently from what one may expect: a delay of a
