@@ -181,7 +181,7 @@ impl<B: Transport> Bridge<'_, B> {
             // impairments and the input watchdog (a safe state is sent at every point: its
             // damping follows the state).
             let taken = self.inputs.take(&cur, woke, &mut self.stats)?;
-            let safe = self.inputs.guard.mask() != 0;
+            let safe = self.inputs.robot.guard.mask() != 0;
             if (taken.held.0.is_some() && taken.fresh) || safe {
                 let dq = r.newest.0.dq;
                 let c = self.send_command(&taken, &dq, r.next);

@@ -36,12 +36,7 @@ impl<'a> Recording<'a> {
         inputs: &PlantInputs<B>,
         taken: &Taken,
     ) -> Result<bool> {
-        let (arm, base, pc) = inputs.raw;
-        let (_, b, p) = &taken.commands;
-        let tick = self
-            .maker
-            .make_from_message_applied(state, arm, base, pc, (b, p))
-            .with_inputs(&inputs.guard, taken.held);
+        let tick = inputs.robot.tick_from_message(&mut self.maker, state, taken);
         self.files.add(&tick)?;
         self.last = Some(state.tick);
         self.trip = guard(self.setup, &tick);

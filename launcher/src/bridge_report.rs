@@ -32,7 +32,7 @@ impl<B: Transport> Bridge<'_, B> {
         // How the run ended, by the same rule as the plant node's (`sim::RunEnd`).
         let end = sim::RunEnd {
             interrupted: shell.interruption(&rec.files),
-            failure: inputs.failure().or_else(|| match &ending {
+            failure: inputs.robot.failure().or_else(|| match &ending {
                 // The bridge's own failures are the robot's side: silent, refused at the
                 // start, out of the predictor's range.
                 Ending::Failed(e) => Some(sim::Failure {
@@ -45,7 +45,7 @@ impl<B: Transport> Bridge<'_, B> {
             }),
             trip: rec.trip,
         };
-        let mut report = inputs.report();
+        let mut report = inputs.robot.report();
         report["link"] = link.clone();
         if let Some(p) = prediction {
             report["prediction"] = p;

@@ -122,8 +122,8 @@ impl<B: Transport> Bridge<'_, B> {
         dq: &[f64; 7],
         stamp_ns: u64,
     ) -> CommandMsg {
-        let (a, b, p) = taken.commands;
-        let mut c = CommandMsg::from_bus(&a, &b, &p, self.pc_every_period);
+        let sim::Commands { arm, base, pc } = &taken.commands;
+        let mut c = CommandMsg::from_bus(arm, base, pc, self.pc_every_period);
         self.limits.apply(&mut c, dq);
         self.link.send(Payload::Command(c), stamp_ns);
         c
@@ -263,7 +263,7 @@ pub fn run_bridge<B: Transport>(
     // A controller's death ends the run through the launcher's SIGTERM: say so to the robot.
     let dead = b
         .inputs
-        .guard
+        .robot
         .events()
         .any(|e| e.reason == plant::SafeReason::Dead);
     let reason = match &ending {

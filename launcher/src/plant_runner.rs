@@ -71,15 +71,8 @@ impl<B: Transport> PlantLoop<'_, B> {
     /// unless the divergence guard tripped (then the recording ends with the offending
     /// period). True if the run goes on.
     fn close_period(&mut self, state: PlantState, taken: &Taken) -> Result<bool> {
-        let (arm, base, pc) = self.inputs.raw;
-        let (a, b, p) = taken.commands;
-        self.plant.set_arm(&a);
-        self.plant.set_base(&b);
-        self.plant.set_pc(&p);
-        let tick = self
-            .maker
-            .make(&self.plant, state, arm, base, pc)
-            .with_inputs(&self.inputs.guard, taken.held);
+        let robot = &self.inputs.robot;
+        let tick = robot.tick(&mut self.maker, &mut self.plant, state, taken);
         self.files.add(&tick)?;
         self.k += 1;
         self.trip = guard(&self.shell.setup, &tick);
@@ -212,10 +205,10 @@ impl<B: Transport> PlantLoop<'_, B> {
         // period.
         let end = sim::RunEnd {
             interrupted: self.shell.interruption(&self.files),
-            failure: self.inputs.failure(),
+            failure: self.inputs.robot.failure(),
             trip: self.trip.take(),
         };
-        let report = self.inputs.report();
+        let report = self.inputs.robot.report();
         self.files
             .finish(&self.shell.setup, end, wall, Some(("inputs", report)))
             .with_context(|| {

@@ -5,7 +5,7 @@
 //! base once a damper replaced the base command; resuming the controllers from that point
 //! would start from a wrong account.
 
-use crate::{PlantUnit, SafeState};
+use crate::SafeState;
 use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
 use serde::Serialize;
 
@@ -135,19 +135,6 @@ impl InputGuard {
         } else {
             (arm, base.unwrap_or_default(), pc.unwrap_or_default())
         }
-    }
-
-    /// Gives the plant [`InputGuard::commands`].
-    pub fn apply(
-        &self,
-        plant: &mut PlantUnit,
-        s: &PlantState,
-        held: (Option<ArmCommand>, Option<BaseCommand>, Option<PcCommand>),
-    ) {
-        let (arm, base, pc) = self.commands(s, held);
-        plant.set_arm(&arm);
-        plant.set_base(&base);
-        plant.set_pc(&pc);
     }
 }
 

@@ -6,7 +6,7 @@
 //! periods), and receivers hold the last message delivered. The unit functions are those the
 //! node processes call, so the lock-step processes record the same numbers, bit for bit.
 
-use crate::{GuardTrip, Outcome, Tick, TickMaker, guard, plant_inputs};
+use crate::{GuardTrip, Outcome, RobotSide, Tick, TickMaker, guard};
 use arm_ctrl::ArmUnit;
 use base_ctrl::BaseUnit;
 use impairment::{Clock, ImpairedChannel};
@@ -15,8 +15,8 @@ use passivity::{PassivityError, PassivityUnit};
 use scenario::{Channel, Setup};
 use schedule::NodeId;
 
-/// The three controllers, their input channels, and what each last produced (what the
-/// recording shows as its output).
+/// The three controllers and their input channels (their outputs to the robot go into the
+/// robot side's channels).
 struct Controllers {
     arm: ArmUnit,
     base: BaseUnit,
@@ -24,22 +24,13 @@ struct Controllers {
     state_to_arm: ImpairedChannel<PlantState>,
     state_to_base: ImpairedChannel<PlantState>,
     state_to_pc: ImpairedChannel<PlantState>,
-    arm_to_plant: ImpairedChannel<ArmCommand>,
     arm_to_base: ImpairedChannel<ArmCommand>,
-    base_to_plant: ImpairedChannel<BaseCommand>,
     base_to_pc: ImpairedChannel<BaseCommand>,
-    pc_to_plant: ImpairedChannel<PcCommand>,
     pc_to_base: ImpairedChannel<PcCommand>,
-    arm_out: ArmCommand,
-    base_out: BaseCommand,
-    pc_out: PcCommand,
 }
 
 impl Controllers {
-    fn new(setup: &Setup) -> Self {
-        let clock = Clock::Virtual {
-            t_m_s: setup.t_m_s(),
-        };
+    fn new(setup: &Setup, clock: Clock) -> Self {
         Self {
             arm: setup.arm_unit(),
             base: setup.base_unit(),
@@ -47,15 +38,9 @@ impl Controllers {
             state_to_arm: setup.channel(Channel::StateToArm, clock),
             state_to_base: setup.channel(Channel::StateToBase, clock),
             state_to_pc: setup.channel(Channel::StateToPassivity, clock),
-            arm_to_plant: setup.channel(Channel::ArmToPlant, clock),
             arm_to_base: setup.channel(Channel::ArmToBase, clock),
-            base_to_plant: setup.channel(Channel::BaseToPlant, clock),
             base_to_pc: setup.channel(Channel::BaseToPassivity, clock),
-            pc_to_plant: setup.channel(Channel::PcToPlant, clock),
             pc_to_base: setup.channel(Channel::PcToBase, clock),
-            arm_out: ArmCommand::default(),
-            base_out: BaseCommand::default(),
-            pc_out: PcCommand::default(),
         }
     }
 
@@ -67,14 +52,20 @@ impl Controllers {
 
     /// One controller's turn in period `k`: it takes its inputs every period (receivers hold)
     /// and computes where `due`. The observer's error, if it had one, is returned.
-    fn turn(&mut self, unit: NodeId, k: u64, due: bool) -> Option<PassivityError> {
+    fn turn(
+        &mut self,
+        robot: &mut RobotSide,
+        unit: NodeId,
+        k: u64,
+        due: bool,
+    ) -> Option<PassivityError> {
         match unit {
             NodeId::Arm => {
                 if let Some(s) = self.state_to_arm.poll(k).filter(|_| due) {
-                    self.arm_out = self.arm.step(&s);
-                    self.arm_out.tick = k;
-                    self.arm_to_plant.offer(self.arm_out);
-                    self.arm_to_base.offer(self.arm_out);
+                    let mut out = self.arm.step(&s);
+                    out.tick = k;
+                    robot.offer_arm(out);
+                    self.arm_to_base.offer(out);
                 }
             }
             NodeId::Base => {
@@ -84,10 +75,10 @@ impl Controllers {
                 if due && let Some(s) = self.state_to_base.held() {
                     let a = self.arm_to_base.held().unwrap_or_default();
                     let pc = self.pc_to_base.held().unwrap_or_default();
-                    self.base_out = self.base.step(k, &s, &a, &pc);
-                    self.base_out.tick = k;
-                    self.base_to_plant.offer(self.base_out);
-                    self.base_to_pc.offer(self.base_out);
+                    let mut out = self.base.step(k, &s, &a, &pc);
+                    out.tick = k;
+                    robot.offer_base(out);
+                    self.base_to_pc.offer(out);
                 }
             }
             NodeId::Passivity => {
@@ -95,11 +86,10 @@ impl Controllers {
                 let s = self.state_to_pc.poll(k).filter(|_| due)?;
                 let base = self.base_to_pc.held().unwrap_or_default();
                 match self.passivity.step(&s, &base) {
-                    Ok(out) => {
-                        self.pc_out = out;
-                        self.pc_out.tick = k;
-                        self.pc_to_plant.offer(self.pc_out);
-                        self.pc_to_base.offer(self.pc_out);
+                    Ok(mut out) => {
+                        out.tick = k;
+                        robot.offer_pc(out);
+                        self.pc_to_base.offer(out);
                     }
                     Err(e) => return Some(e),
                 }
@@ -109,21 +99,20 @@ impl Controllers {
         None
     }
 
-    fn channels(&self) -> Vec<(&'static str, impairment::ChannelCounts)> {
-        [
+    /// What every channel did, by name: the controllers' inputs, then the robot's.
+    fn channels(&self, robot: &RobotSide) -> Vec<(&'static str, impairment::ChannelCounts)> {
+        let mine = [
             (Channel::StateToArm, self.state_to_arm.counts),
             (Channel::StateToBase, self.state_to_base.counts),
             (Channel::StateToPassivity, self.state_to_pc.counts),
-            (Channel::ArmToPlant, self.arm_to_plant.counts),
             (Channel::ArmToBase, self.arm_to_base.counts),
-            (Channel::BaseToPlant, self.base_to_plant.counts),
             (Channel::BaseToPassivity, self.base_to_pc.counts),
-            (Channel::PcToPlant, self.pc_to_plant.counts),
             (Channel::PcToBase, self.pc_to_base.counts),
-        ]
-        .map(|(c, n)| (c.name(), n))
-        .into_iter()
-        .collect()
+        ];
+        mine.map(|(c, n)| (c.name(), n))
+            .into_iter()
+            .chain(robot.channels())
+            .collect()
     }
 }
 
@@ -141,10 +130,13 @@ pub fn run_until<E>(
     mut sink: impl FnMut(&Tick) -> Result<(), E>,
 ) -> Result<Outcome, E> {
     let schedule = setup.schedule();
+    let clock = Clock::Virtual {
+        t_m_s: setup.t_m_s(),
+    };
     let mut plant = setup.plant_unit();
-    let mut c = Controllers::new(setup);
+    let mut c = Controllers::new(setup, clock);
+    let mut robot = RobotSide::new(setup, clock);
     let mut maker = TickMaker::new(setup);
-    let mut inputs = setup.input_guard();
     let mut trip = None;
     let mut k = 0;
     let mut interrupted = false;
@@ -159,21 +151,10 @@ pub fn run_until<E>(
         let plan = schedule.plan(k);
         let mut pc_error = None;
         for unit in schedule.controllers() {
-            pc_error = pc_error.or(c.turn(unit, k, plan.computes(unit)));
+            pc_error = pc_error.or(c.turn(&mut robot, unit, k, plan.computes(unit)));
         }
-        let (held, _) = plant_inputs(
-            k,
-            k,
-            &mut inputs,
-            &mut c.arm_to_plant,
-            &mut c.base_to_plant,
-            &mut c.pc_to_plant,
-        );
-        inputs.check(&state, 0);
-        inputs.apply(&mut plant, &state, held);
-        let tick = maker
-            .make(&plant, state, c.arm_out, c.base_out, c.pc_out)
-            .with_inputs(&inputs, held);
+        let taken = robot.take(&state, k, 0);
+        let tick = robot.tick(&mut maker, &mut plant, state, &taken);
         sink(&tick)?;
         trip = guard(setup, &tick).or_else(|| {
             pc_error.map(|e| GuardTrip {
@@ -194,7 +175,7 @@ pub fn run_until<E>(
         ticks: k,
         trip,
         interrupted,
-        safe_events: inputs.events().copied().collect(),
-        channels: c.channels(),
+        safe_events: robot.events().copied().collect(),
+        channels: c.channels(&robot),
     })
 }

@@ -19,6 +19,7 @@ mod mcap_recorder;
 mod mcap_thread;
 mod pose_errors;
 mod recorder;
+mod robot_side;
 mod run_end;
 mod run_files;
 mod schedule;
@@ -30,6 +31,7 @@ pub use mcap_recorder::{McapRecordError, McapRecorder, mcap_topics};
 pub use mcap_thread::McapThread;
 pub use pose_errors::{PoseErrors, pose_errors};
 pub use recorder::{CSV_HEADER, CsvRecorder};
+pub use robot_side::{Commands, RobotSide, Taken};
 pub use run_end::{
     Failure, Interruption, RunEnd, exit_status, input_node, signal_name, signal_number,
 };
