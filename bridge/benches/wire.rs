@@ -80,7 +80,7 @@ fn bench(c: &mut Criterion) {
     )
     .unwrap();
     let mut measured =
-        plant::PlantUnit::new(model.clone(), plant::PlantState::rest(&model), 1e-3, true).message();
+        plant::PlantUnit::new(model.clone(), plant::RobotState::rest(&model), 1e-3, true).message();
     measured.q = [0.0, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0];
     let mut pred = bridge::Predictor::new(model, 1e-3, 50);
     let tau = CommandMsg {

@@ -31,7 +31,7 @@ impl Emulator {
     /// a command acts over the period it arrives in (the hardware adds it to the base wrench).
     pub fn new(
         model: model::Model,
-        initial: plant::PlantState,
+        initial: plant::RobotState,
         t_m: f64,
         safe: SafeState,
         command_timeout_periods: u32,

@@ -115,7 +115,7 @@ impl Predictor {
     /// A predictor with the robot's `model`, period `t_m` (s), rolling at most `max_steps`
     /// periods. Allocates here, never afterwards.
     pub fn new(model: model::Model, t_m: f64, max_steps: u64) -> Self {
-        let initial = plant::PlantState::rest(&model);
+        let initial = plant::RobotState::rest(&model);
         // Every send point of every period of the longest round trip, with room to spare.
         let cap = (max_steps as usize + 4) * crate::SEND_PHASES.len() + 16;
         Self {
@@ -299,14 +299,14 @@ mod tests {
     use crate::Emulator;
     use std::collections::VecDeque;
 
-    fn robot() -> (model::Model, plant::PlantState) {
+    fn robot() -> (model::Model, plant::RobotState) {
         let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/satellite_lwr.urdf");
         let model = model::Model::from_urdf_file(
             urdf,
             &model::ModelOptions::accepting(&[model::PAPER_LINK_4]),
         )
         .unwrap();
-        let mut s = plant::PlantState::rest(&model);
+        let mut s = plant::RobotState::rest(&model);
         s.cfg
             .q
             .copy_from_slice(&[0.0, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0]);

@@ -6,7 +6,7 @@
 use bridge::wire::{STATUS_SAFE, STATUS_STOPPED, STATUS_WAITING};
 use bridge::{CommandMsg, Emulator, LinkHealth, StopMsg, StopReason};
 use model::{Model, ModelOptions};
-use plant::{PlantState, SafeState};
+use plant::{RobotState, SafeState};
 
 const TIMEOUT: u32 = 5;
 
@@ -22,7 +22,7 @@ fn emulator() -> Emulator {
         ..ModelOptions::accepting(&[model::PAPER_LINK_4])
     };
     let model = Model::from_urdf_file(std::path::Path::new(urdf), &options).unwrap();
-    let initial = PlantState::rest(&model);
+    let initial = RobotState::rest(&model);
     Emulator::new(model, initial, 1e-3, safe(), TIMEOUT)
 }
 

@@ -20,14 +20,14 @@ const TRANSIT: u64 = 40_000;
 /// The robot's clock at power-up (its own epoch).
 const EPOCH: u64 = 7_000_000_000;
 
-fn robot() -> (model::Model, plant::PlantState) {
+fn robot() -> (model::Model, plant::RobotState) {
     let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/satellite_lwr.urdf");
     let model = model::Model::from_urdf_file(
         urdf,
         &model::ModelOptions::accepting(&[model::PAPER_LINK_4]),
     )
     .unwrap();
-    let mut s = plant::PlantState::rest(&model);
+    let mut s = plant::RobotState::rest(&model);
     s.cfg
         .q
         .copy_from_slice(&[0.0, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0]);

@@ -36,7 +36,9 @@ impl<'a> Recording<'a> {
         inputs: &PlantInputs<B>,
         taken: &Taken,
     ) -> Result<bool> {
-        let tick = inputs.robot.tick_from_message(&mut self.maker, state, taken);
+        let tick = inputs
+            .robot
+            .tick_from_message(&mut self.maker, state, taken);
         self.files.add(&tick)?;
         self.last = Some(state.tick);
         self.trip = guard(self.setup, &tick);

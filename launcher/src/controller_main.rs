@@ -29,3 +29,22 @@ pub fn controller_main<P: ControllerPorts>(
     println!("timing {}", node.report(&stats));
     Ok(())
 }
+
+/// The arm controller node's `main` (eqs. 2, 7, 15), instantiated here once for the iceoryx2
+/// bus rather than in each binary.
+pub fn arm_main() -> Result<()> {
+    controller_main(NodeId::Arm, crate::arm_ports::ArmPorts::<Bus>::open)
+}
+
+/// The base controller node's `main` (eq. 16).
+pub fn base_main() -> Result<()> {
+    controller_main(NodeId::Base, crate::base_ports::BasePorts::<Bus>::open)
+}
+
+/// The passivity observer and controller node's `main` (eqs. 19-21).
+pub fn passivity_main() -> Result<()> {
+    controller_main(
+        NodeId::Passivity,
+        crate::observer_ports::ObserverPorts::<Bus>::open,
+    )
+}

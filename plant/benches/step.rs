@@ -3,7 +3,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use model::{Data, Model, ModelOptions};
 use nalgebra::{DVector, UnitQuaternion};
-use plant::{PlantState, Rk4};
+use plant::{Rk4, RobotState};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
@@ -13,7 +13,7 @@ fn bench(c: &mut Criterion) {
         .expect("robot loads");
     let mut data = Data::new(&model);
     let mut rk = Rk4::new(&model);
-    let mut s = PlantState::rest(&model);
+    let mut s = RobotState::rest(&model);
     s.cfg.base_quat = UnitQuaternion::from_euler_angles(0.3, -0.2, 0.5);
     s.cfg.q = DVector::from_column_slice(&[0.1, 0.6, -0.2, -1.1, 0.3, 0.7, -0.4]);
     s.nu = DVector::from_fn(model.nv(), |i, _| 0.01 * (i as f64 - 6.0));

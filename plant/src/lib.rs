@@ -1,6 +1,6 @@
 //! The plant: the satellite and its arm integrated in time.
 //!
-//! [`PlantState`] holds configuration and generalized velocity in the conventions of
+//! [`RobotState`] holds configuration and generalized velocity in the conventions of
 //! [`model::conventions`]; [`Rk4`] advances it by one fixed step with the generalized force held
 //! constant over the step (the zero-order hold of every command the plant receives).
 
@@ -18,4 +18,4 @@ pub use input_guard::{Input, InputGuard, SafeEvent, SafeReason};
 pub use plant_unit::PlantUnit;
 pub use rk4::Rk4;
 pub use safe_state::{InvalidSafeState, SafeState};
-pub use state::PlantState;
+pub use state::RobotState;

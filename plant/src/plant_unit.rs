@@ -1,7 +1,7 @@
 //! The plant as its node runs it: hold the last command of each input, integrate one `T_m`,
 //! publish the state.
 
-use crate::{PlantState as State, Rk4};
+use crate::{Rk4, RobotState as State};
 use messages::{ARM_DOF, ArmCommand, BaseCommand, PcCommand, PlantState};
 use model::{Data, Model};
 use nalgebra::DVector;

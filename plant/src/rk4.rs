@@ -7,7 +7,7 @@
 //! SO(3)). Everything else (base position, joint angles, velocities) is a plain vector. This is
 //! RKMK4: fourth order on SO(3) x R^n. The quaternion is renormalised after every step.
 
-use crate::PlantState;
+use crate::RobotState;
 use model::{Configuration, Data, Model, aba};
 use nalgebra::{DVector, UnitQuaternion, Vector3, Vector6};
 
@@ -63,7 +63,7 @@ impl Rk4 {
         &mut self,
         model: &Model,
         data: &mut Data,
-        state: &mut PlantState,
+        state: &mut RobotState,
         force: &DVector<f64>,
         dt: f64,
     ) {

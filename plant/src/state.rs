@@ -4,12 +4,12 @@ use nalgebra::DVector;
 /// The plant's state `(x, nu)`: configuration and generalized velocity
 /// (`[v_b; omega_b; dq]`, world frame, see [`model::conventions`]).
 #[derive(Clone, Debug, PartialEq)]
-pub struct PlantState {
+pub struct RobotState {
     pub cfg: Configuration,
     pub nu: DVector<f64>,
 }
 
-impl PlantState {
+impl RobotState {
     /// At rest in the neutral configuration.
     pub fn rest(model: &Model) -> Self {
         Self {
@@ -19,7 +19,7 @@ impl PlantState {
     }
 
     /// Copies `other` into `self` without allocating.
-    pub fn copy_from(&mut self, other: &PlantState) {
+    pub fn copy_from(&mut self, other: &RobotState) {
         self.cfg.base_pos = other.cfg.base_pos;
         self.cfg.base_quat = other.cfg.base_quat;
         self.cfg.q.copy_from(&other.cfg.q);

@@ -3,7 +3,7 @@
 
 use model::{Data, Model, ModelOptions, kinetic_energy, momentum};
 use nalgebra::{DVector, UnitQuaternion, Vector3};
-use plant::{PlantState, Rk4};
+use plant::{Rk4, RobotState};
 
 fn robot() -> Model {
     let path =
@@ -13,8 +13,8 @@ fn robot() -> Model {
 }
 
 /// A tumbling, drifting satellite with a moving arm: every body has momentum.
-fn moving_state(model: &Model) -> PlantState {
-    let mut s = PlantState::rest(model);
+fn moving_state(model: &Model) -> RobotState {
+    let mut s = RobotState::rest(model);
     s.cfg.base_pos = Vector3::new(0.2, -0.1, 0.3);
     s.cfg.base_quat = UnitQuaternion::from_euler_angles(0.1, -0.2, 0.3);
     s.cfg.q = DVector::from_column_slice(&[0.1, 0.6, -0.2, -1.1, 0.3, 0.7, -0.4]);
@@ -24,7 +24,7 @@ fn moving_state(model: &Model) -> PlantState {
     s
 }
 
-fn simulate(model: &Model, s: &mut PlantState, force: &DVector<f64>, dt: f64, t: f64) {
+fn simulate(model: &Model, s: &mut RobotState, force: &DVector<f64>, dt: f64, t: f64) {
     let mut data = Data::new(model);
     let mut rk = Rk4::new(model);
     let steps = (t / dt).round() as usize;

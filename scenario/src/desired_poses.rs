@@ -5,7 +5,7 @@
 use crate::Initial;
 use model::{Data, Model, forward_kinematics};
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
-use plant::PlantState;
+use plant::RobotState;
 
 /// A pose in world: position (m) and orientation.
 pub type Pose = (Vector3<f64>, UnitQuaternion<f64>);
@@ -18,7 +18,7 @@ pub(crate) struct DesiredPoses {
 }
 
 /// The desired poses for a robot starting at `initial`, with the errors of `ini`.
-pub(crate) fn desired_poses(model: &Model, initial: &PlantState, ini: &Initial) -> DesiredPoses {
+pub(crate) fn desired_poses(model: &Model, initial: &RobotState, ini: &Initial) -> DesiredPoses {
     let mut data = Data::new(model);
     forward_kinematics(model, &mut data, &initial.cfg);
     let ee_q =

@@ -6,11 +6,11 @@ use crate::Initial;
 use messages::ARM_DOF;
 use model::Model;
 use nalgebra::{DVector, UnitQuaternion, Vector3};
-use plant::PlantState;
+use plant::RobotState;
 
 /// The state `(q, nu)` of eq. (1) that `ini` describes, for `model`.
-pub(crate) fn initial_state(model: &Model, ini: &Initial) -> PlantState {
-    let mut initial = PlantState::rest(model);
+pub(crate) fn initial_state(model: &Model, ini: &Initial) -> RobotState {
+    let mut initial = RobotState::rest(model);
     initial.cfg.base_pos = Vector3::from(ini.base_pos_m);
     let [roll, pitch, yaw] = ini.base_rpy_rad;
     initial.cfg.base_quat = UnitQuaternion::from_euler_angles(roll, pitch, yaw);

@@ -15,7 +15,7 @@ use messages::Stamped;
 use model::Model;
 use nalgebra::{UnitQuaternion, Vector3};
 use passivity::{BaseSpring, PassivityUnit, PcApplication, PortPassivity};
-use plant::{InputGuard, PlantState, PlantUnit};
+use plant::{InputGuard, PlantUnit, RobotState};
 use std::path::{Path, PathBuf};
 
 /// A scenario checked in full, with its robot loaded and its set-points computed.
@@ -32,7 +32,7 @@ pub struct Setup {
     pub(crate) ratio: u32,
     /// Number of fast periods to run.
     pub(crate) ticks: u64,
-    pub(crate) initial: PlantState,
+    pub(crate) initial: RobotState,
     pub(crate) base_desired: (Vector3<f64>, UnitQuaternion<f64>),
     pub(crate) ee_desired: (Vector3<f64>, UnitQuaternion<f64>),
     /// The controllers as configured, built once here so that building them is the check.
@@ -158,7 +158,7 @@ impl Setup {
     }
 
     /// The plant's state at `t = 0`.
-    pub fn initial(&self) -> &PlantState {
+    pub fn initial(&self) -> &RobotState {
         &self.initial
     }
 

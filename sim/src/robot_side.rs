@@ -122,7 +122,12 @@ impl RobotSide {
 
     /// The same for a robot known only by its messages (the bridge): the wrenches are those
     /// of the commands that acted.
-    pub fn tick_from_message(&self, maker: &mut TickMaker, state: PlantState, taken: &Taken) -> Tick {
+    pub fn tick_from_message(
+        &self,
+        maker: &mut TickMaker,
+        state: PlantState,
+        taken: &Taken,
+    ) -> Tick {
         let Commands { arm, base, pc } = self.raw;
         let applied = (&taken.commands.base, &taken.commands.pc);
         maker

@@ -62,7 +62,7 @@ pub struct TickMaker<'a> {
     setup: &'a Setup,
     data: Data,
     /// The configuration and velocity of a state known only by its message (the bridge).
-    from_message: plant::PlantState,
+    from_message: plant::RobotState,
 }
 
 impl<'a> TickMaker<'a> {

@@ -1,8 +1,5 @@
 //! The base controller node: every `T_b`, the base wrench of eq. (16), held by its receivers.
 
 fn main() -> anyhow::Result<()> {
-    launcher::controller_main::controller_main(
-        schedule::NodeId::Base,
-        launcher::base_ports::BasePorts::open,
-    )
+    launcher::controller_main::base_main()
 }
