@@ -1,8 +1,6 @@
-use crate::zero_copy_send::ZeroCopySend;
-
 /// The arm controller's output for one `T_m` period.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, ZeroCopySend)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ArmCommand {
     pub tick: u64,
     pub state_tick: u64,
@@ -16,3 +14,13 @@ pub struct ArmCommand {
     /// End-effector position in world (m): the base controller needs it for `J_b` (eq. 9).
     pub ee_pos: [f64; 3],
 }
+
+crate::zero_copy_send!(ArmCommand {
+    tick,
+    state_tick,
+    stamp_ns,
+    state_stamp_ns,
+    tau,
+    f_m,
+    ee_pos
+});

@@ -1,8 +1,6 @@
-use crate::zero_copy_send::ZeroCopySend;
-
 /// The base controller's output, produced every `T_b` and held in between.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, ZeroCopySend)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct BaseCommand {
     pub tick: u64,
     pub state_tick: u64,
@@ -13,3 +11,11 @@ pub struct BaseCommand {
     /// reaches the base at the base controller's rate (eq. 22 as printed); zero otherwise.
     pub f_pc: [f64; 6],
 }
+
+crate::zero_copy_send!(BaseCommand {
+    tick,
+    state_tick,
+    stamp_ns,
+    f_b,
+    f_pc
+});

@@ -1,8 +1,6 @@
-use crate::zero_copy_send::ZeroCopySend;
-
 /// The passivity observer and controller's output for one `T_m` period (eqs. 19-21).
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, ZeroCopySend)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PcCommand {
     pub tick: u64,
     pub state_tick: u64,
@@ -14,3 +12,12 @@ pub struct PcCommand {
     /// Variable damping `beta` per dof (eq. 20).
     pub beta: [f64; 6],
 }
+
+crate::zero_copy_send!(PcCommand {
+    tick,
+    state_tick,
+    stamp_ns,
+    f_pc,
+    e_obs,
+    beta
+});

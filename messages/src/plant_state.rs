@@ -1,8 +1,6 @@
-use crate::zero_copy_send::ZeroCopySend;
-
 /// The plant's state at tick `tick` (time `t_s = tick * T_m`), published every `T_m`.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, ZeroCopySend)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PlantState {
     pub tick: u64,
     /// Monotonic clock of the publisher when published (ns), for latency measurement.
@@ -25,6 +23,19 @@ pub struct PlantState {
     /// asked for, so held, delayed or lost PC commands are honestly counted (eq. 19).
     pub pc_applied: [f64; 6],
 }
+
+crate::zero_copy_send!(PlantState {
+    tick,
+    stamp_ns,
+    t_s,
+    base_pos,
+    base_quat,
+    q,
+    base_vel,
+    base_omega,
+    dq,
+    pc_applied
+});
 
 impl PlantState {
     /// The base twist `xdot_b = [v; omega]` of eq. (2).
