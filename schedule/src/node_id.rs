@@ -17,7 +17,7 @@ impl NodeId {
     pub const CONTROLLERS: [NodeId; 3] = [NodeId::Arm, NodeId::Base, NodeId::Passivity];
 
     /// The node's name: its process, its tracing span, its topics' prefix (`arm_ctrl/command`).
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             NodeId::Plant => "plant",
             NodeId::Arm => "arm_ctrl",

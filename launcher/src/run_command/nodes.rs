@@ -6,6 +6,7 @@ use super::{PlantSide, RunOptions};
 use anyhow::{Context, Result, anyhow, bail};
 use launcher::node::Mode;
 use launcher::rt_sched::{self, Permission, Plan, plan};
+use schedule::NodeId;
 use std::io::{BufRead, BufReader};
 use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
@@ -16,10 +17,10 @@ use std::time::{Duration, Instant};
 
 /// The nodes, in start order: the plant last, once every controller listens.
 const NODES: [(&str, &str); 4] = [
-    ("arm_ctrl", "arm_node"),
-    ("base_ctrl", "base_node"),
-    ("passivity", "passivity_node"),
-    ("plant", "plant_node"),
+    (NodeId::Arm.name(), "arm_node"),
+    (NodeId::Base.name(), "base_node"),
+    (NodeId::Passivity.name(), "passivity_node"),
+    (NodeId::Plant.name(), "plant_node"),
 ];
 
 /// [`NODES`] for `plant`: with the bridge, the emulator (the robot) starts first and the
