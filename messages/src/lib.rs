@@ -42,6 +42,14 @@ macro_rules! zero_copy_send {
                 $( field($f); )*
             }
         };
+        #[cfg(test)]
+        impl $t {
+            /// Offset and size of each field, in declaration order (the layout test).
+            pub(crate) fn fields(&self) -> Vec<(usize, usize)> {
+                let $t { $($f),* } = self;
+                vec![$((core::mem::offset_of!($t, $f), core::mem::size_of_val($f))),*]
+            }
+        }
     };
 }
 pub(crate) use zero_copy_send;
@@ -66,68 +74,21 @@ mod tests {
     /// iceoryx2 pairs publishers and subscribers by this name: it must stay the type's path,
     /// whichever crate implements the trait, or nodes built apart would not connect.
     /// What `#[repr(C)]` guarantees and the shared memory relies on: the fields in declaration
-    /// order, without gaps (every field is 8-byte aligned but `Supervision::dead`, which is
-    /// followed by its padding to `stamp_ns`).
+    /// order, without gaps but `Supervision`'s padding after its `u32`.
     #[test]
     fn messages_lie_in_declaration_order() {
-        use core::mem::{offset_of, size_of};
-        macro_rules! in_order {
-            ($t:ident { $($f:ident),* }) => {{
-                let offsets = [$(offset_of!($t, $f)),*];
-                assert!(offsets.windows(2).all(|w| w[0] < w[1]), "{}: {offsets:?}", stringify!($t));
-                assert_eq!(offsets[0], 0);
-                size_of::<$t>()
-            }};
+        fn check<T: Default>(fields: fn(&T) -> Vec<(usize, usize)>, padding: usize) {
+            let f = fields(&T::default());
+            assert_eq!(f[0].0, 0);
+            assert!(f.windows(2).all(|w| w[0].0 + w[0].1 <= w[1].0));
+            let sum: usize = f.iter().map(|(_, size)| size).sum();
+            assert_eq!(sum + padding, core::mem::size_of::<T>());
         }
-        assert_eq!(
-            in_order!(PlantState {
-                tick,
-                stamp_ns,
-                t_s,
-                base_pos,
-                base_quat,
-                q,
-                base_vel,
-                base_omega,
-                dq,
-                pc_applied
-            }),
-            8 * (3 + 3 + 4 + 7 + 3 + 3 + 7 + 6)
-        );
-        assert_eq!(
-            in_order!(ArmCommand {
-                tick,
-                state_tick,
-                stamp_ns,
-                state_stamp_ns,
-                tau,
-                f_m,
-                ee_pos
-            }),
-            8 * (4 + ARM_DOF + 6 + 3)
-        );
-        assert_eq!(
-            in_order!(BaseCommand {
-                tick,
-                state_tick,
-                stamp_ns,
-                f_b,
-                f_pc
-            }),
-            8 * (3 + 12)
-        );
-        assert_eq!(
-            in_order!(PcCommand {
-                tick,
-                state_tick,
-                stamp_ns,
-                f_pc,
-                e_obs,
-                beta
-            }),
-            8 * (3 + 18)
-        );
-        assert_eq!(in_order!(Supervision { dead, stamp_ns }), 16);
+        check(PlantState::fields, 0);
+        check(ArmCommand::fields, 0);
+        check(BaseCommand::fields, 0);
+        check(PcCommand::fields, 0);
+        check(Supervision::fields, 4);
     }
 
     #[test]
