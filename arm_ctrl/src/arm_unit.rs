@@ -3,7 +3,7 @@
 use crate::{ArmController, ArmInput};
 use messages::{ARM_DOF, ArmCommand, PlantState};
 use model::{Configuration, Data, Model, ee_twist, jacobians};
-use nalgebra::{DVector, Rotation3, UnitQuaternion, Vector3};
+use nalgebra::{DVector, Rotation3, UnitQuaternion};
 
 /// Kinematics (eq. 2) and the Cartesian PD with transposed Jacobian (eqs. 7, 15) on one
 /// message. Preallocated: [`ArmUnit::step`] does not allocate.
@@ -13,16 +13,6 @@ pub struct ArmUnit {
     controller: ArmController,
     cfg: Configuration,
     nu: DVector<f64>,
-}
-
-/// Fills a model configuration and generalized velocity from a plant-state message.
-pub fn state_to_model(msg: &PlantState, cfg: &mut Configuration, nu: &mut DVector<f64>) {
-    cfg.base_pos = Vector3::from(msg.base_pos);
-    cfg.base_quat = control_types::message_quaternion(msg.base_quat);
-    cfg.q.copy_from_slice(&msg.q);
-    nu.fixed_rows_mut::<3>(0).copy_from_slice(&msg.base_vel);
-    nu.fixed_rows_mut::<3>(3).copy_from_slice(&msg.base_omega);
-    nu.rows_mut(6, ARM_DOF).copy_from_slice(&msg.dq);
 }
 
 impl ArmUnit {
@@ -46,7 +36,7 @@ impl ArmUnit {
 
     /// One period: `tau = J_m^T F_m` with `F_m = K_Pm dx_m - K_Dm xdot_m`.
     pub fn step(&mut self, state: &PlantState) -> ArmCommand {
-        state_to_model(state, &mut self.cfg, &mut self.nu);
+        model::state_from_message(state, &mut self.cfg, &mut self.nu);
         jacobians(&self.model, &mut self.data, &self.cfg);
         let input = ArmInput {
             position: self.data.ee.translation,

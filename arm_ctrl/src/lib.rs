@@ -33,7 +33,7 @@ mod transpose_jacobian;
 
 pub use arm_controller::{ArmController, ArmInput, ArmOutput};
 pub use arm_gains_config::{ArmDamping, ArmGainsConfig};
-pub use arm_unit::{ArmUnit, state_to_model};
+pub use arm_unit::ArmUnit;
 pub use cartesian_pd::cartesian_pd;
 /// The pose error and gains both controllers use (`control_types`), re-exported for the arm's API.
 pub use control_types::{

@@ -62,7 +62,7 @@ impl BaseUnit {
     fn input(state: &PlantState, arm: &ArmCommand) -> BaseInput {
         BaseInput {
             position: Vector3::from(state.base_pos),
-            orientation: control_types::message_quaternion(state.base_quat),
+            orientation: state.base_orientation(),
             twist: Vector6::from(state.base_twist()),
             ee_position: Vector3::from(arm.ee_pos),
             f_m: Vector6::from(arm.f_m),

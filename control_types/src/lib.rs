@@ -13,13 +13,11 @@
 pub mod test_util;
 
 mod gains;
-mod message_quaternion;
 mod orientation_error;
 mod param_error;
 mod pose_error;
 
 pub use gains::{PdGains, PdGainsConfig};
-pub use message_quaternion::message_quaternion;
 pub use orientation_error::orientation_error;
 pub use param_error::{ParamError, ParamProblem};
 pub use pose_error::{pose_error, position_error};

@@ -92,6 +92,25 @@ mod tests {
     }
 
     #[test]
+    fn a_unit_quaternion_is_kept_bit_for_bit_and_others_are_normalised() {
+        let q = nalgebra::UnitQuaternion::from_euler_angles(0.3, -0.2, 1.1);
+        let c = q.coords;
+        let back = PlantState {
+            base_quat: [c.w, c.x, c.y, c.z],
+            ..Default::default()
+        }
+        .base_orientation();
+        assert_eq!(back.coords, q.coords);
+        let scaled = PlantState {
+            base_quat: [2.0 * c.w, 2.0 * c.x, 2.0 * c.y, 2.0 * c.z],
+            ..Default::default()
+        }
+        .base_orientation();
+        assert!((scaled.coords - q.coords).norm() < 1e-15);
+        assert!((scaled.norm() - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
     fn payload_type_names_are_the_type_paths() {
         fn name<T: ZeroCopySend>() -> &'static str {
             // SAFETY: only reads the name.

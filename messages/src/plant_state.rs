@@ -38,6 +38,21 @@ crate::zero_copy_send!(PlantState {
 });
 
 impl PlantState {
+    /// The base orientation (`base_quat`, `[w, x, y, z]`, body to world) as a unit quaternion:
+    /// the one conversion every reader of a state uses (plant, bridge, controllers), so that
+    /// all see the same rotation to the last bit. A unit quaternion (as the plant sends it,
+    /// normalised after each RK4 step) is kept bit for bit; anything else (a hand-written or
+    /// corrupted message) is normalised.
+    pub fn base_orientation(&self) -> nalgebra::UnitQuaternion<f64> {
+        let [w, x, y, z] = self.base_quat;
+        let q = nalgebra::Quaternion::new(w, x, y, z);
+        if (q.norm_squared() - 1.0).abs() < 1e-12 {
+            nalgebra::UnitQuaternion::new_unchecked(q)
+        } else {
+            nalgebra::UnitQuaternion::new_normalize(q)
+        }
+    }
+
     /// The base twist `xdot_b = [v; omega]` of eq. (2).
     pub fn base_twist(&self) -> [f64; 6] {
         let (v, w) = (self.base_vel, self.base_omega);

@@ -44,7 +44,7 @@ impl PassivityUnit {
         base: &BaseCommand,
     ) -> Result<PcCommand, PassivityError> {
         let position = Vector3::from(state.base_pos);
-        let orientation = control_types::message_quaternion(state.base_quat);
+        let orientation = state.base_orientation();
         let mut sample = PortSample {
             f_b: Vector6::from(base.f_b),
             xdot_b: Vector6::from(state.base_twist()),

@@ -29,12 +29,6 @@ impl RobotState {
     /// Takes the configuration and velocity of state message `m`, without allocating (for a
     /// node that knows the robot only by its messages: the bridge, its predictor).
     pub fn set_from_message(&mut self, m: &messages::PlantState) {
-        self.cfg.base_pos = m.base_pos.into();
-        self.cfg.base_quat = control_types::message_quaternion(m.base_quat);
-        self.cfg.q.copy_from_slice(&m.q);
-        self.nu
-            .fixed_rows_mut::<6>(0)
-            .copy_from_slice(&m.base_twist());
-        self.nu.rows_mut(6, m.dq.len()).copy_from_slice(&m.dq);
+        model::state_from_message(m, &mut self.cfg, &mut self.nu);
     }
 }
