@@ -9,8 +9,9 @@
 //! period under the commands it holds. Same scenario, same numbers, bit for bit.
 //!
 //! * `in_process`: the runner ([`run`], [`run_until`]).
-//! * `schedule`: what a period produces ([`Tick`], [`TickMaker`]), the divergence [`guard`], the
-//!   plant's side of its inputs ([`plant_inputs`]).
+//! * `schedule`: what a period produces ([`Tick`], [`TickMaker`]), the divergence [`guard`],
+//!   the summary's `"inputs"` entry ([`inputs_report`]).
+//! * `robot_side`: the robot's intake, watchdog and period record ([`RobotSide`]).
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
@@ -36,8 +37,6 @@ pub use run_end::{
     Failure, Interruption, RunEnd, exit_status, input_node, signal_name, signal_number,
 };
 pub use run_files::RunFiles;
-pub use schedule::{
-    GuardTrip, HeldInputs, Outcome, Tick, TickMaker, guard, inputs_report, plant_inputs,
-};
+pub use schedule::{GuardTrip, HeldInputs, Outcome, Tick, TickMaker, guard, inputs_report};
 pub use summarize::summarize;
 pub use summary::{ErrorSummary, Summary, SummaryBuilder, Verdict};

@@ -82,14 +82,21 @@ impl RobotSide {
     /// the safe state (stamped `stamp_ns`), and the commands that act are the held ones or the
     /// safe state's.
     pub fn take(&mut self, state: &PlantState, now: u64, stamp_ns: u64) -> Taken {
-        let (held, fresh) = crate::plant_inputs(
-            now,
-            state.tick,
-            &mut self.guard,
-            &mut self.arm,
-            &mut self.base,
-            &mut self.pc,
-        );
+        let k = state.tick;
+        let mut fresh = false;
+        if self.arm.poll(now).is_some() {
+            self.guard.fresh(Input::Arm, k);
+            fresh = true;
+        }
+        if self.base.poll(now).is_some() {
+            self.guard.fresh(Input::Base, k);
+            fresh = true;
+        }
+        if self.pc.poll(now).is_some() {
+            self.guard.fresh(Input::Passivity, k);
+            fresh = true;
+        }
+        let held = (self.arm.held(), self.base.held(), self.pc.held());
         self.guard.check(state, stamp_ns);
         let (arm, base, pc) = self.guard.commands(state, held);
         Taken {
@@ -131,7 +138,7 @@ impl RobotSide {
         let Commands { arm, base, pc } = self.raw;
         let applied = (&taken.commands.base, &taken.commands.pc);
         maker
-            .make_from_message_applied(state, arm, base, pc, applied)
+            .make_from_message(state, arm, base, pc, applied)
             .with_inputs(&self.guard, taken.held)
     }
 

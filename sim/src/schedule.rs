@@ -1,12 +1,13 @@
 //! What one period produces and how it is judged: the [`Tick`] a recorder sees, the divergence
-//! guard, the plant's side of its inputs. The runner itself is `in_process`.
+//! guard, the summary's record of the inputs. The runner is `in_process`, the robot's intake
+//! `robot_side`.
 
 use crate::{PoseErrors, pose_errors};
-use impairment::{ChannelCounts, ImpairedChannel};
+use impairment::ChannelCounts;
 use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
 use model::{Configuration, Data, forward_kinematics, kinetic_energy};
 use nalgebra::DVector;
-use plant::{Input, InputGuard, PlantUnit, SafeEvent};
+use plant::{InputGuard, PlantUnit, SafeEvent};
 use scenario::Setup;
 
 /// The commands the plant holds: the last delivered of each input.
@@ -100,20 +101,9 @@ impl<'a> TickMaker<'a> {
 
     /// The same from the state message alone, for a node that has no plant of its own (the
     /// hardware bridge): the configuration is the message's, and the wrenches are those the
-    /// simulated plant would apply under these commands.
+    /// simulated plant would apply under the commands that act, `applied` (which differ from
+    /// the ones just received under channel delays), as the plant's are.
     pub fn make_from_message(
-        &mut self,
-        state: PlantState,
-        arm: ArmCommand,
-        base: BaseCommand,
-        pc: PcCommand,
-    ) -> Tick {
-        self.make_from_message_applied(state, arm, base, pc, (&base, &pc))
-    }
-
-    /// [`TickMaker::make_from_message`] when the commands that act differ from the ones just
-    /// received (channel delays): the wrenches are those of `applied`, as the plant's are.
-    pub fn make_from_message_applied(
         &mut self,
         state: PlantState,
         arm: ArmCommand,
@@ -253,33 +243,6 @@ pub fn guard(setup: &Setup, t: &Tick) -> Option<GuardTrip> {
         return Some(trip("plant", "joint or base angular rate", r));
     }
     None
-}
-
-/// The plant's side of its three input channels in period `k`, at channel time `now` (`k`
-/// itself on virtual time): what arrived is fresh for the watchdog, and the last delivered
-/// message of each is held. Also says whether anything new arrived.
-pub fn plant_inputs(
-    now: u64,
-    k: u64,
-    inputs: &mut InputGuard,
-    arm: &mut ImpairedChannel<ArmCommand>,
-    base: &mut ImpairedChannel<BaseCommand>,
-    pc: &mut ImpairedChannel<PcCommand>,
-) -> (HeldInputs, bool) {
-    let mut any = false;
-    if arm.poll(now).is_some() {
-        inputs.fresh(Input::Arm, k);
-        any = true;
-    }
-    if base.poll(now).is_some() {
-        inputs.fresh(Input::Base, k);
-        any = true;
-    }
-    if pc.poll(now).is_some() {
-        inputs.fresh(Input::Passivity, k);
-        any = true;
-    }
-    ((arm.held(), base.held(), pc.held()), any)
 }
 
 /// The `"inputs"` entry of `summary.json`: when inputs went to the safe state, and what each
