@@ -1,6 +1,6 @@
 //! The arm controller as one node runs it: plant state in, joint torques out, every `T_m`.
 
-use crate::{ArmController, ArmInput};
+use crate::{ArmController, ArmInput, ArmOutput, ArmTracking, transpose_jacobian_torque};
 use messages::{ARM_DOF, ArmCommand, PlantState};
 use model::{Configuration, Data, Model, ee_twist, jacobians};
 use nalgebra::{DVector, Rotation3, UnitQuaternion};
@@ -13,6 +13,8 @@ pub struct ArmUnit {
     controller: ArmController,
     cfg: Configuration,
     nu: DVector<f64>,
+    /// A moving reference (the tracking case); `None`: the controller's constant set-point.
+    tracking: Option<ArmTracking>,
 }
 
 impl ArmUnit {
@@ -27,7 +29,15 @@ impl ArmUnit {
             controller,
             cfg,
             nu,
+            tracking: None,
         }
+    }
+
+    /// Tracks `tracking`'s reference, evaluated at each state's time `t_s`, instead of the
+    /// controller's set-point.
+    pub fn with_tracking(mut self, tracking: ArmTracking) -> Self {
+        self.tracking = Some(tracking);
+        self
     }
 
     pub fn controller(&self) -> &ArmController {
@@ -46,16 +56,15 @@ impl ArmUnit {
             twist: ee_twist(&self.data, &self.nu),
         };
         let mut tau = [0.0; ARM_DOF];
-        // The shapes are fixed at construction (6 x ARM_DOF), so this cannot fail; a zero
-        // torque is the safe answer if it ever did.
-        let out = match self
-            .controller
-            .update_with_torque(&input, &self.data.jm, &mut tau)
-        {
-            Ok(out) => out,
-            Err(_) => {
-                tau = [0.0; ARM_DOF];
-                self.controller.update(&input)
+        let out = match &self.tracking {
+            None => self.regulate(&input, &mut tau),
+            Some(t) => {
+                let out = t.update(self.controller.gains(), state.t_s, &input);
+                // Shapes fixed at construction, as in `regulate`.
+                if transpose_jacobian_torque(&self.data.jm, &out.f_m, &mut tau).is_err() {
+                    tau = [0.0; ARM_DOF];
+                }
+                out
             }
         };
         ArmCommand {
@@ -66,6 +75,22 @@ impl ArmUnit {
             tau,
             f_m: out.f_m.into(),
             ee_pos: input.position.into(),
+        }
+    }
+
+    /// Eq. (15) against the constant set-point, `τ` into `tau`.
+    fn regulate(&self, input: &ArmInput, tau: &mut [f64; ARM_DOF]) -> ArmOutput {
+        // The shapes are fixed at construction (6 x ARM_DOF), so this cannot fail; a zero
+        // torque is the safe answer if it ever did.
+        match self
+            .controller
+            .update_with_torque(input, &self.data.jm, tau)
+        {
+            Ok(out) => out,
+            Err(_) => {
+                *tau = [0.0; ARM_DOF];
+                self.controller.update(input)
+            }
         }
     }
 }

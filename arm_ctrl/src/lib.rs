@@ -29,6 +29,8 @@ mod error;
 mod loop_margin;
 mod modal_damping;
 mod operational_space_inertia;
+mod tracking;
+mod tracking_pd;
 mod transpose_jacobian;
 
 pub use arm_controller::{ArmController, ArmInput, ArmOutput};
@@ -48,4 +50,6 @@ pub use modal_damping::modal_damping;
 pub use operational_space_inertia::{
     SingularInertia, operational_space_inertia, operational_space_inertia_fixed_base,
 };
+pub use tracking::ArmTracking;
+pub use tracking_pd::tracking_pd;
 pub use transpose_jacobian::transpose_jacobian_torque;

@@ -81,6 +81,21 @@ impl BaseController {
         self.hold.sample(k, || eq16(g, p_d, q_d, input)).f_b
     }
 
+    /// [`Self::tick`] against a moving reference sampled at `t_s` (the update tick's state
+    /// time) and held with `F_b` ([`crate::eq16_tracking`]).
+    pub fn tick_tracking(
+        &mut self,
+        k: u64,
+        t_s: f64,
+        input: &BaseInput,
+        reference: &trajectory::Reference,
+    ) -> Vector6<f64> {
+        let g = &self.gains;
+        self.hold
+            .sample(k, || crate::eq16_tracking(g, reference, t_s, input))
+            .f_b
+    }
+
     /// Whether the last [`Self::tick`] was an update tick.
     pub fn updated(&self) -> bool {
         self.hold.updated()

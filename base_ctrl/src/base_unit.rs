@@ -10,6 +10,8 @@ pub struct BaseUnit {
     controller: BaseController,
     /// Add the latest PC wrench to the command at each update (`slow_rate`).
     pc_at_update: bool,
+    /// A moving base reference (the tracking case); `None`: the controller's set-point.
+    reference: Option<trajectory::Reference>,
 }
 
 impl BaseUnit {
@@ -17,7 +19,15 @@ impl BaseUnit {
         Self {
             controller,
             pc_at_update,
+            reference: None,
         }
+    }
+
+    /// Tracks `reference` (evaluated at the update tick's state time, held at `T_b`) instead
+    /// of the controller's set-point.
+    pub fn with_reference(mut self, reference: trajectory::Reference) -> Self {
+        self.reference = Some(reference);
+        self
     }
 
     pub fn controller(&self) -> &BaseController {
@@ -38,14 +48,24 @@ impl BaseUnit {
         arm: &ArmCommand,
         pc: &PcCommand,
     ) -> BaseCommand {
-        let f_b = self.controller.tick(k, &Self::input(state, arm));
+        let input = Self::input(state, arm);
+        let f_b = match &self.reference {
+            None => self.controller.tick(k, &input),
+            Some(r) => self.controller.tick_tracking(k, state.t_s, &input, r),
+        };
         self.command(k, state, f_b.into(), pc)
     }
 
     /// The command now, whatever the tick: the free-running form, where the node's own clock at
     /// period `T_b` decides when to update and the receivers hold the value.
     pub fn update(&mut self, state: &PlantState, arm: &ArmCommand, pc: &PcCommand) -> BaseCommand {
-        let f_b = self.controller.compute(&Self::input(state, arm)).f_b;
+        let input = Self::input(state, arm);
+        let f_b = match &self.reference {
+            None => self.controller.compute(&input).f_b,
+            Some(r) => {
+                crate::eq16_tracking(self.controller.gains(), r, state.t_s, &input).f_b
+            }
+        };
         self.command(state.tick, state, f_b.into(), pc)
     }
 
