@@ -44,6 +44,7 @@ mod passivity_observer;
 mod passivity_unit;
 mod pc_application;
 mod port_passivity;
+mod reference_flow;
 mod spring_energy;
 
 pub use config::PassivityConfig;

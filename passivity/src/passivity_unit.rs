@@ -1,5 +1,6 @@
 //! The passivity observer and controller as their node runs them, every `T_m`.
 
+use crate::reference_flow::ReferencePoint;
 use crate::{BaseSpring, Budget, EnergySampling, PassivityError, PortPassivity, PortSample};
 use messages::{BaseCommand, PcCommand, PlantState};
 use nalgebra::{UnitQuaternion, Vector3, Vector6};
@@ -20,6 +21,9 @@ pub struct PassivityUnit {
     /// Time, base pose and angular velocity of the previous state received (for
     /// `sampling = "exact"`).
     previous: Option<Previous>,
+    /// The base's moving reference (tracking case, `crate::reference_flow`) and its point at
+    /// the previous state.
+    reference: Option<(trajectory::Reference, Option<ReferencePoint>)>,
 }
 
 impl PassivityUnit {
@@ -29,7 +33,16 @@ impl PassivityUnit {
             port,
             spring,
             previous: None,
+            reference: None,
         }
+    }
+
+    /// Observes the port relative to the base's moving `reference` (module
+    /// `reference_flow`): velocity and displacement relative to it, the PC damping that
+    /// relative velocity, the spring budget against the reference at each state's time.
+    pub fn with_reference(mut self, reference: trajectory::Reference) -> Self {
+        self.reference = Some((reference, None));
+        self
     }
 
     /// One period. The PC work of the previous period is taken from what the plant reports
@@ -57,10 +70,33 @@ impl PassivityUnit {
         {
             sample.dx_b = displacement(p, state.t_s, &position, &orientation, &omega);
         }
+        let mut point = None;
+        if let Some((reference, prev)) = &self.reference {
+            let now = ReferencePoint::at(reference, state.t_s);
+            sample.xdot_b -= now.twist;
+            if self.port.sampling() == EnergySampling::Exact
+                && let (Some(_), Some(r)) = (&self.previous, prev)
+            {
+                let p = Previous {
+                    t_s: r.t_s,
+                    position: r.position,
+                    orientation: r.orientation,
+                    omega: r.omega(),
+                };
+                sample.dx_b -=
+                    displacement(&p, now.t_s, &now.position, &now.orientation, &now.omega());
+            }
+            self.spring.position = now.position;
+            self.spring.orientation = now.orientation;
+            point = Some(now);
+        }
         if self.port.budget_kind() == Budget::Spring {
             sample.stored = self.spring.stored(&position, &orientation);
         }
         let out = self.port.step(&sample)?;
+        if let (Some((_, prev)), Some(now)) = (&mut self.reference, point) {
+            *prev = Some(now);
+        }
         self.previous = Some(Previous {
             t_s: state.t_s,
             position,
