@@ -57,6 +57,10 @@ pub struct ScenarioFile {
     /// watchdogs, added link delay. Defaults on loopback.
     #[serde(default)]
     pub bridge: crate::BridgeConfig,
+    /// Moving references for the end effector and the base (`crate::Tracking`); none: the
+    /// paper's constant set-points.
+    #[serde(default, skip_serializing_if = "crate::Tracking::is_empty")]
+    pub tracking: crate::Tracking,
 }
 
 /// Initial state and initial errors. The desired poses are the initial poses moved by the

@@ -19,6 +19,7 @@ mod initial_state;
 mod overrides;
 mod robot;
 mod setup;
+mod tracking;
 mod validation;
 
 pub use arm_loop::{ArmLoopReport, analyse as analyse_arm_loop};
@@ -28,4 +29,5 @@ pub use error::{FieldError, ScenarioError};
 pub use file::{Initial, Record, ScenarioFile, VerdictRule, Watchdog};
 pub use overrides::Overrides;
 pub use setup::Setup;
+pub use tracking::Tracking;
 pub use validation::MIN_T_M_S;

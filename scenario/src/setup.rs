@@ -8,12 +8,13 @@ use crate::validation::validate;
 use crate::{
     BridgeConfig, Channel, FieldError, Record, ScenarioError, ScenarioFile, VerdictRule, Watchdog,
 };
-use arm_ctrl::{ArmController, ArmUnit};
+use arm_ctrl::{ArmController, ArmTracking, ArmUnit};
 use base_ctrl::{BaseController, BaseUnit};
 use impairment::{Clock, ImpairedChannel};
 use messages::Stamped;
 use model::Model;
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Matrix6, UnitQuaternion, Vector3};
+use trajectory::Reference;
 use passivity::{BaseSpring, PassivityUnit, PcApplication, PortPassivity};
 use plant::{InputGuard, PlantUnit, RobotState};
 use std::path::{Path, PathBuf};
@@ -35,6 +36,11 @@ pub struct Setup {
     pub(crate) initial: RobotState,
     pub(crate) base_desired: (Vector3<f64>, UnitQuaternion<f64>),
     pub(crate) ee_desired: (Vector3<f64>, UnitQuaternion<f64>),
+    /// The references: the set-points, moved by `[tracking]` if it says so.
+    ee_reference: Reference,
+    base_reference: Reference,
+    /// `Λ₀` of the arm's feed-forward (`arm_ctrl::tracking_pd`), when the end effector moves.
+    ee_lambda0: Option<Matrix6<f64>>,
     /// The controllers as configured, built once here so that building them is the check.
     arm: ArmController,
     base: BaseController,
@@ -102,7 +108,24 @@ impl Setup {
             checked.ratio,
         )
         .map_err(|e| FieldError::new("t_b_s", e.to_string()).in_file(path))?;
+        let tracking = &file.tracking;
+        let ee_reference = crate::tracking::reference("ee", &desired.ee, tracking.ee.as_ref())
+            .map_err(|e| e.in_file(path))?;
+        let base_reference =
+            crate::tracking::reference("base", &desired.base, tracking.base.as_ref())
+                .map_err(|e| e.in_file(path))?;
+        let ee_lambda0 = if ee_reference.is_moving() {
+            let (_, lambda) = crate::arm_gains::linearize(&model, &initial.cfg).map_err(|e| {
+                FieldError::new("tracking.ee", format!("{e} at `initial.q_rad`")).in_file(path)
+            })?;
+            Some(lambda)
+        } else {
+            None
+        };
         Ok(Setup {
+            ee_reference,
+            base_reference,
+            ee_lambda0,
             arm,
             base,
             port: checked.port,
@@ -172,6 +195,16 @@ impl Setup {
         &self.ee_desired
     }
 
+    /// The end effector's reference (its set-point, moved by `[tracking.ee]`).
+    pub fn ee_reference(&self) -> &Reference {
+        &self.ee_reference
+    }
+
+    /// The base's reference (its set-point, moved by `[tracking.base]`).
+    pub fn base_reference(&self) -> &Reference {
+        &self.base_reference
+    }
+
     /// How the run is judged.
     pub fn verdict(&self) -> &VerdictRule {
         &self.file.verdict
@@ -215,14 +248,26 @@ impl Setup {
     }
 
     pub fn arm_unit(&self) -> ArmUnit {
-        ArmUnit::new(self.model.clone(), self.arm)
+        let unit = ArmUnit::new(self.model.clone(), self.arm);
+        match self.ee_lambda0 {
+            Some(lambda0) if self.ee_reference.is_moving() => unit.with_tracking(ArmTracking {
+                reference: self.ee_reference.clone(),
+                lambda0,
+            }),
+            _ => unit,
+        }
     }
 
     pub fn base_unit(&self) -> BaseUnit {
-        BaseUnit::new(
+        let unit = BaseUnit::new(
             self.base,
             self.file.passivity.enabled && !self.pc_every_period(),
-        )
+        );
+        if self.base_reference.is_moving() {
+            unit.with_reference(self.base_reference.clone())
+        } else {
+            unit
+        }
     }
 
     /// The observer and PC, with the base controller's spring (stiffness and set-point) for
@@ -234,7 +279,12 @@ impl Setup {
             position: self.base_desired.0,
             orientation: self.base_desired.1,
         };
-        PassivityUnit::new(self.port, spring)
+        let unit = PassivityUnit::new(self.port, spring);
+        if self.base_reference.is_moving() {
+            unit.with_reference(self.base_reference.clone())
+        } else {
+            unit
+        }
     }
 
     pub fn plant_unit(&self) -> PlantUnit {

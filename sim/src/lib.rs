@@ -26,6 +26,7 @@ mod run_files;
 mod schedule;
 mod summarize;
 mod summary;
+mod tracking_summary;
 
 pub use in_process::{run, run_until};
 pub use mcap_recorder::{McapRecordError, McapRecorder, mcap_topics};
@@ -40,3 +41,4 @@ pub use run_files::RunFiles;
 pub use schedule::{GuardTrip, HeldInputs, Outcome, Tick, TickMaker, guard, inputs_report};
 pub use summarize::summarize;
 pub use summary::{ErrorSummary, Summary, SummaryBuilder, Verdict};
+pub use tracking_summary::{TRACKING_FROM_S, TrackingErrors, TrackingSummary};

@@ -134,15 +134,13 @@ impl<'a> TickMaker<'a> {
     ) -> Tick {
         let model = setup.model();
         forward_kinematics(model, data, cfg);
-        let base_err = pose_errors(
-            &setup.base_desired().0,
-            &setup.base_desired().1,
-            &cfg.base_pos,
-            &data.o_m[0].rotation,
-        );
+        // Against the references at the state's time (the set-points when they do not move).
+        let (base_p, base_q) = setup.base_reference().pose(state.t_s);
+        let (ee_p, ee_q) = setup.ee_reference().pose(state.t_s);
+        let base_err = pose_errors(&base_p, &base_q, &cfg.base_pos, &data.o_m[0].rotation);
         let ee_err = pose_errors(
-            &setup.ee_desired().0,
-            &setup.ee_desired().1,
+            &ee_p,
+            &ee_q,
             &data.ee.translation,
             &data.ee.rotation,
         );

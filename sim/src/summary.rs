@@ -1,5 +1,6 @@
 //! `summary.json`: the verdict and the figures of merit of a run.
 
+use crate::tracking_summary::{TRACKING_FROM_S, TrackingAcc, TrackingSummary};
 use crate::{Failure, GuardTrip, Interruption, PoseErrors, RunEnd, Tick};
 use scenario::VerdictRule;
 use serde::Serialize;
@@ -93,6 +94,8 @@ pub struct Summary {
     pub ee_error: ErrorSummary,
     pub energy: EnergySummary,
     pub pc: PcSummary,
+    /// RMS and peak errors against the references after the first second (tracking case).
+    pub tracking: TrackingSummary,
     pub wall_s: f64,
 }
 
@@ -130,6 +133,8 @@ pub struct SummaryBuilder {
     peak_t: f64,
     active: u64,
     t_last: f64,
+    track_ee: TrackingAcc,
+    track_base: TrackingAcc,
 }
 
 impl SummaryBuilder {
@@ -176,6 +181,8 @@ impl SummaryBuilder {
         let settling = t.state.t_s >= self.settle_from_s;
         self.base.add(&t.base_err, first, settling);
         self.ee.add(&t.ee_err, first, settling);
+        self.track_ee.add(t.state.t_s, &t.ee_err);
+        self.track_base.add(t.state.t_s, &t.base_err);
         let e = &t.pc.e_obs;
         for (m, &x) in self.e_min.iter_mut().zip(e) {
             *m = if first { x } else { m.min(x) };
@@ -285,6 +292,11 @@ impl SummaryBuilder {
                 peak_force: self.peak_f,
                 peak_torque: self.peak_t,
                 periods_active: self.active,
+            },
+            tracking: TrackingSummary {
+                from_s: TRACKING_FROM_S,
+                ee: self.track_ee.finish(),
+                base: self.track_base.finish(),
             },
             wall_s,
         }
