@@ -20,6 +20,7 @@ mod mcap_recorder;
 mod mcap_thread;
 mod pose_errors;
 mod recorder;
+mod reference_columns;
 mod robot_side;
 mod run_end;
 mod run_files;

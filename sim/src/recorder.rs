@@ -1,6 +1,8 @@
 //! The per-period CSV recording: one header row, SI units in the column names.
 
 use crate::Tick;
+use crate::reference_columns::{reference_header, reference_values};
+use trajectory::Reference;
 use std::io::Write;
 
 const AXES6: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
@@ -13,7 +15,8 @@ const AXES6: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
 /// arm wrench `F_m` (eq. 15); joint torques (eq. 7); the plant state; PC damping `beta`
 /// (eq. 20); kinetic energy; the age (periods) of the arm, base and PC command the plant holds
 /// (-1 before the first; delays show as a steady age, losses and outages as a rising one);
-/// the inputs in the safe state (bit 0 arm, 1 base, 2 passivity).
+/// the inputs in the safe state (bit 0 arm, 1 base, 2 passivity); the end effector's and the
+/// base's reference poses (`crate::reference_columns`).
 pub fn csv_header() -> String {
     let mut cols: Vec<String> = vec!["t_s".into()];
     for who in ["base", "ee"] {
@@ -60,6 +63,7 @@ pub fn csv_header() -> String {
             .map(|w| format!("{w}_cmd_age_ticks")),
     );
     cols.push("safe_state_mask".into());
+    cols.extend(reference_header());
     cols.join(",")
 }
 
@@ -70,6 +74,8 @@ pub static CSV_HEADER: std::sync::LazyLock<String> = std::sync::LazyLock::new(cs
 pub struct CsvRecorder<W: Write> {
     out: W,
     every: u64,
+    /// The end effector's and the base's references, for the reference columns.
+    references: Option<[Reference; 2]>,
 }
 
 impl<W: Write> CsvRecorder<W> {
@@ -78,7 +84,15 @@ impl<W: Write> CsvRecorder<W> {
         Ok(Self {
             out,
             every: u64::from(every.max(1)),
+            references: None,
         })
+    }
+
+    /// Writes the end effector's (`ee`) and the base's reference in the reference columns
+    /// (else `NaN`: not known to this recorder).
+    pub fn with_references(mut self, ee: Reference, base: Reference) -> Self {
+        self.references = Some([ee, base]);
+        self
     }
 
     pub fn record(&mut self, t: &Tick) -> std::io::Result<()> {
@@ -117,7 +131,12 @@ impl<W: Write> CsvRecorder<W> {
         put(&t.pc.beta)?;
         put(&[t.kinetic_energy])?;
         let [a, b, c] = t.cmd_age;
-        writeln!(o, ",{a},{b},{c},{}", t.safe_mask)
+        write!(o, ",{a},{b},{c},{}", t.safe_mask)?;
+        for v in reference_values(self.references.as_ref(), s.t_s) {
+            o.write_all(b",")?;
+            o.write_all(buf.format(v).as_bytes())?;
+        }
+        writeln!(o)
     }
 
     pub fn finish(mut self) -> std::io::Result<W> {

@@ -35,7 +35,8 @@ impl RunFiles {
             BufWriter::with_capacity(1 << 20, file),
             setup.record().every,
         )
-        .map_err(io(&csv))?;
+        .map_err(io(&csv))?
+        .with_references(setup.ee_reference().clone(), setup.base_reference().clone());
         let mcap = if setup.record().mcap {
             let path = dir.join("recording.mcap");
             let file = File::create(&path).map_err(io(&path))?;

@@ -1,11 +1,11 @@
 //! The tracking case (README, "Tracking") from the scenario files users run, in process:
 //! with both controllers at 1 ms the end effector tracks within 1 mm / 1 mrad RMS after the
 //! first second on both scenarios; with the base at 2 Hz and no PC the slew shows the
-//! multi-rate activity (negative observed energy trend) and its errors grow; with the PC it
-//! tracks.
+//! multi-rate activity (negative observed energy trend) and its errors grow; with the PC
+//! (observing the port relative to the base's reference) it tracks.
 
 use scenario::Setup;
-use sim::{Summary, summarize};
+use sim::{Summary, Verdict, summarize};
 use std::path::PathBuf;
 
 fn simulate(name: &str) -> Summary {
@@ -16,15 +16,38 @@ fn simulate(name: &str) -> Summary {
     s
 }
 
-fn rms(s: &Summary) -> (f64, f64) {
+/// The end effector's RMS position (m) and rotation (rad) error after the first second.
+fn ee_rms(s: &Summary) -> (f64, f64) {
     let e = &s.tracking.ee;
     (e.rms_pos_m.expect("measured"), e.rms_rot_rad.expect("measured"))
 }
 
 #[test]
-fn print_all() {
-    for n in ["tracking_approach", "tracking_slew", "tracking_slew_multirate", "tracking_slew_passivity", "tracking_approach_multirate", "tracking_approach_passivity"] {
-        let s = simulate(n);
-        eprintln!("{n}: verdict {:?} ee rms {:?} trend {}", s.verdict, rms(&s), s.energy.trend_j_per_s);
+fn both_scenarios_track_at_1_ms() {
+    for name in ["tracking_approach", "tracking_slew"] {
+        let s = simulate(name);
+        let (p, r) = ee_rms(&s);
+        assert!(p < 1e-3 && r < 1e-3, "{name}: {p} m, {r} rad RMS");
+        assert_eq!(s.verdict, Verdict::Converged, "{name}");
+        assert_eq!(s.pc.periods_active, 0, "{name}: no PC in these files");
     }
+}
+
+#[test]
+fn the_slew_at_2_hz_is_active_and_grows_without_the_pc_and_tracks_with_it() {
+    let without = simulate("tracking_slew_multirate");
+    assert!(
+        without.energy.trend_j_per_s < 0.0,
+        "{}",
+        without.energy.trend_j_per_s
+    );
+    assert_eq!(without.verdict, Verdict::Diverged);
+    // Grows: from the sub-millimetre errors of the 1 ms run to decimetres and radians.
+    let peak = |s: &Summary| s.tracking.ee.peak_rot_rad.expect("measured");
+    assert!(peak(&without) > 0.1, "{}", peak(&without));
+    let with = simulate("tracking_slew_passivity");
+    let (p, r) = ee_rms(&with);
+    assert!(p < 1e-3 && r < 1e-3, "{p} m, {r} rad RMS");
+    assert_eq!(with.verdict, Verdict::Converged);
+    assert!(with.pc.periods_active > 0, "the PC acted");
 }
