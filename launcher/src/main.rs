@@ -128,7 +128,8 @@ fn report_command(dir: &std::path::Path) -> Result<ExitCode> {
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
         .map(|v| launcher::verdict_text::figure_title(&v))
         .unwrap_or_default();
-    let written = report::render_run_titled(dir, &title)?;
+    let mut written = report::render_run_titled(dir, &title)?;
+    written.extend(report::render_tracking_titled(dir, &title)?);
     for p in written {
         println!("{}", p.display());
     }

@@ -177,6 +177,8 @@ fn finish(
         let title = launcher::verdict_text::figure_title(summary);
         report::render_run_titled(out, &title)
             .with_context(|| format!("{}: drawing the figures", out.display()))?;
+        report::render_tracking_titled(out, &title)
+            .with_context(|| format!("{}: drawing the tracking figure", out.display()))?;
     }
     println!("{json}");
     let text = launcher::verdict_text::verdict_text(summary);

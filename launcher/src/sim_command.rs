@@ -85,6 +85,8 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
         let title = launcher::verdict_text::figure_title(&value);
         report::render_run_titled(out, &title)
             .with_context(|| format!("{}: drawing the figures", out.display()))?;
+        report::render_tracking_titled(out, &title)
+            .with_context(|| format!("{}: drawing the tracking figure", out.display()))?;
     }
     println!("{json}");
     eprintln!(

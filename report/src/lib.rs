@@ -4,6 +4,8 @@
 //!   `recording.csv` (streamed, columns found by header name) and draw the
 //!   paper's figures: pose errors (Figs. 2/3/10), observed energy (Figs. 7/9)
 //!   and the passivity-controller wrench (Fig. 8).
+//! * [`render_tracking_titled`] adds `fig_tracking.png`, reference against actual, when a
+//!   reference moves (the tracking case).
 //! * [`render_sweep`] draws a [`SweepGrid`] as a verdict / final-error heat map.
 //!
 //! Text uses an embedded font (Noto Sans), so no system font library is needed.
@@ -21,6 +23,7 @@ mod run_figures;
 mod sweep;
 mod sweep_heatmap;
 mod tick_format;
+mod tracking_figure;
 mod ticked_range;
 mod time_panel;
 
@@ -30,4 +33,5 @@ pub use run_figures::{
     RECORDING_FILE, TIME_COLUMN, render_run, render_run_titled, required_columns,
 };
 pub use sweep::{SweepCell, SweepGrid, Verdict};
+pub use tracking_figure::render_tracking_titled;
 pub use sweep_heatmap::{SWEEP_SIZE, render_sweep};

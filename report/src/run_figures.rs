@@ -35,28 +35,28 @@ const COMPONENT_COLORS: [RGBColor; 3] = [
 
 /// Where a line's values come from.
 #[derive(Clone, Copy)]
-enum Source {
+pub(crate) enum Source {
     /// A CSV column.
     Column(&'static str),
     /// The difference of two CSV columns, `a − b`.
     Difference(&'static str, &'static str),
 }
 
-struct PanelSpec {
-    caption: &'static str,
-    y_desc: &'static str,
+pub(crate) struct PanelSpec {
+    pub caption: &'static str,
+    pub y_desc: &'static str,
     /// (values, legend label), one per line.
-    series: [(Source, &'static str); 3],
+    pub series: [(Source, &'static str); 3],
 }
 
 use Source::{Column, Difference};
 
-struct FigureSpec {
-    file: &'static str,
-    heading: &'static str,
-    size: (u32, u32),
-    grid: (usize, usize),
-    panels: &'static [PanelSpec],
+pub(crate) struct FigureSpec {
+    pub file: &'static str,
+    pub heading: &'static str,
+    pub size: (u32, u32),
+    pub grid: (usize, usize),
+    pub panels: &'static [PanelSpec],
 }
 
 const FIGURES: [FigureSpec; 3] = [
@@ -196,13 +196,18 @@ const FIGURES: [FigureSpec; 3] = [
 
 /// Every column [`render_run`] needs, time first, each once.
 pub fn required_columns() -> Vec<&'static str> {
+    columns_of(&FIGURES)
+}
+
+/// Every column `figs` need, time first, each once.
+pub(crate) fn columns_of(figs: &[FigureSpec]) -> Vec<&'static str> {
     let mut cols = vec![TIME_COLUMN];
     let mut add = |c: &'static str| {
         if !cols.contains(&c) {
             cols.push(c);
         }
     };
-    for fig in &FIGURES {
+    for fig in figs {
         for panel in fig.panels {
             for &(source, _) in &panel.series {
                 match source {
@@ -221,9 +226,16 @@ pub fn required_columns() -> Vec<&'static str> {
 /// For every line of every figure, in order, how to get its value from a row of
 /// [`required_columns`]: the index of a column, or of two to subtract.
 fn line_sources(columns: &[&str]) -> Vec<(usize, Option<usize>)> {
+    line_sources_of(&FIGURES, columns)
+}
+
+/// [`line_sources`] for `figs`.
+pub(crate) fn line_sources_of(
+    figs: &[FigureSpec],
+    columns: &[&str],
+) -> Vec<(usize, Option<usize>)> {
     let at = |c: &str| columns.iter().position(|&x| x == c).unwrap_or(0);
-    FIGURES
-        .iter()
+    figs.iter()
         .flat_map(|f| f.panels.iter())
         .flat_map(|p| p.series.iter())
         .map(|&(source, _)| match source {
@@ -289,7 +301,7 @@ pub fn render_run_titled(dir: &Path, title: &str) -> Result<Vec<PathBuf>, Report
     Ok(written)
 }
 
-fn draw_figure(
+pub(crate) fn draw_figure(
     fig: &FigureSpec,
     backend: PngBackend<'_>,
     decimator: &MinMaxDecimator,

@@ -1,0 +1,171 @@
+//! `fig_tracking.png` — the tracking case: the end effector's and the base's reference against
+//! the actual motion (world), drawn only when a reference moves (the recording's `*_ref_*`
+//! columns vary); the errors between them are `fig_errors.png`.
+
+use std::path::{Path, PathBuf};
+
+use crate::csv_reader::read_columns;
+use crate::decimate::MinMaxDecimator;
+use crate::error::ReportError;
+use crate::png_backend::PngBackend;
+use crate::run_figures::{
+    FigureSpec, PanelSpec, RECORDING_FILE,
+    Source::{Column, Difference},
+    columns_of, draw_figure, line_sources_of,
+};
+
+const MAX_BUCKETS: usize = 2048;
+
+const TRACKING: [FigureSpec; 1] = [FigureSpec {
+    file: "fig_tracking.png",
+    heading: "Reference and actual",
+    size: (1600, 1000),
+    grid: (2, 2),
+    panels: &[
+        PanelSpec {
+            caption: "End-effector position, reference",
+            y_desc: "position [m]",
+            series: [
+                (Column("ee_ref_x_m"), "x"),
+                (Column("ee_ref_y_m"), "y"),
+                (Column("ee_ref_z_m"), "z"),
+            ],
+        },
+        PanelSpec {
+            caption: "End-effector position, actual (reference - error)",
+            y_desc: "position [m]",
+            series: [
+                (Difference("ee_ref_x_m", "ee_err_x_m"), "x"),
+                (Difference("ee_ref_y_m", "ee_err_y_m"), "y"),
+                (Difference("ee_ref_z_m", "ee_err_z_m"), "z"),
+            ],
+        },
+        PanelSpec {
+            caption: "Base orientation quaternion, reference",
+            y_desc: "quaternion",
+            series: [
+                (Column("base_ref_quat_x"), "x"),
+                (Column("base_ref_quat_y"), "y"),
+                (Column("base_ref_quat_z"), "z"),
+            ],
+        },
+        PanelSpec {
+            caption: "Base orientation quaternion, actual",
+            y_desc: "quaternion",
+            series: [
+                (Column("base_quat_x"), "x"),
+                (Column("base_quat_y"), "y"),
+                (Column("base_quat_z"), "z"),
+            ],
+        },
+    ],
+}];
+
+/// The reference columns whose change over the run means a reference moves.
+const MOVING: [&str; 14] = [
+    "ee_ref_x_m",
+    "ee_ref_y_m",
+    "ee_ref_z_m",
+    "ee_ref_quat_w",
+    "ee_ref_quat_x",
+    "ee_ref_quat_y",
+    "ee_ref_quat_z",
+    "base_ref_x_m",
+    "base_ref_y_m",
+    "base_ref_z_m",
+    "base_ref_quat_w",
+    "base_ref_quat_x",
+    "base_ref_quat_y",
+    "base_ref_quat_z",
+];
+
+/// Writes `dir/fig_tracking.png` from `dir/recording.csv` when a reference moves and returns
+/// its path; `None` for a recording whose references are constant or that has no reference
+/// columns (older recordings). Non-finite samples are skipped as in `render_run_titled`.
+///
+/// # Errors
+/// As `render_run_titled`: a CSV problem or a drawing failure.
+pub fn render_tracking_titled(dir: &Path, title: &str) -> Result<Option<PathBuf>, ReportError> {
+    let csv = dir.join(RECORDING_FILE);
+    let mut columns = columns_of(&TRACKING);
+    let first_moving = columns.len();
+    columns.extend(MOVING);
+    let lines = line_sources_of(&TRACKING, &columns);
+    let mut decimator = MinMaxDecimator::new(lines.len(), MAX_BUCKETS);
+    let mut values = vec![0.0; lines.len()];
+    let mut start: Option<Vec<f64>> = None;
+    let mut moving = false;
+    let read = read_columns(&csv, &columns, |row| {
+        for (v, &(a, b)) in values.iter_mut().zip(&lines) {
+            *v = b.map_or(row[a], |b| row[a] - row[b]);
+        }
+        decimator.push(row[0], &values);
+        let refs = &row[first_moving..];
+        match &start {
+            None => start = Some(refs.to_vec()),
+            Some(s) => moving |= s.iter().zip(refs).any(|(a, b)| a != b && b.is_finite()),
+        }
+    });
+    match read {
+        Err(ReportError::MissingColumn { .. }) => return Ok(None),
+        Err(e) => return Err(e),
+        Ok(_) if !moving => return Ok(None),
+        Ok(_) => {}
+    }
+    let t_range = match decimator.time_range() {
+        None => (0.0, 1.0),
+        Some((a, b)) if a == b => (a - 0.5, b + 0.5),
+        Some(r) => r,
+    };
+    let path = dir.join(TRACKING[0].file);
+    let backend = PngBackend::new(&path, TRACKING[0].size)?;
+    draw_figure(&TRACKING[0], backend, &decimator, 0, t_range, title).map_err(|e| {
+        ReportError::Draw {
+            path: path.clone(),
+            message: e.to_string(),
+        }
+    })?;
+    Ok(Some(path))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::fmt::Write;
+
+    fn recording(dir: &Path, moving: bool) {
+        let mut cols = columns_of(&TRACKING);
+        cols.extend(MOVING.iter().filter(|c| !cols.contains(c)).collect::<Vec<_>>());
+        let mut text = cols.join(",");
+        for k in 0..50 {
+            let t = k as f64 * 0.1;
+            text.push('\n');
+            let row: Vec<String> = cols
+                .iter()
+                .map(|c| match *c {
+                    "t_s" => t.to_string(),
+                    "ee_ref_x_m" if moving => (0.3 * t).to_string(),
+                    _ => "0.5".into(),
+                })
+                .collect();
+            write!(text, "{}", row.join(",")).unwrap();
+        }
+        text.push('\n');
+        std::fs::write(dir.join(RECORDING_FILE), text).unwrap();
+    }
+
+    #[test]
+    fn drawn_only_when_a_reference_moves() {
+        let dir = std::env::temp_dir().join(format!("i17_tracking_fig_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        recording(&dir, true);
+        let p = render_tracking_titled(&dir, "t").unwrap().expect("drawn");
+        assert!(std::fs::metadata(&p).unwrap().len() > 1000);
+        std::fs::remove_file(&p).unwrap();
+        recording(&dir, false);
+        assert_eq!(render_tracking_titled(&dir, "t").unwrap(), None);
+        std::fs::write(dir.join(RECORDING_FILE), "t_s,ee_err_x_m\n0,0\n").unwrap();
+        assert_eq!(render_tracking_titled(&dir, "t").unwrap(), None);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
