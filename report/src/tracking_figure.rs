@@ -88,8 +88,16 @@ const MOVING: [&str; 14] = [
 pub fn render_tracking_titled(dir: &Path, title: &str) -> Result<Option<PathBuf>, ReportError> {
     let csv = dir.join(RECORDING_FILE);
     let mut columns = columns_of(&TRACKING);
-    let first_moving = columns.len();
-    columns.extend(MOVING);
+    for c in MOVING {
+        if !columns.contains(&c) {
+            columns.push(c);
+        }
+    }
+    // Where each reference column is in a row (each name is read once).
+    let moving_at: Vec<usize> = MOVING
+        .iter()
+        .filter_map(|c| columns.iter().position(|x| x == c))
+        .collect();
     let lines = line_sources_of(&TRACKING, &columns);
     let mut decimator = MinMaxDecimator::new(lines.len(), MAX_BUCKETS);
     let mut values = vec![0.0; lines.len()];
@@ -100,10 +108,14 @@ pub fn render_tracking_titled(dir: &Path, title: &str) -> Result<Option<PathBuf>
             *v = b.map_or(row[a], |b| row[a] - row[b]);
         }
         decimator.push(row[0], &values);
-        let refs = &row[first_moving..];
         match &start {
-            None => start = Some(refs.to_vec()),
-            Some(s) => moving |= s.iter().zip(refs).any(|(a, b)| a != b && b.is_finite()),
+            None => start = Some(moving_at.iter().map(|&i| row[i]).collect()),
+            Some(s) => {
+                moving |= s
+                    .iter()
+                    .zip(&moving_at)
+                    .any(|(a, &i)| *a != row[i] && row[i].is_finite())
+            }
         }
     });
     match read {
@@ -135,7 +147,11 @@ mod tests {
 
     fn recording(dir: &Path, moving: bool) {
         let mut cols = columns_of(&TRACKING);
-        cols.extend(MOVING.iter().filter(|c| !cols.contains(c)).collect::<Vec<_>>());
+        for c in MOVING {
+            if !cols.contains(&c) {
+                cols.push(c);
+            }
+        }
         let mut text = cols.join(",");
         for k in 0..50 {
             let t = k as f64 * 0.1;
