@@ -97,8 +97,8 @@ mod tests {
         assert!((out.f_b - want).amax() < 1e-14, "{}", out.f_b);
         // A reference at rest is eq. (16).
         let at_rest = Reference::constant(Vector3::zeros(), UnitQuaternion::identity());
-        let c = crate::BaseController::new(g, Vector3::zeros(), UnitQuaternion::identity(), 1)
-            .unwrap();
+        let c =
+            crate::BaseController::new(g, Vector3::zeros(), UnitQuaternion::identity(), 1).unwrap();
         let reg = c.compute(&input);
         let trk = eq16_tracking(&g, &at_rest, 1.0, &input);
         assert!((reg.f_b - trk.f_b).amax() < 1e-15);

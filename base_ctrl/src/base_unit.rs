@@ -62,9 +62,7 @@ impl BaseUnit {
         let input = Self::input(state, arm);
         let f_b = match &self.reference {
             None => self.controller.compute(&input).f_b,
-            Some(r) => {
-                crate::eq16_tracking(self.controller.gains(), r, state.t_s, &input).f_b
-            }
+            Some(r) => crate::eq16_tracking(self.controller.gains(), r, state.t_s, &input).f_b,
         };
         self.command(state.tick, state, f_b.into(), pc)
     }

@@ -28,10 +28,17 @@ fn lockstep_matches_sim(scenario: &str, tag: &str) {
     let a = std::fs::read(sim_out.join("recording.csv")).expect("sim csv");
     let b = std::fs::read(run_out.join("recording.csv")).expect("run csv");
     assert!(a.len() > 100_000, "{} bytes", a.len());
-    assert!(a == b, "{scenario}: the lock-step recording differs from sim's");
+    assert!(
+        a == b,
+        "{scenario}: the lock-step recording differs from sim's"
+    );
     let (sa, sb) = (summary(&sim_out), summary(&run_out));
     assert_eq!(sa["tracking"], sb["tracking"]);
-    assert!(sa["tracking"]["ee"]["rms_pos_m"].is_f64(), "{}", sa["tracking"]);
+    assert!(
+        sa["tracking"]["ee"]["rms_pos_m"].is_f64(),
+        "{}",
+        sa["tracking"]
+    );
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     assert!(live_nodes(&p).is_empty());
     let _ = std::fs::remove_dir_all(&sim_out);

@@ -23,9 +23,9 @@ mod run_figures;
 mod sweep;
 mod sweep_heatmap;
 mod tick_format;
-mod tracking_figure;
 mod ticked_range;
 mod time_panel;
+mod tracking_figure;
 
 pub use csv_reader::read_columns;
 pub use error::ReportError;
@@ -33,5 +33,5 @@ pub use run_figures::{
     RECORDING_FILE, TIME_COLUMN, render_run, render_run_titled, required_columns,
 };
 pub use sweep::{SweepCell, SweepGrid, Verdict};
-pub use tracking_figure::render_tracking_titled;
 pub use sweep_heatmap::{SWEEP_SIZE, render_sweep};
+pub use tracking_figure::render_tracking_titled;

@@ -14,10 +14,10 @@ use impairment::{Clock, ImpairedChannel};
 use messages::Stamped;
 use model::Model;
 use nalgebra::{Matrix6, UnitQuaternion, Vector3};
-use trajectory::Reference;
 use passivity::{BaseSpring, PassivityUnit, PcApplication, PortPassivity};
 use plant::{InputGuard, PlantUnit, RobotState};
 use std::path::{Path, PathBuf};
+use trajectory::Reference;
 
 /// A scenario checked in full, with its robot loaded and its set-points computed.
 ///

@@ -2,8 +2,8 @@
 
 use crate::Tick;
 use crate::reference_columns::{reference_header, reference_values};
-use trajectory::Reference;
 use std::io::Write;
+use trajectory::Reference;
 
 const AXES6: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
 

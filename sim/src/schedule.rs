@@ -138,12 +138,7 @@ impl<'a> TickMaker<'a> {
         let (base_p, base_q) = setup.base_reference().pose(state.t_s);
         let (ee_p, ee_q) = setup.ee_reference().pose(state.t_s);
         let base_err = pose_errors(&base_p, &base_q, &cfg.base_pos, &data.o_m[0].rotation);
-        let ee_err = pose_errors(
-            &ee_p,
-            &ee_q,
-            &data.ee.translation,
-            &data.ee.rotation,
-        );
+        let ee_err = pose_errors(&ee_p, &ee_q, &data.ee.translation, &data.ee.rotation);
         Tick {
             state,
             arm,

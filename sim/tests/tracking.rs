@@ -19,7 +19,10 @@ fn simulate(name: &str) -> Summary {
 /// The end effector's RMS position (m) and rotation (rad) error after the first second.
 fn ee_rms(s: &Summary) -> (f64, f64) {
     let e = &s.tracking.ee;
-    (e.rms_pos_m.expect("measured"), e.rms_rot_rad.expect("measured"))
+    (
+        e.rms_pos_m.expect("measured"),
+        e.rms_rot_rad.expect("measured"),
+    )
 }
 
 #[test]

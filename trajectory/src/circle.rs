@@ -31,7 +31,11 @@ impl Circle {
             return (self.rate * since, self.rate, 0.0);
         }
         let (s, ds, _) = self.ramp.at(t);
-        (self.rate * self.ramp.integral(t), self.rate * s, self.rate * ds)
+        (
+            self.rate * self.ramp.integral(t),
+            self.rate * s,
+            self.rate * ds,
+        )
     }
 
     pub fn motion(&self, t: f64) -> Motion {

@@ -169,7 +169,10 @@ impl CircleConfig {
         require_finite("center_m", &self.center_m)?;
         let center = Vector3::from(self.center_m);
         if center.norm() == 0.0 {
-            return Err(TrajectoryError::new("center_m", "must not be zero (radius 0)"));
+            return Err(TrajectoryError::new(
+                "center_m",
+                "must not be zero (radius 0)",
+            ));
         }
         if normal.dot(&center).abs() > 1e-9 * center.norm() {
             return Err(TrajectoryError::new(
@@ -192,7 +195,10 @@ impl CircleConfig {
 impl WaypointsConfig {
     fn build(&self) -> Result<Waypoints, TrajectoryError> {
         if self.waypoints.is_empty() {
-            return Err(TrajectoryError::new("waypoints", "needs at least one waypoint"));
+            return Err(TrajectoryError::new(
+                "waypoints",
+                "needs at least one waypoint",
+            ));
         }
         let mut knots = Vec::with_capacity(self.waypoints.len());
         let (mut t_prev, mut q_prev) = (0.0, UnitQuaternion::identity());
@@ -304,7 +310,11 @@ mod tests {
                 "center_m",
                 "perpendicular",
             ),
-            ("kind = 'min_jerk'\nduration_s = 0", "duration_s", "positive"),
+            (
+                "kind = 'min_jerk'\nduration_s = 0",
+                "duration_s",
+                "positive",
+            ),
             (
                 "kind = 'min_jerk'\nduration_s = 1\nrotation_rad = [4, 0, 0]",
                 "rotation_rad",
@@ -315,7 +325,11 @@ mod tests {
                 "axis",
                 "non-zero",
             ),
-            ("kind = 'slew'\nstart_s = -1\nduration_s = 1\naxis = [0, 0, 1]\nangle_rad = 0.1", "start_s", "at least 0"),
+            (
+                "kind = 'slew'\nstart_s = -1\nduration_s = 1\naxis = [0, 0, 1]\nangle_rad = 0.1",
+                "start_s",
+                "at least 0",
+            ),
         ];
         for (text, key, why) in cases {
             let e = parse(text).expect_err(text);

@@ -18,11 +18,8 @@ pub struct MinJerk {
 impl MinJerk {
     pub fn motion(&self, t: f64) -> Motion {
         let (s, ds, dds) = self.profile.at(t);
-        let (rot, w, alpha) = Motion::about_fixed_axis(
-            UnitQuaternion::identity(),
-            &self.rotation,
-            (s, ds, dds),
-        );
+        let (rot, w, alpha) =
+            Motion::about_fixed_axis(UnitQuaternion::identity(), &self.rotation, (s, ds, dds));
         Motion {
             dp: self.displacement * s,
             v: self.displacement * ds,

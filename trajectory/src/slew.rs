@@ -58,6 +58,9 @@ mod tests {
 
     #[test]
     fn derivatives_are_finite_differences() {
-        check_motion(&Trajectory::Slew(slew()), (0..50).map(|i| 0.3 + i as f64 * 0.5));
+        check_motion(
+            &Trajectory::Slew(slew()),
+            (0..50).map(|i| 0.3 + i as f64 * 0.5),
+        );
     }
 }
