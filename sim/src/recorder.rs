@@ -13,10 +13,10 @@ const AXES6: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
 /// plant's RK4 integral of `−F'_b · ẋ_b`, same sign as `E_obs`; `NaN` = not measured, the
 /// hardware bridge); PC wrench applied; base controller wrench `F_b` (eq. 16, held);
 /// arm wrench `F_m` (eq. 15); joint torques (eq. 7); the plant state; PC damping `beta`
-/// (eq. 20); kinetic energy; the age (periods) of the arm, base and PC command the plant holds
+/// (eq. 20); the end effector's and the base's reference poses (`crate::reference_columns`);
+/// kinetic energy; the age (periods) of the arm, base and PC command the plant holds
 /// (-1 before the first; delays show as a steady age, losses and outages as a rising one);
-/// the inputs in the safe state (bit 0 arm, 1 base, 2 passivity); the end effector's and the
-/// base's reference poses (`crate::reference_columns`).
+/// the inputs in the safe state (bit 0 arm, 1 base, 2 passivity), last.
 pub fn csv_header() -> String {
     let mut cols: Vec<String> = vec!["t_s".into()];
     for who in ["base", "ee"] {
@@ -56,6 +56,7 @@ pub fn csv_header() -> String {
             .enumerate()
             .map(|(i, a)| format!("beta_{a}_{}", if i < 3 { "Nspm" } else { "Nmsprad" })),
     );
+    cols.extend(reference_header());
     cols.push("kinetic_energy_J".into());
     cols.extend(
         ["arm", "base", "pc"]
@@ -63,7 +64,6 @@ pub fn csv_header() -> String {
             .map(|w| format!("{w}_cmd_age_ticks")),
     );
     cols.push("safe_state_mask".into());
-    cols.extend(reference_header());
     cols.join(",")
 }
 
@@ -100,6 +100,7 @@ impl<W: Write> CsvRecorder<W> {
             return Ok(());
         }
         let s = &t.state;
+        let refs = reference_values(self.references.as_ref(), s.t_s);
         let o = &mut self.out;
         // ryu: shortest round-trip text, several times faster than `{}` (the recording is most
         // of `launcher sim`'s time), and the same bytes for the same number on every run.
@@ -129,14 +130,10 @@ impl<W: Write> CsvRecorder<W> {
         put(&s.base_omega)?;
         put(&s.dq)?;
         put(&t.pc.beta)?;
+        put(&refs)?;
         put(&[t.kinetic_energy])?;
         let [a, b, c] = t.cmd_age;
-        write!(o, ",{a},{b},{c},{}", t.safe_mask)?;
-        for v in reference_values(self.references.as_ref(), s.t_s) {
-            o.write_all(b",")?;
-            o.write_all(buf.format(v).as_bytes())?;
-        }
-        writeln!(o)
+        writeln!(o, ",{a},{b},{c},{}", t.safe_mask)
     }
 
     pub fn finish(mut self) -> std::io::Result<W> {
