@@ -44,7 +44,8 @@ impl ArmUnit {
         &self.controller
     }
 
-    /// One period: `tau = J_m^T F_m` with `F_m = K_Pm dx_m - K_Dm xdot_m`.
+    /// One period: `tau = J_m^T F_m` with `F_m = K_Pm dx_m - K_Dm xdot_m` (eq. 15), or, with a
+    /// moving reference, the tracking law of [`crate::tracking_pd`] at the state's time.
     pub fn step(&mut self, state: &PlantState) -> ArmCommand {
         model::state_from_message(state, &mut self.cfg, &mut self.nu);
         jacobians(&self.model, &mut self.data, &self.cfg);
