@@ -54,3 +54,30 @@ fn the_slew_at_2_hz_is_active_and_grows_without_the_pc_and_tracks_with_it() {
     assert_eq!(with.verdict, Verdict::Converged);
     assert!(with.pc.periods_active > 0, "the PC acted");
 }
+
+/// The tracking code paths with references that do not move (zero-length moves on both
+/// targets) run the paper's regulation scenario as the regulation paths do: the laws reduce to
+/// eqs. (15), (16) and (19) (the PC and the spring budget on).
+#[test]
+fn references_at_rest_reduce_to_regulation() {
+    use trajectory::{MinJerkConfig, TrajectoryConfig};
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity.toml");
+    let text = std::fs::read_to_string(&path).expect("read");
+    let mut file = scenario::ScenarioFile::parse(&text, &path).expect("parse");
+    file.duration_s = 10.0;
+    let regulation = summarize(&Setup::new(file.clone(), &path).expect("loads"));
+    let at_rest = TrajectoryConfig::MinJerk(MinJerkConfig {
+        start_s: 1.0,
+        duration_s: 5.0,
+        displacement_m: [0.0; 3],
+        rotation_rad: [0.0; 3],
+    });
+    file.tracking.ee = Some(at_rest.clone());
+    file.tracking.base = Some(at_rest);
+    let tracking = summarize(&Setup::new(file, &path).expect("loads"));
+    assert!(regulation.pc.periods_active > 0, "the PC acts in this run");
+    assert_eq!(tracking.base_error, regulation.base_error);
+    assert_eq!(tracking.ee_error, regulation.ee_error);
+    assert_eq!(tracking.energy, regulation.energy);
+    assert_eq!(tracking.pc, regulation.pc);
+}
