@@ -70,12 +70,14 @@ impl Reference {
 
     /// Pose, twist and acceleration at `t`.
     pub fn sample(&self, t: f64) -> RefSample {
-        let m = match &self.trajectory {
-            None => Motion::rest(),
-            Some(tr) => tr.motion(t),
-        };
         let six = |l: Vector3<f64>, r: Vector3<f64>| Vector6::new(l.x, l.y, l.z, r.x, r.y, r.z);
-        let (position, orientation) = self.pose(t);
+        let (m, position, orientation) = match &self.trajectory {
+            None => (Motion::rest(), self.position, self.orientation),
+            Some(tr) => {
+                let m = tr.motion(t);
+                (m, self.position + m.dp, m.rot * self.orientation)
+            }
+        };
         RefSample {
             position,
             orientation,
