@@ -1,7 +1,9 @@
 //! The per-period CSV recording: one header row, SI units in the column names.
 
 use crate::Tick;
+use crate::reference_columns::{reference_header, reference_values};
 use std::io::Write;
+use trajectory::Reference;
 
 const AXES6: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
 
@@ -11,9 +13,10 @@ const AXES6: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
 /// plant's RK4 integral of `−F'_b · ẋ_b`, same sign as `E_obs`; `NaN` = not measured, the
 /// hardware bridge); PC wrench applied; base controller wrench `F_b` (eq. 16, held);
 /// arm wrench `F_m` (eq. 15); joint torques (eq. 7); the plant state; PC damping `beta`
-/// (eq. 20); kinetic energy; the age (periods) of the arm, base and PC command the plant holds
+/// (eq. 20); the end effector's and the base's reference poses (`crate::reference_columns`);
+/// kinetic energy; the age (periods) of the arm, base and PC command the plant holds
 /// (-1 before the first; delays show as a steady age, losses and outages as a rising one);
-/// the inputs in the safe state (bit 0 arm, 1 base, 2 passivity).
+/// the inputs in the safe state (bit 0 arm, 1 base, 2 passivity), last.
 pub fn csv_header() -> String {
     let mut cols: Vec<String> = vec!["t_s".into()];
     for who in ["base", "ee"] {
@@ -53,6 +56,7 @@ pub fn csv_header() -> String {
             .enumerate()
             .map(|(i, a)| format!("beta_{a}_{}", if i < 3 { "Nspm" } else { "Nmsprad" })),
     );
+    cols.extend(reference_header());
     cols.push("kinetic_energy_J".into());
     cols.extend(
         ["arm", "base", "pc"]
@@ -70,6 +74,8 @@ pub static CSV_HEADER: std::sync::LazyLock<String> = std::sync::LazyLock::new(cs
 pub struct CsvRecorder<W: Write> {
     out: W,
     every: u64,
+    /// The end effector's and the base's references, for the reference columns.
+    references: Option<[Reference; 2]>,
 }
 
 impl<W: Write> CsvRecorder<W> {
@@ -78,7 +84,15 @@ impl<W: Write> CsvRecorder<W> {
         Ok(Self {
             out,
             every: u64::from(every.max(1)),
+            references: None,
         })
+    }
+
+    /// Writes the end effector's (`ee`) and the base's reference in the reference columns
+    /// (else `NaN`: not known to this recorder).
+    pub fn with_references(mut self, ee: Reference, base: Reference) -> Self {
+        self.references = Some([ee, base]);
+        self
     }
 
     pub fn record(&mut self, t: &Tick) -> std::io::Result<()> {
@@ -86,6 +100,7 @@ impl<W: Write> CsvRecorder<W> {
             return Ok(());
         }
         let s = &t.state;
+        let refs = reference_values(self.references.as_ref(), s.t_s);
         let o = &mut self.out;
         // ryu: shortest round-trip text, several times faster than `{}` (the recording is most
         // of `launcher sim`'s time), and the same bytes for the same number on every run.
@@ -115,6 +130,7 @@ impl<W: Write> CsvRecorder<W> {
         put(&s.base_omega)?;
         put(&s.dq)?;
         put(&t.pc.beta)?;
+        put(&refs)?;
         put(&[t.kinetic_energy])?;
         let [a, b, c] = t.cmd_age;
         writeln!(o, ",{a},{b},{c},{}", t.safe_mask)
