@@ -18,6 +18,8 @@
 mod in_process;
 mod mcap_recorder;
 mod mcap_thread;
+mod protobuf_writer;
+pub mod recording_channels;
 mod pose_errors;
 mod recorder;
 mod robot_side;
@@ -28,7 +30,8 @@ mod summarize;
 mod summary;
 
 pub use in_process::{run, run_until};
-pub use mcap_recorder::{McapRecordError, McapRecorder, mcap_topics};
+pub use mcap_recorder::{McapRecordError, McapRecorder};
+pub use recording_channels::recording_topics as mcap_topics;
 pub use mcap_thread::McapThread;
 pub use pose_errors::{PoseErrors, pose_errors};
 pub use recorder::{CSV_HEADER, CsvRecorder};

@@ -1,12 +1,15 @@
-//! The MCAP recorder on a thread of its own. A zstd chunk costs close to a millisecond, a whole
-//! period of the real-time plant, and formatting the JSON about as much as the CSV: on the
-//! writer thread neither delays a period, and `launcher sim` gets the work done on the second
-//! core. The control thread copies each recorded [`Tick`] into a batch; full batches go to the
+//! The MCAP recorder (and the live view's feed) on a thread of its own. A zstd chunk costs
+//! close to a millisecond, a whole period of the real-time plant: on the writer thread it
+//! delays no period, and `launcher sim` gets the work done on the second core. A viewer never
+//! holds this thread up either: the SDK's WebSocket sink only queues (and drops the oldest of
+//! a full client queue). The control thread copies each recorded [`Tick`] into a batch; full batches go to the
 //! writer and come back empty, so nothing is allocated after the start and there is one
 //! hand-over per [`BATCH`] periods, not one per period.
 
 use crate::{McapRecordError, McapRecorder, Tick};
+use foxglove::Context;
 use std::io::{Seek, Write};
+use std::sync::Arc;
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::thread::JoinHandle;
 
@@ -23,17 +26,19 @@ pub struct McapThread {
     empty: Receiver<Vec<Tick>>,
     batch: Vec<Tick>,
     every: u64,
+    context: Arc<Context>,
     writer: Option<JoinHandle<Result<(), McapRecordError>>>,
 }
 
 impl McapThread {
-    /// Starts the file (header, schemas, channels) on this thread, so that an error there is
-    /// reported at once, then hands it to the writer thread.
+    /// Starts the file (header; `None`: no file, the live view only) and the channels on this
+    /// thread, so that an error there is reported at once, then hands it to the writer thread.
     pub fn start<W: Write + Seek + Send + 'static>(
-        out: W,
+        out: Option<W>,
         every: u32,
     ) -> Result<Self, McapRecordError> {
         let mut recorder = McapRecorder::new(out, every)?;
+        let context = recorder.context().clone();
         let (full, full_rx) = sync_channel::<Vec<Tick>>(BATCHES);
         let (empty_tx, empty) = sync_channel::<Vec<Tick>>(BATCHES);
         for _ in 1..BATCHES {
@@ -44,7 +49,7 @@ impl McapThread {
             .spawn(move || {
                 for mut batch in full_rx {
                     for tick in &batch {
-                        recorder.record(tick)?;
+                        recorder.record(tick);
                     }
                     batch.clear();
                     let _ = empty_tx.send(batch);
@@ -57,8 +62,14 @@ impl McapThread {
             empty,
             batch: Vec::with_capacity(BATCH),
             every: u64::from(every.max(1)),
+            context,
             writer: Some(writer),
         })
+    }
+
+    /// The context the channels log into (add the WebSocket server to it for a live view).
+    pub fn context(&self) -> &Arc<Context> {
+        &self.context
     }
 
     /// Queues one period (only every `every`-th is kept). Fails only when the writer thread has

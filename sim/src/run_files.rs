@@ -28,6 +28,12 @@ fn mcap_io(path: &Path) -> impl Fn(crate::McapRecordError) -> std::io::Error + '
 impl RunFiles {
     /// Creates `dir`, its `recording.csv` and, when the scenario records it, `recording.mcap`.
     pub fn create(dir: &Path, setup: &Setup) -> std::io::Result<Self> {
+        Self::create_streaming(dir, setup, false)
+    }
+
+    /// As [`RunFiles::create`]; with `stream`, the MCAP channels are logged (into
+    /// [`RunFiles::stream_context`]) even when the scenario records no MCAP file, for a live view.
+    pub fn create_streaming(dir: &Path, setup: &Setup, stream: bool) -> std::io::Result<Self> {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
         let csv = dir.join("recording.csv");
         let file = File::create(&csv).map_err(io(&csv))?;
@@ -36,11 +42,15 @@ impl RunFiles {
             setup.record().every,
         )
         .map_err(io(&csv))?;
-        let mcap = if setup.record().mcap {
-            let path = dir.join("recording.mcap");
+        let path = dir.join("recording.mcap");
+        let file = if setup.record().mcap {
             let file = File::create(&path).map_err(io(&path))?;
-            let w = BufWriter::with_capacity(1 << 20, file);
-            Some(McapThread::start(w, setup.record().every).map_err(mcap_io(&path))?)
+            Some(BufWriter::with_capacity(1 << 20, file))
+        } else {
+            None
+        };
+        let mcap = if file.is_some() || stream {
+            Some(McapThread::start(file, setup.record().every).map_err(mcap_io(&path))?)
         } else {
             None
         };
@@ -50,6 +60,12 @@ impl RunFiles {
             mcap,
             summary: SummaryBuilder::for_setup(setup),
         })
+    }
+
+    /// The context the recording's channels log into, for a WebSocket server to join; `None`
+    /// when neither a file nor a stream was asked for.
+    pub fn stream_context(&self) -> Option<std::sync::Arc<foxglove::Context>> {
+        self.mcap.as_ref().map(|m| m.context().clone())
     }
 
     pub fn add(&mut self, tick: &Tick) -> std::io::Result<()> {

@@ -1,6 +1,6 @@
-//! `recording.mcap` read back with the `mcap` crate's reader: summary, channels, schemas, one
-//! message per channel per recorded period, times in simulated nanoseconds, every message valid
-//! against its channel's schema.
+//! `recording.mcap` read back with the `mcap` crate's reader: summary, channels, protobuf
+//! schemas, one message per channel per recorded period, times in simulated nanoseconds, every
+//! message decoded by the wire format and checked against its channel's descriptor.
 #![allow(clippy::unwrap_used)]
 
 use scenario::{ScenarioFile, Setup};
@@ -33,44 +33,111 @@ fn record(setup: &Setup, dir: &Path) -> u64 {
     outcome.ticks
 }
 
-/// Checks a message against the (simple) schemas the recorder writes: object, exactly the
-/// required keys, integers, numbers or null, arrays of the stated length.
-fn check_against_schema(schema: &serde_json::Value, msg: &serde_json::Value) {
-    let props = schema["properties"].as_object().unwrap();
-    let obj = msg.as_object().unwrap();
-    let mut keys: Vec<&String> = obj.keys().collect();
-    let mut want: Vec<&String> = props.keys().collect();
-    keys.sort();
-    want.sort();
-    assert_eq!(keys, want, "{msg}");
-    for (k, p) in props {
-        let v = &obj[k];
-        match p["type"].as_str() {
-            Some("integer") => assert!(v.is_u64(), "{k}: {v}"),
-            Some("array") => {
-                let a = v.as_array().unwrap();
-                assert_eq!(Some(a.len() as u64), p["minItems"].as_u64(), "{k}");
-                assert!(a.iter().all(|x| x.is_number() || x.is_null()), "{k}");
-            }
-            _ => assert!(v.is_number() || v.is_null(), "{k}: {v}"),
+/// One decoded protobuf field: its number and value (varint, 64-bit, or length-delimited).
+#[derive(Debug)]
+enum Wire {
+    Varint(u64),
+    I64(f64),
+    Len(Vec<u8>),
+}
+
+fn varint(b: &[u8], i: &mut usize) -> u64 {
+    let (mut v, mut shift) = (0u64, 0);
+    loop {
+        let byte = b[*i];
+        *i += 1;
+        v |= u64::from(byte & 0x7f) << shift;
+        if byte < 0x80 {
+            return v;
         }
+        shift += 7;
+    }
+}
+
+/// Decodes a flat protobuf message, by the wire format alone.
+fn decode(b: &[u8]) -> Vec<(i32, Wire)> {
+    let mut i = 0;
+    let mut out = Vec::new();
+    while i < b.len() {
+        let key = varint(b, &mut i);
+        let field = (key >> 3) as i32;
+        let v = match key & 7 {
+            0 => Wire::Varint(varint(b, &mut i)),
+            1 => {
+                let v = f64::from_le_bytes(b[i..i + 8].try_into().unwrap());
+                i += 8;
+                Wire::I64(v)
+            }
+            2 => {
+                let n = varint(b, &mut i) as usize;
+                i += n;
+                Wire::Len(b[i - n..i].to_vec())
+            }
+            w => panic!("wire type {w}"),
+        };
+        out.push((field, v));
+    }
+    out
+}
+
+/// Checks a message against its channel's descriptor: every field of the schema present once
+/// (an empty repeated field may be absent), with the wire type its type implies, and nothing
+/// else. Returns the fields by name.
+fn check_against_schema(
+    d: &prost_types::DescriptorProto,
+    msg: &[u8],
+) -> BTreeMap<String, Wire> {
+    use prost_types::field_descriptor_proto::{Label, Type};
+    let mut by_name = BTreeMap::new();
+    for (number, v) in decode(msg) {
+        let f = d
+            .field
+            .iter()
+            .find(|f| f.number() == number)
+            .unwrap_or_else(|| panic!("field {number} not in {}", d.name()));
+        match (f.label(), f.r#type(), &v) {
+            (Label::Repeated, Type::Double, Wire::Len(b)) => assert_eq!(b.len() % 8, 0),
+            (Label::Optional, Type::Double, Wire::I64(_)) => {}
+            (Label::Optional, Type::Uint64 | Type::Int64, Wire::Varint(_)) => {}
+            other => panic!("{}: {other:?}", f.name()),
+        }
+        assert!(by_name.insert(f.name().to_string(), v).is_none(), "{} twice", f.name());
+    }
+    for f in &d.field {
+        if f.label() != Label::Repeated {
+            assert!(by_name.contains_key(f.name()), "{} missing in {}", f.name(), d.name());
+        }
+    }
+    by_name
+}
+
+fn doubles(w: &Wire) -> Vec<f64> {
+    match w {
+        Wire::Len(b) => b
+            .chunks(8)
+            .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
+            .collect(),
+        Wire::I64(v) => vec![*v],
+        Wire::Varint(_) => panic!("not a double"),
     }
 }
 
 #[test]
 fn the_mcap_file_has_every_channel_schema_and_period() {
+    use prost::Message;
     let setup = short_setup(0.3, 1, true);
     let dir = temp_dir("full");
     let ticks = record(&setup, &dir);
     assert_eq!(ticks, 300);
+    let n_ch = mcap_topics().len() as u64;
     let bytes = std::fs::read(dir.join("recording.mcap")).unwrap();
     let summary = mcap::read::Summary::read(&bytes)
         .unwrap()
         .expect("a summary section");
     let stats = summary.stats.as_ref().expect("statistics");
-    assert_eq!(stats.message_count, 5 * ticks);
-    assert_eq!(stats.channel_count, 5);
-    assert_eq!(stats.schema_count, 5);
+    assert_eq!(stats.message_count, n_ch * ticks);
+    assert_eq!(stats.channel_count as u64, n_ch);
+    assert_eq!(stats.schema_count as u64, n_ch);
     assert!(!summary.chunk_indexes.is_empty(), "chunk index");
     assert_eq!(stats.message_start_time, 0);
     assert_eq!(stats.message_end_time, 299_000_000);
@@ -83,34 +150,50 @@ fn the_mcap_file_has_every_channel_schema_and_period() {
     let mut want = mcap_topics().to_vec();
     want.sort();
     assert_eq!(topics, want);
+    // Our own schemas: a FileDescriptorSet with one message each.
     let mut schemas = BTreeMap::new();
     for c in summary.channels.values() {
-        assert_eq!(c.message_encoding, "json");
+        assert_eq!(c.message_encoding, "protobuf");
         let s = c.schema.as_ref().expect("schema");
-        assert_eq!(s.encoding, "jsonschema");
-        let schema: serde_json::Value = serde_json::from_slice(&s.data).unwrap();
-        assert_eq!(schema["type"], "object");
+        assert_eq!(s.encoding, "protobuf");
+        let set = prost_types::FileDescriptorSet::decode(&s.data[..]).unwrap();
         assert_eq!(stats.channel_message_counts[&c.id], ticks, "{}", c.topic);
-        schemas.insert(c.id, schema);
+        if s.name.starts_with("satbot.") {
+            assert_eq!(set.file.len(), 1);
+            let d = set.file[0].message_type[0].clone();
+            assert_eq!(format!("satbot.{}", d.name()), s.name);
+            schemas.insert(c.id, d);
+        } else {
+            assert_eq!(s.name, "foxglove.FrameTransforms", "{}", c.topic);
+        }
     }
+    assert_eq!(schemas.len() as u64, n_ch - 1);
     // The messages, in order, with their times, and a look at the values.
     let mut n = 0u64;
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         let m = m.unwrap();
         assert_eq!(m.log_time, m.publish_time);
-        assert_eq!(m.log_time, (n / 5) * 1_000_000, "message {n}");
-        let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
-        check_against_schema(&schemas[&m.channel.id], &v);
-        if m.channel.topic == "/plant/state" {
-            assert_eq!(v["tick"].as_u64(), Some(n / 5));
-        }
-        if m.channel.topic == "/errors" && n == 4 {
-            let e = v["base_pos_norm"].as_f64().unwrap();
-            assert!((e - 0.1224744871391589).abs() < 1e-12, "{e}");
+        assert_eq!(m.log_time, (n / n_ch) * 1_000_000, "message {n}");
+        if m.channel.topic == "/tf" {
+            let tf = foxglove::schemas::FrameTransforms::decode(&m.data[..]).unwrap();
+            let t = &tf.transforms[0];
+            assert_eq!((t.parent_frame_id.as_str(), t.child_frame_id.as_str()), ("world", "satellite"));
+            assert!(t.rotation.as_ref().unwrap().w.abs() > 0.9);
+        } else {
+            let v = check_against_schema(&schemas[&m.channel.id], &m.data);
+            if m.channel.topic == "/plant/state" {
+                assert!(matches!(v["tick"], Wire::Varint(k) if k == n / n_ch));
+                assert_eq!(doubles(&v["q"]).len(), 7);
+                assert_eq!(doubles(&v["e_true"]).len(), 6);
+            }
+            if m.channel.topic == "/errors" && n == 4 {
+                let e = doubles(&v["base_pos_norm"])[0];
+                assert!((e - 0.1224744871391589).abs() < 1e-12, "{e}");
+            }
         }
         n += 1;
     }
-    assert_eq!(n, 5 * ticks);
+    assert_eq!(n, n_ch * ticks);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -121,7 +204,10 @@ fn record_every_and_the_off_switch_apply_to_the_mcap_file() {
     record(&setup, &dir);
     let bytes = std::fs::read(dir.join("recording.mcap")).unwrap();
     let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
-    assert_eq!(summary.stats.unwrap().message_count, 5 * 30);
+    assert_eq!(
+        summary.stats.unwrap().message_count,
+        mcap_topics().len() as u64 * 30
+    );
     let _ = std::fs::remove_dir_all(&dir);
 
     let setup = short_setup(0.3, 1, false);
@@ -145,6 +231,9 @@ fn a_dropped_recorder_still_leaves_an_indexed_file() {
     }
     let bytes = std::fs::read(dir.join("recording.mcap")).unwrap();
     let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
-    assert_eq!(summary.stats.unwrap().message_count, 5 * 50);
+    assert_eq!(
+        summary.stats.unwrap().message_count,
+        mcap_topics().len() as u64 * 50
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

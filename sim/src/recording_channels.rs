@@ -1,0 +1,290 @@
+//! The channels of the recording and of the live view, as data: one entry per channel (topic,
+//! schema, the writer of its message from a [`Tick`]). Adding a channel is adding one entry to
+//! [`CHANNELS`].
+//!
+//! Encoding: protobuf, which Foxglove decodes without a plugin. Our own messages are described
+//! by a `FileDescriptorSet` built from the entry's field list (field `i` of the list is protobuf
+//! field `i + 1`); the 3D panel's poses use Foxglove's well-known `foxglove.FrameTransforms`.
+
+use crate::Tick;
+use crate::protobuf_writer::Pb;
+use foxglove::Encode;
+use foxglove::schemas::{FrameTransform, FrameTransforms, Quaternion, Timestamp, Vector3};
+use prost::Message;
+use prost_types::field_descriptor_proto::{Label, Type};
+use prost_types::{DescriptorProto, FieldDescriptorProto, FileDescriptorProto, FileDescriptorSet};
+
+/// What a field of one of our messages is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// `uint64`.
+    Uint,
+    /// `int64`.
+    Int,
+    /// `double`.
+    Num,
+    /// `repeated double` of this length (empty: not measured).
+    Arr(usize),
+}
+
+/// How a channel's messages are described.
+pub enum Schema {
+    /// Ours: `satbot.<name>`, fields in wire order (name, kind, what it is).
+    Own {
+        name: &'static str,
+        fields: &'static [(&'static str, Kind, &'static str)],
+    },
+    /// One of Foxglove's well-known protobuf schemas.
+    WellKnown(fn() -> Option<foxglove::Schema>),
+}
+
+/// One channel: topic, schema, and the writer of its message for a period.
+pub struct Channel {
+    pub topic: &'static str,
+    pub schema: Schema,
+    /// Writes the message into the (cleared) buffer.
+    pub write: fn(&Tick, &mut Vec<u8>),
+}
+
+use Kind::{Arr, Int, Num, Uint};
+
+/// The frame of the world (inertial) and of the base, for the 3D panel; the base frame is the
+/// URDF's root link.
+pub const WORLD_FRAME: &str = "world";
+pub const BASE_FRAME: &str = "satellite";
+
+/// The channels, in the order they are written each period (and of their MCAP ids).
+pub const CHANNELS: &[Channel] = &[
+    Channel {
+        topic: "/plant/state",
+        schema: Schema::Own {
+            name: "PlantState",
+            fields: &[
+                ("tick", Uint, "fast period k"),
+                ("t_s", Num, "simulated time (s)"),
+                ("base_pos", Arr(3), "base centre of mass in world (m)"),
+                ("base_quat", Arr(4), "base orientation [w, x, y, z], base to world"),
+                ("q", Arr(7), "joint angles (rad)"),
+                ("base_vel", Arr(3), "base linear velocity, world (m/s)"),
+                ("base_omega", Arr(3), "base angular velocity, world (rad/s)"),
+                ("dq", Arr(7), "joint rates (rad/s)"),
+                ("base_wrench", Arr(6), "wrench on the base over the period, PC included [N x3, N m x3]"),
+                ("pc_applied", Arr(6), "PC part of base_wrench"),
+                ("e_true", Arr(6), "true energy absorbed through the base port since the start, per dof (J); empty: not measured"),
+            ],
+        },
+        write: |t, buf| {
+            let s = &t.state;
+            let mut p = Pb::start(buf);
+            p.uint(s.tick);
+            p.num(s.t_s);
+            p.arr(&s.base_pos);
+            p.arr(&s.base_quat);
+            p.arr(&s.q);
+            p.arr(&s.base_vel);
+            p.arr(&s.base_omega);
+            p.arr(&s.dq);
+            p.arr(&t.base_wrench);
+            p.arr(&t.pc_applied);
+            match &t.e_true {
+                Some(e) => p.arr(e),
+                None => p.skip(),
+            }
+        },
+    },
+    Channel {
+        topic: "/arm_ctrl/command",
+        schema: Schema::Own {
+            name: "ArmCommand",
+            fields: &[
+                ("tick", Uint, "period of the command"),
+                ("state_tick", Uint, "period of the state it answers"),
+                ("tau", Arr(7), "joint torques (N m), eq. 7"),
+                ("f_m", Arr(6), "end-effector wrench (N, N m), eq. 15"),
+                ("ee_pos", Arr(3), "end-effector position in world (m)"),
+            ],
+        },
+        write: |t, buf| {
+            let mut p = Pb::start(buf);
+            p.uint(t.arm.tick);
+            p.uint(t.arm.state_tick);
+            p.arr(&t.arm.tau);
+            p.arr(&t.arm.f_m);
+            p.arr(&t.arm.ee_pos);
+        },
+    },
+    Channel {
+        topic: "/base_ctrl/command",
+        schema: Schema::Own {
+            name: "BaseCommand",
+            fields: &[
+                ("tick", Uint, "period of the command"),
+                ("state_tick", Uint, "period of the state it answers"),
+                ("f_b", Arr(6), "base controller wrench F_b (N, N m), eq. 16, held"),
+                ("f_pc", Arr(6), "PC wrench added at the slow rate (N, N m)"),
+            ],
+        },
+        write: |t, buf| {
+            let mut p = Pb::start(buf);
+            p.uint(t.base.tick);
+            p.uint(t.base.state_tick);
+            p.arr(&t.base.f_b);
+            p.arr(&t.base.f_pc);
+        },
+    },
+    Channel {
+        topic: "/passivity/command",
+        schema: Schema::Own {
+            name: "PcCommand",
+            fields: &[
+                ("tick", Uint, "period of the command"),
+                ("state_tick", Uint, "period of the state it answers"),
+                ("f_pc", Arr(6), "PC wrench F_pc (N, N m), eq. 21"),
+                ("e_obs", Arr(6), "observed energy per dof (J), eq. 19"),
+                ("beta", Arr(6), "variable damping (N s/m x3, N m s/rad x3), eq. 20"),
+            ],
+        },
+        write: |t, buf| {
+            let mut p = Pb::start(buf);
+            p.uint(t.pc.tick);
+            p.uint(t.pc.state_tick);
+            p.arr(&t.pc.f_pc);
+            p.arr(&t.pc.e_obs);
+            p.arr(&t.pc.beta);
+        },
+    },
+    Channel {
+        topic: "/errors",
+        schema: Schema::Own {
+            name: "Errors",
+            fields: &[
+                ("t_s", Num, "simulated time (s)"),
+                ("base_pos", Arr(3), "desired minus actual base position, world (m)"),
+                ("base_ypr", Arr(3), "base orientation error, yaw/pitch/roll of R_d R^T (rad)"),
+                ("base_pos_norm", Num, "norm of base_pos (m)"),
+                ("ee_pos", Arr(3), "desired minus actual end-effector position, world (m)"),
+                ("ee_ypr", Arr(3), "end-effector orientation error (rad)"),
+                ("ee_pos_norm", Num, "norm of ee_pos (m)"),
+                ("kinetic_energy", Num, "kinetic energy of the robot (J)"),
+                ("arm_cmd_age_ticks", Int, "periods since the arm command the plant holds was sent (-1: none yet)"),
+                ("base_cmd_age_ticks", Int, "the same for the base command"),
+                ("pc_cmd_age_ticks", Int, "the same for the PC command"),
+                ("safe_state_mask", Uint, "inputs in the safe state: bit 0 arm, 1 base, 2 passivity"),
+            ],
+        },
+        write: |t, buf| {
+            let s = &t.state;
+            let mut p = Pb::start(buf);
+            p.num(s.t_s);
+            p.arr(t.base_err.pos.as_slice());
+            p.arr(&t.base_err.ypr);
+            p.num(t.base_err.pos.norm());
+            p.arr(t.ee_err.pos.as_slice());
+            p.arr(&t.ee_err.ypr);
+            p.num(t.ee_err.pos.norm());
+            p.num(t.kinetic_energy);
+            p.int(t.cmd_age[0]);
+            p.int(t.cmd_age[1]);
+            p.int(t.cmd_age[2]);
+            p.uint(u64::from(t.safe_mask));
+        },
+    },
+    Channel {
+        topic: "/tf",
+        schema: Schema::WellKnown(FrameTransforms::get_schema),
+        write: |t, buf| {
+            buf.clear();
+            // An encoder into a Vec cannot fail (it grows).
+            let _ = Encode::encode(&base_transform(t), buf);
+        },
+    },
+];
+
+/// The base's pose for the 3D panel: world to base frame, `base_pos` and `base_quat`
+/// ([w, x, y, z], base to world) of the state `x(k)`, stamped with the simulated time.
+fn base_transform(t: &Tick) -> FrameTransforms {
+    let s = &t.state;
+    let [w, x, y, z] = s.base_quat;
+    FrameTransforms {
+        transforms: vec![FrameTransform {
+            timestamp: Some(sim_timestamp(s.t_s)),
+            parent_frame_id: WORLD_FRAME.into(),
+            child_frame_id: BASE_FRAME.into(),
+            translation: Some(Vector3 {
+                x: s.base_pos[0],
+                y: s.base_pos[1],
+                z: s.base_pos[2],
+            }),
+            rotation: Some(Quaternion { x, y, z, w }),
+        }],
+    }
+}
+
+/// Simulated time as a protobuf timestamp (0 for a negative or non-finite time).
+fn sim_timestamp(t_s: f64) -> Timestamp {
+    let ns = sim_nanos(t_s);
+    Timestamp::new((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32)
+}
+
+/// Simulated time in nanoseconds: the log and publish time of every message, so that sim,
+/// lock-step and real-time runs of a scenario share one time axis.
+pub fn sim_nanos(t_s: f64) -> u64 {
+    if t_s.is_finite() && t_s > 0.0 {
+        (t_s * 1e9).round() as u64
+    } else {
+        0
+    }
+}
+
+/// The topics, in channel order.
+pub fn recording_topics() -> Vec<&'static str> {
+    CHANNELS.iter().map(|c| c.topic).collect()
+}
+
+/// The schema of channel `c` for Foxglove: name, `protobuf`, a serialized `FileDescriptorSet`.
+pub fn foxglove_schema(c: &Channel) -> Option<foxglove::Schema> {
+    match &c.schema {
+        Schema::WellKnown(f) => f(),
+        Schema::Own { name, fields } => Some(foxglove::Schema::new(
+            format!("satbot.{name}"),
+            "protobuf",
+            descriptor_set(name, fields).encode_to_vec(),
+        )),
+    }
+}
+
+/// One file, package `satbot`, one message with `fields` numbered from 1.
+fn descriptor_set(name: &str, fields: &[(&str, Kind, &str)]) -> FileDescriptorSet {
+    let field = fields
+        .iter()
+        .zip(1..)
+        .map(|(&(fname, kind, _), number)| {
+            let (label, ty) = match kind {
+                Uint => (Label::Optional, Type::Uint64),
+                Int => (Label::Optional, Type::Int64),
+                Num => (Label::Optional, Type::Double),
+                Arr(_) => (Label::Repeated, Type::Double),
+            };
+            FieldDescriptorProto {
+                name: Some(fname.into()),
+                number: Some(number),
+                label: Some(label as i32),
+                r#type: Some(ty as i32),
+                ..Default::default()
+            }
+        })
+        .collect();
+    FileDescriptorSet {
+        file: vec![FileDescriptorProto {
+            name: Some(format!("satbot/{name}.proto")),
+            package: Some("satbot".into()),
+            message_type: vec![DescriptorProto {
+                name: Some(name.into()),
+                field,
+                ..Default::default()
+            }],
+            syntax: Some("proto3".into()),
+            ..Default::default()
+        }],
+    }
+}
