@@ -10,6 +10,7 @@ mod run_command;
 mod scenario_args;
 mod sim_command;
 mod sweep_command;
+mod view_args;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -44,7 +45,12 @@ enum Command {
         mut_arg("no_figures", |a| a.help("Skip drawing the figures")),
         mut_arg("impair", |a| a.help("Impair a channel, as for `run`")),
     )]
-    Sim(scenario_args::ScenarioArgs),
+    Sim {
+        #[command(flatten)]
+        args: scenario_args::ScenarioArgs,
+        #[command(flatten)]
+        view: view_args::ViewArgs,
+    },
     /// Draw the figures of a recording again.
     Report { dir: PathBuf },
     /// Stability map: verdict and worst settled error over T_b and a second parameter, PC off and
@@ -90,12 +96,13 @@ fn usage(message: String) -> anyhow::Error {
 
 fn run(command: Command) -> Result<ExitCode> {
     match command {
-        Command::Sim(args) => sim_command::sim(&sim_command::SimOptions {
+        Command::Sim { args, view } => sim_command::sim(&sim_command::SimOptions {
             scenario: &args.scenario,
             out: args.out.as_deref(),
             force: args.force,
             figures: !args.no_figures,
             overrides: args.overrides(),
+            view: view.check()?,
         }),
         Command::Run(args) => {
             args.check()?;

@@ -4,6 +4,8 @@ use anyhow::{Context, Result};
 use launcher::out_dir;
 use scenario::{Overrides, Setup};
 use sim::{Failure, RunEnd, RunFiles};
+use launcher::live_view::LiveView;
+use serde_json::Value;
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -16,6 +18,8 @@ pub struct SimOptions<'a> {
     pub force: bool,
     pub figures: bool,
     pub overrides: Overrides,
+    /// `--live`, `--pace`.
+    pub view: crate::view_args::View,
 }
 
 /// Runs the scenario, writes `recording.csv`, `recording.mcap`, `summary.json` and the figures
@@ -32,12 +36,16 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
     }
     let out = out_dir::prepare(o.out, setup.name(), o.force, &out_dir::RUN_FILES)?;
     let out = out.as_path();
-    let mut files = RunFiles::create(out, &setup).with_context(|| {
-        format!(
-            "--out {}: cannot create the output folder or write in it",
-            out.display()
-        )
-    })?;
+    let mut files = RunFiles::create_streaming(out, &setup, o.view.live.is_some()).with_context(
+        || {
+            format!(
+                "--out {}: cannot create the output folder or write in it",
+                out.display()
+            )
+        },
+    )?;
+    let mut live = start_live(&o.view, &files, &setup)?;
+    let mut pacer = o.view.pace.map(launcher::pace::Pacer::new);
     let span = tracing::info_span!("sim", node = "launcher", scenario = %setup.name());
     let _guard = span.enter();
     tracing::info!(ticks = setup.ticks(), ratio = setup.ratio(), out = %out.display(), "running");
@@ -45,8 +53,22 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
     // flushed, MCAP indexed, summary of the periods run), as `launcher run` does.
     launcher::signals::install().context("installing the SIGINT/SIGTERM handler")?;
     let start = Instant::now();
-    let outcome = sim::run_until(&setup, launcher::signals::stopped, |tick| files.add(tick))?;
+    let outcome = sim::run_until(&setup, launcher::signals::stopped, |tick| {
+        files.add(tick)?;
+        if let Some(p) = &mut pacer {
+            p.wait_until(tick.state.t_s);
+        }
+        if let Some(l) = &mut live
+            && tick.state.tick.is_multiple_of(1000)
+        {
+            l.sample_clients();
+        }
+        Ok::<(), std::io::Error>(())
+    })?;
     let wall = start.elapsed().as_secs_f64();
+    // The stream's last periods reach the viewer before the server stops.
+    files.finish_mcap()?;
+    let live = live.map_or(Value::Null, LiveView::stop);
     let end = RunEnd {
         trip: outcome.trip.clone(),
         interrupted: outcome
@@ -72,13 +94,20 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
             "duration_s": o.overrides.duration_s,
             "out": o.out.map(|p| p.display().to_string()),
             "force": o.force,
+            "live": o.view.live.map(|a| a.to_string()),
+            "pace": o.view.pace,
         }),
     );
     let (summary, json) = files.finish(
         &setup,
         end,
         wall,
-        [("inputs", inputs), ("invocation", invocation)],
+        [
+            ("inputs", inputs),
+            ("invocation", invocation),
+            ("live", live),
+            ("pace", pacer.map_or(Value::Null, |p| p.report())),
+        ],
     )?;
     let value: serde_json::Value = serde_json::from_str(&json)?;
     if o.figures {
@@ -97,4 +126,28 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
         summary.verdict,
         launcher::signals::received(),
     )))
+}
+
+/// The WebSocket server on the recording's channels, when `--live` asks for it; its address on
+/// stderr (`launcher: live at ws://...`), the line a viewer or a test waits for.
+fn start_live(
+    view: &crate::view_args::View,
+    files: &RunFiles,
+    setup: &Setup,
+) -> Result<Option<LiveView>> {
+    let (Some(addr), Some(context)) = (view.live, files.stream_context()) else {
+        return Ok(None);
+    };
+    let urdf = setup
+        .path()
+        .parent()
+        .unwrap_or(Path::new("."))
+        .join(&setup.file().robot);
+    let live = LiveView::start(&context, addr, urdf)?;
+    eprintln!(
+        "launcher: live at ws://{} (Foxglove: Open connection; the 3D panel's URDF: {})",
+        live.addr(),
+        launcher::live_view::URDF_URL
+    );
+    Ok(Some(live))
 }

@@ -93,8 +93,11 @@ fn sigterm_stops_every_node_within_a_second_and_keeps_the_recording() {
         .expect("a summary section: the file was finished");
     let stats = s.stats.as_ref().expect("statistics");
     assert!(!s.chunk_indexes.is_empty(), "chunk index");
-    assert_eq!(s.channels.len(), 5);
-    assert_eq!(stats.message_count, 5 * (rows - 1));
+    assert_eq!(s.channels.len(), sim::mcap_topics().len());
+    assert_eq!(
+        stats.message_count,
+        sim::mcap_topics().len() as u64 * (rows - 1)
+    );
     assert!(
         stats
             .channel_message_counts

@@ -30,6 +30,8 @@ pub struct McapRecorder<W: Write + Seek + Send + 'static> {
     file: Option<McapWriterHandle<W>>,
     channels: Vec<Arc<RawChannel>>,
     every: u64,
+    /// Periods recorded so far (a channel's own `every` counts these).
+    recorded: u64,
     buf: Vec<u8>,
 }
 
@@ -62,6 +64,7 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
             file,
             channels,
             every: u64::from(every.max(1)),
+            recorded: 0,
             buf: Vec::with_capacity(4096),
         })
     }
@@ -76,7 +79,12 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
             return;
         }
         let log_time = Some(sim_nanos(t.state.t_s));
+        let n = self.recorded;
+        self.recorded += 1;
         for (c, raw) in CHANNELS.iter().zip(&self.channels) {
+            if !n.is_multiple_of(c.every) {
+                continue;
+            }
             (c.write)(t, &mut self.buf);
             raw.log_with_meta(&self.buf, PartialMetadata { log_time });
         }

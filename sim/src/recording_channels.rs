@@ -42,6 +42,8 @@ pub enum Schema {
 pub struct Channel {
     pub topic: &'static str,
     pub schema: Schema,
+    /// Written every this many recorded periods (1: each one).
+    pub every: u64,
     /// Writes the message into the (cleared) buffer.
     pub write: fn(&Tick, &mut Vec<u8>),
 }
@@ -53,10 +55,14 @@ use Kind::{Arr, Int, Num, Uint};
 pub const WORLD_FRAME: &str = "world";
 pub const BASE_FRAME: &str = "satellite";
 
+/// `/tf` every this many recorded periods.
+pub const TF_EVERY: u64 = 10;
+
 /// The channels, in the order they are written each period (and of their MCAP ids).
 pub const CHANNELS: &[Channel] = &[
     Channel {
         topic: "/plant/state",
+        every: 1,
         schema: Schema::Own {
             name: "PlantState",
             fields: &[
@@ -94,6 +100,7 @@ pub const CHANNELS: &[Channel] = &[
     },
     Channel {
         topic: "/arm_ctrl/command",
+        every: 1,
         schema: Schema::Own {
             name: "ArmCommand",
             fields: &[
@@ -115,6 +122,7 @@ pub const CHANNELS: &[Channel] = &[
     },
     Channel {
         topic: "/base_ctrl/command",
+        every: 1,
         schema: Schema::Own {
             name: "BaseCommand",
             fields: &[
@@ -134,6 +142,7 @@ pub const CHANNELS: &[Channel] = &[
     },
     Channel {
         topic: "/passivity/command",
+        every: 1,
         schema: Schema::Own {
             name: "PcCommand",
             fields: &[
@@ -155,6 +164,7 @@ pub const CHANNELS: &[Channel] = &[
     },
     Channel {
         topic: "/errors",
+        every: 1,
         schema: Schema::Own {
             name: "Errors",
             fields: &[
@@ -192,6 +202,9 @@ pub const CHANNELS: &[Channel] = &[
     Channel {
         topic: "/tf",
         schema: Schema::WellKnown(FrameTransforms::get_schema),
+        // The 3D panel draws at the screen's rate: 100 Hz of poses is plenty, and the pose is
+        // in `/plant/state` at every period (a 1 kHz `/tf` added 3 MB to the 60 s file).
+        every: TF_EVERY,
         write: |t, buf| {
             buf.clear();
             // An encoder into a Vec cannot fail (it grows).

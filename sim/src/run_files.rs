@@ -77,6 +77,17 @@ impl RunFiles {
         self.recorder.record(tick)
     }
 
+    /// Ends the MCAP file and stream now (every queued period written, the file indexed), so
+    /// that a live view has had them all before it stops; [`RunFiles::finish`] does it otherwise.
+    pub fn finish_mcap(&mut self) -> std::io::Result<()> {
+        match self.mcap.take() {
+            Some(m) => m
+                .finish()
+                .map_err(mcap_io(&self.dir.join("recording.mcap"))),
+            None => Ok(()),
+        }
+    }
+
     /// Whether the periods recorded so far are the whole run.
     pub fn complete(&self) -> bool {
         self.summary.complete()

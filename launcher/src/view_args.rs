@@ -1,0 +1,49 @@
+//! The flags for watching a run: `--live [ADDR:PORT]` (the Foxglove WebSocket server) and
+//! `--pace FACTOR` (simulated time paced to wall time).
+
+use launcher::live_view::DEFAULT_ADDR;
+use launcher::usage::UsageError;
+use std::net::SocketAddr;
+
+#[derive(Clone, Debug, clap::Args)]
+pub struct ViewArgs {
+    /// Serve the run live to Foxglove over WebSocket (Foxglove: "Open connection",
+    /// ws://ADDR:PORT); default 127.0.0.1:8765, the loopback only; port 0 picks a free port.
+    /// A slow viewer loses messages, never slows the run.
+    #[arg(long, value_name = "ADDR:PORT", num_args = 0..=1, default_missing_value = DEFAULT_ADDR)]
+    pub live: Option<String>,
+    /// Pace simulated time to wall time so a person can watch: 1.0 real time, 0.5 half speed.
+    #[arg(long, value_name = "FACTOR")]
+    pub pace: Option<f64>,
+}
+
+/// What the flags asked for, checked.
+pub struct View {
+    pub live: Option<SocketAddr>,
+    pub pace: Option<f64>,
+}
+
+impl ViewArgs {
+    /// The address and the factor, or a usage error naming the flag.
+    pub fn check(&self) -> Result<View, UsageError> {
+        let live = match &self.live {
+            None => None,
+            Some(a) => Some(a.parse::<SocketAddr>().map_err(|e| {
+                UsageError(format!(
+                    "--live {a}: not an address ADDR:PORT such as {DEFAULT_ADDR} ({e})"
+                ))
+            })?),
+        };
+        if let Some(p) = self.pace
+            && !(p.is_finite() && p > 0.0)
+        {
+            return Err(UsageError(format!(
+                "--pace {p}: the factor must be a positive number (1.0: real time)"
+            )));
+        }
+        Ok(View {
+            live,
+            pace: self.pace,
+        })
+    }
+}
