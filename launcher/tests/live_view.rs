@@ -1,0 +1,281 @@
+//! `launcher sim --live`: a WebSocket client speaking the Foxglove protocol
+//! (`foxglove.sdk.v1`: advertise, subscribe, binary message data) subscribes to every
+//! channel and decodes a message of each against the schema the server advertised; then it
+//! stalls for 5 s, reading nothing, with a small receive buffer so that the server's queue
+//! for it fills. The run must not notice: its wall time, paced to real time, is the same as
+//! a run without a viewer (by ratio), and its MCAP file is the same, byte for byte.
+#![allow(clippy::unwrap_used)]
+
+mod support;
+use base64::Engine;
+use prost::Message as _;
+use std::collections::BTreeMap;
+use std::io::{BufRead, BufReader};
+use std::net::{SocketAddr, TcpStream};
+use std::process::Stdio;
+use std::time::{Duration, Instant};
+use support::*;
+use tungstenite::Message;
+use tungstenite::client::IntoClientRequest;
+
+const DURATION_S: f64 = 7.0;
+const STALL: Duration = Duration::from_secs(5);
+/// The subprotocol of foxglove 0.30's server: `foxglove.sdk.v1` (the successor of
+/// `foxglove.websocket.v1`, which it no longer accepts; the same advertise, subscribe and
+/// binary message data).
+const SUBPROTOCOL: &str = "foxglove.sdk.v1";
+
+fn sim_args(out: &std::path::Path) -> Vec<String> {
+    [
+        "sim",
+        "scenarios/paper_passivity.toml",
+        "--duration",
+        &DURATION_S.to_string(),
+        "--pace",
+        "1.0",
+        "--no-figures",
+        "--out",
+        out.to_str().unwrap(),
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
+/// The channel as advertised: topic, schema name, and our descriptor (None: well-known).
+struct Advertised {
+    topic: String,
+    schema_name: String,
+    descriptor: Option<prost_types::DescriptorProto>,
+}
+
+fn advertised(v: &serde_json::Value) -> BTreeMap<u64, Advertised> {
+    let mut out = BTreeMap::new();
+    for c in v["channels"].as_array().unwrap() {
+        assert_eq!(c["encoding"], "protobuf", "{c}");
+        assert_eq!(c["schemaEncoding"], "protobuf", "{c}");
+        let bytes = base64::engine::general_purpose::STANDARD
+            .decode(c["schema"].as_str().unwrap())
+            .unwrap();
+        let set = prost_types::FileDescriptorSet::decode(&bytes[..]).unwrap();
+        let name = c["schemaName"].as_str().unwrap().to_string();
+        let descriptor = name.starts_with("satbot.").then(|| {
+            let d = set.file[0].message_type[0].clone();
+            assert_eq!(format!("satbot.{}", d.name()), name);
+            d
+        });
+        out.insert(
+            c["id"].as_u64().unwrap(),
+            Advertised {
+                topic: c["topic"].as_str().unwrap().to_string(),
+                schema_name: name,
+                descriptor,
+            },
+        );
+    }
+    out
+}
+
+fn varint(b: &[u8], i: &mut usize) -> u64 {
+    let (mut v, mut shift) = (0u64, 0);
+    loop {
+        let byte = b[*i];
+        *i += 1;
+        v |= u64::from(byte & 0x7f) << shift;
+        if byte < 0x80 {
+            return v;
+        }
+        shift += 7;
+    }
+}
+
+/// Decodes a flat protobuf message by the wire format and checks it against `d`: known field
+/// numbers, the wire type their type implies, every singular field present.
+fn check(d: &prost_types::DescriptorProto, b: &[u8]) {
+    use prost_types::field_descriptor_proto::{Label, Type};
+    let mut seen = Vec::new();
+    let mut i = 0;
+    while i < b.len() {
+        let key = varint(b, &mut i);
+        let f = d
+            .field
+            .iter()
+            .find(|f| i64::from(f.number()) == (key >> 3) as i64)
+            .unwrap_or_else(|| panic!("{}: field {}", d.name(), key >> 3));
+        match (key & 7, f.label(), f.r#type()) {
+            (0, Label::Optional, Type::Uint64 | Type::Int64) => {
+                varint(b, &mut i);
+            }
+            (1, Label::Optional, Type::Double) => i += 8,
+            (2, Label::Repeated, Type::Double) => {
+                let n = varint(b, &mut i) as usize;
+                assert_eq!(n % 8, 0);
+                i += n;
+            }
+            other => panic!("{}.{}: {other:?}", d.name(), f.name()),
+        }
+        seen.push(f.number());
+    }
+    assert_eq!(i, b.len());
+    for f in &d.field {
+        if f.label() != Label::Repeated {
+            assert!(seen.contains(&f.number()), "{}.{} missing", d.name(), f.name());
+        }
+    }
+}
+
+/// Connects with a receive buffer of a few KiB, so that a stall backs up into the server.
+fn connect(addr: SocketAddr) -> tungstenite::WebSocket<TcpStream> {
+    let s = socket2::Socket::new(socket2::Domain::IPV4, socket2::Type::STREAM, None).unwrap();
+    s.set_recv_buffer_size(4096).unwrap();
+    s.connect(&addr.into()).unwrap();
+    let stream: TcpStream = s.into();
+    stream
+        .set_read_timeout(Some(Duration::from_secs(30)))
+        .unwrap();
+    let mut req = format!("ws://{addr}").into_client_request().unwrap();
+    req.headers_mut().insert(
+        "Sec-WebSocket-Protocol",
+        SUBPROTOCOL.parse().unwrap(),
+    );
+    let (ws, resp) = tungstenite::client::client(req, stream).unwrap();
+    assert_eq!(
+        resp.headers()["Sec-WebSocket-Protocol"],
+        SUBPROTOCOL
+    );
+    ws
+}
+
+/// Reads until `channels` are advertised; subscribes to all of them (subscription id = channel id).
+fn subscribe_all(ws: &mut tungstenite::WebSocket<TcpStream>) -> BTreeMap<u64, Advertised> {
+    loop {
+        if let Message::Text(t) = ws.read().unwrap() {
+            let v: serde_json::Value = serde_json::from_str(&t).unwrap();
+            if v["op"] == "advertise" {
+                let channels = advertised(&v);
+                let subs: Vec<_> = channels
+                    .keys()
+                    .map(|id| serde_json::json!({ "id": id, "channelId": id }))
+                    .collect();
+                let msg = serde_json::json!({ "op": "subscribe", "subscriptions": subs });
+                ws.send(Message::Text(msg.to_string().into())).unwrap();
+                return channels;
+            }
+        }
+    }
+}
+
+/// One binary message data frame: (subscription id, log time ns, payload).
+fn message_data(b: &[u8]) -> Option<(u64, u64, &[u8])> {
+    (b.first() == Some(&1)).then(|| {
+        let sub = u32::from_le_bytes(b[1..5].try_into().unwrap());
+        let t = u64::from_le_bytes(b[5..13].try_into().unwrap());
+        (u64::from(sub), t, &b[13..])
+    })
+}
+
+fn decode(ch: &Advertised, payload: &[u8]) {
+    match &ch.descriptor {
+        Some(d) => check(d, payload),
+        None => {
+            assert_eq!(ch.schema_name, "foxglove.FrameTransforms");
+            let tf = foxglove::schemas::FrameTransforms::decode(payload).unwrap();
+            assert_eq!(tf.transforms[0].child_frame_id, "satellite");
+        }
+    }
+}
+
+#[test]
+fn a_live_viewer_gets_every_channel_and_a_stalled_one_does_not_slow_the_run() {
+    let _machine = beside_others();
+    let (plain, live) = (temp_dir("live-none"), temp_dir("live-view"));
+    let r = launcher().args(sim_args(&plain)).output().unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let a = summary(&plain);
+    assert!(a["live"].is_null(), "not live: null");
+
+    let mut child = launcher()
+        .args(sim_args(&live))
+        .args(["--live", "127.0.0.1:0"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stderr = BufReader::new(child.stderr.take().unwrap());
+    let addr: SocketAddr = loop {
+        let mut line = String::new();
+        assert!(stderr.read_line(&mut line).unwrap() > 0, "no address line");
+        if let Some(rest) = line.split("live at ws://").nth(1) {
+            break rest.split_whitespace().next().unwrap().parse().unwrap();
+        }
+    };
+    std::thread::spawn(move || std::io::copy(&mut stderr, &mut std::io::sink()));
+    let mut ws = connect(addr);
+    let channels = subscribe_all(&mut ws);
+    let mut topics: Vec<&str> = channels.values().map(|c| c.topic.as_str()).collect();
+    topics.sort();
+    let mut want = sim::mcap_topics();
+    want.sort();
+    assert_eq!(topics, want);
+    // One decoded message of every channel.
+    let mut decoded = BTreeMap::new();
+    let mut states = 0u64;
+    while decoded.len() < channels.len() {
+        if let Message::Binary(b) = ws.read().unwrap()
+            && let Some((sub, _, payload)) = message_data(&b)
+        {
+            let ch = &channels[&sub];
+            decode(ch, payload);
+            states += u64::from(ch.topic == "/plant/state");
+            *decoded.entry(sub).or_insert(0u32) += 1;
+        }
+    }
+    // The viewer stalls; then reads what still comes until the server closes.
+    let stalled_at = Instant::now();
+    std::thread::sleep(STALL);
+    let mut last_t = 0;
+    loop {
+        match ws.read() {
+            Ok(Message::Binary(b)) => {
+                if let Some((sub, t, payload)) = message_data(&b)
+                    && channels[&sub].topic == "/plant/state"
+                {
+                    decode(&channels[&sub], payload);
+                    states += 1;
+                    last_t = t;
+                }
+            }
+            Ok(_) => {}
+            Err(_) => break,
+        }
+    }
+    let status = child.wait().unwrap();
+    assert!(status.success(), "{status}");
+    let stalled_for = stalled_at.elapsed();
+    let b = summary(&live);
+    let sent = (DURATION_S * 1000.0) as u64;
+    eprintln!(
+        "viewer: {states} of {sent} /plant/state messages (the rest dropped while it stalled), \
+         last at t = {:.3} s; wall {} s without a viewer, {} s with; pace {} / {}",
+        last_t as f64 * 1e-9,
+        a["wall_s"],
+        b["wall_s"],
+        a["pace"],
+        b["pace"]
+    );
+    assert!(stalled_for >= STALL);
+    assert!(states < sent, "the stall lost nothing: it did not back up");
+    assert!(last_t as f64 * 1e-9 > DURATION_S - 1.0, "the stream went on");
+    assert_eq!(b["live"]["max_clients"], 1);
+    assert!(b["live"]["dropped"].is_null(), "not counted by the SDK: null");
+    // The run did not wait for the viewer: paced to real time, its wall time is the plain
+    // run's (a writer blocked by the viewer would hold the run up to 3 s once its 2 s of
+    // queue filled).
+    let ratio = b["wall_s"].as_f64().unwrap() / a["wall_s"].as_f64().unwrap();
+    assert!((0.9..1.1).contains(&ratio), "wall time ratio {ratio}");
+    // And the file is what a run without a viewer writes.
+    let fa = std::fs::read(plain.join("recording.mcap")).unwrap();
+    let fb = std::fs::read(live.join("recording.mcap")).unwrap();
+    assert!(fa == fb, "the viewer changed the recording");
+    let _ = std::fs::remove_dir_all(&plain);
+    let _ = std::fs::remove_dir_all(&live);
+}
