@@ -96,14 +96,16 @@ fn sigterm_stops_every_node_within_a_second_and_keeps_the_recording() {
     assert_eq!(s.channels.len(), sim::mcap_topics().len());
     assert_eq!(
         stats.message_count,
-        sim::mcap_topics().len() as u64 * (rows - 1)
+        sim::recording_channels::messages_for(rows - 1)
     );
-    assert!(
-        stats
-            .channel_message_counts
-            .values()
-            .all(|&n| n == rows - 1)
-    );
+    for c in s.channels.values() {
+        let every = sim::recording_channels::CHANNELS
+            .iter()
+            .find(|e| e.topic == c.topic)
+            .expect("a channel of the table")
+            .every;
+        assert_eq!(stats.channel_message_counts[&c.id], (rows - 1).div_ceil(every));
+    }
     let mut streamed = 0u64;
     for m in mcap::MessageStream::new(&mcap).expect("stream") {
         m.expect("a readable message");

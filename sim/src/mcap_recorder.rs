@@ -9,7 +9,7 @@
 //! for byte.
 
 use crate::Tick;
-use crate::recording_channels::{CHANNELS, foxglove_schema, sim_nanos};
+use crate::recording_channels::{CHANNELS, Robot, foxglove_schema, sim_nanos};
 use foxglove::{ChannelBuilder, Context, McapWriterHandle, PartialMetadata, RawChannel};
 use std::io::{Seek, Write};
 use std::sync::Arc;
@@ -29,6 +29,7 @@ pub struct McapRecorder<W: Write + Seek + Send + 'static> {
     context: Arc<Context>,
     file: Option<McapWriterHandle<W>>,
     channels: Vec<Arc<RawChannel>>,
+    robot: Robot,
     every: u64,
     /// Periods recorded so far (a channel's own `every` counts these).
     recorded: u64,
@@ -38,7 +39,7 @@ pub struct McapRecorder<W: Write + Seek + Send + 'static> {
 impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
     /// Starts the file (header) when there is one, and the channels. zstd level 1 chunks of
     /// 256 KiB, compressed on the writing thread (no zstd worker threads beside the 1 kHz loops).
-    pub fn new(out: Option<W>, every: u32) -> Result<Self, McapRecordError> {
+    pub fn new(out: Option<W>, every: u32, robot: Robot) -> Result<Self, McapRecordError> {
         let context = Context::new();
         let options = foxglove::McapWriteOptions::new()
             .compression(Some(foxglove::McapCompression::Zstd))
@@ -63,6 +64,7 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
             context,
             file,
             channels,
+            robot,
             every: u64::from(every.max(1)),
             recorded: 0,
             buf: Vec::with_capacity(4096),
@@ -85,7 +87,7 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
             if !n.is_multiple_of(c.every) {
                 continue;
             }
-            (c.write)(t, &mut self.buf);
+            (c.write)(t, &self.robot, &mut self.buf);
             raw.log_with_meta(&self.buf, PartialMetadata { log_time });
         }
     }

@@ -36,8 +36,9 @@ impl McapThread {
     pub fn start<W: Write + Seek + Send + 'static>(
         out: Option<W>,
         every: u32,
+        robot: crate::recording_channels::Robot,
     ) -> Result<Self, McapRecordError> {
-        let mut recorder = McapRecorder::new(out, every)?;
+        let mut recorder = McapRecorder::new(out, every, robot)?;
         let context = recorder.context().clone();
         let (full, full_rx) = sync_channel::<Vec<Tick>>(BATCHES);
         let (empty_tx, empty) = sync_channel::<Vec<Tick>>(BATCHES);

@@ -45,7 +45,25 @@ pub struct Channel {
     /// Written every this many recorded periods (1: each one).
     pub every: u64,
     /// Writes the message into the (cleared) buffer.
-    pub write: fn(&Tick, &mut Vec<u8>),
+    pub write: fn(&Tick, &Robot, &mut Vec<u8>),
+}
+
+/// What the 3D panel needs of the model to draw the arm: each moving link with its parent's
+/// name and its joint (the model's bodies after the base; body `i` moves with `q[i - 1]`).
+pub struct Robot {
+    links: Vec<(String, model::Body)>,
+}
+
+impl Robot {
+    pub fn of(m: &model::Model) -> Self {
+        let links = m
+            .bodies
+            .iter()
+            .skip(1)
+            .filter_map(|b| Some((m.bodies.get(b.parent?)?.name.clone(), b.clone())))
+            .collect();
+        Self { links }
+    }
 }
 
 use Kind::{Arr, Int, Num, Uint};
@@ -79,7 +97,7 @@ pub const CHANNELS: &[Channel] = &[
                 ("e_true", Arr(6), "true energy absorbed through the base port since the start, per dof (J); empty: not measured"),
             ],
         },
-        write: |t, buf| {
+        write: |t, _, buf| {
             let s = &t.state;
             let mut p = Pb::start(buf);
             p.uint(s.tick);
@@ -111,7 +129,7 @@ pub const CHANNELS: &[Channel] = &[
                 ("ee_pos", Arr(3), "end-effector position in world (m)"),
             ],
         },
-        write: |t, buf| {
+        write: |t, _, buf| {
             let mut p = Pb::start(buf);
             p.uint(t.arm.tick);
             p.uint(t.arm.state_tick);
@@ -132,7 +150,7 @@ pub const CHANNELS: &[Channel] = &[
                 ("f_pc", Arr(6), "PC wrench added at the slow rate (N, N m)"),
             ],
         },
-        write: |t, buf| {
+        write: |t, _, buf| {
             let mut p = Pb::start(buf);
             p.uint(t.base.tick);
             p.uint(t.base.state_tick);
@@ -153,7 +171,7 @@ pub const CHANNELS: &[Channel] = &[
                 ("beta", Arr(6), "variable damping (N s/m x3, N m s/rad x3), eq. 20"),
             ],
         },
-        write: |t, buf| {
+        write: |t, _, buf| {
             let mut p = Pb::start(buf);
             p.uint(t.pc.tick);
             p.uint(t.pc.state_tick);
@@ -182,7 +200,7 @@ pub const CHANNELS: &[Channel] = &[
                 ("safe_state_mask", Uint, "inputs in the safe state: bit 0 arm, 1 base, 2 passivity"),
             ],
         },
-        write: |t, buf| {
+        write: |t, _, buf| {
             let s = &t.state;
             let mut p = Pb::start(buf);
             p.num(s.t_s);
@@ -205,31 +223,56 @@ pub const CHANNELS: &[Channel] = &[
         // The 3D panel draws at the screen's rate: 100 Hz of poses is plenty, and the pose is
         // in `/plant/state` at every period (a 1 kHz `/tf` added 3 MB to the 60 s file).
         every: TF_EVERY,
-        write: |t, buf| {
+        write: |t, robot, buf| {
             buf.clear();
             // An encoder into a Vec cannot fail (it grows).
-            let _ = Encode::encode(&base_transform(t), buf);
+            let _ = Encode::encode(&transforms(t, robot), buf);
         },
     },
 ];
 
-/// The base's pose for the 3D panel: world to base frame, `base_pos` and `base_quat`
-/// ([w, x, y, z], base to world) of the state `x(k)`, stamped with the simulated time.
-fn base_transform(t: &Tick) -> FrameTransforms {
+/// The poses for the 3D panel, stamped with the simulated time of the state `x(k)`: world to
+/// base frame (`base_pos`, `base_quat` [w, x, y, z], base to world), then each moving link in
+/// its parent link (`model::kinematics::joint_transform` at `q`), so that the URDF's links move.
+fn transforms(t: &Tick, robot: &Robot) -> FrameTransforms {
     let s = &t.state;
+    let stamp = Some(sim_timestamp(s.t_s));
     let [w, x, y, z] = s.base_quat;
-    FrameTransforms {
-        transforms: vec![FrameTransform {
-            timestamp: Some(sim_timestamp(s.t_s)),
-            parent_frame_id: WORLD_FRAME.into(),
-            child_frame_id: BASE_FRAME.into(),
+    let base = FrameTransform {
+        timestamp: stamp,
+        parent_frame_id: WORLD_FRAME.into(),
+        child_frame_id: BASE_FRAME.into(),
+        translation: Some(Vector3 {
+            x: s.base_pos[0],
+            y: s.base_pos[1],
+            z: s.base_pos[2],
+        }),
+        rotation: Some(Quaternion { x, y, z, w }),
+    };
+    let links = robot.links.iter().zip(s.q).map(|((parent, body), qi)| {
+        let m = model::kinematics::joint_transform(body, qi);
+        let r = nalgebra::UnitQuaternion::from_rotation_matrix(
+            &nalgebra::Rotation3::from_matrix_unchecked(m.rotation),
+        );
+        FrameTransform {
+            timestamp: stamp,
+            parent_frame_id: parent.clone(),
+            child_frame_id: body.name.clone(),
             translation: Some(Vector3 {
-                x: s.base_pos[0],
-                y: s.base_pos[1],
-                z: s.base_pos[2],
+                x: m.translation.x,
+                y: m.translation.y,
+                z: m.translation.z,
             }),
-            rotation: Some(Quaternion { x, y, z, w }),
-        }],
+            rotation: Some(Quaternion {
+                x: r.i,
+                y: r.j,
+                z: r.k,
+                w: r.w,
+            }),
+        }
+    });
+    FrameTransforms {
+        transforms: std::iter::once(base).chain(links).collect(),
     }
 }
 
@@ -247,6 +290,12 @@ pub fn sim_nanos(t_s: f64) -> u64 {
     } else {
         0
     }
+}
+
+/// Messages the recording holds for `periods` recorded periods (each channel every its own
+/// `every`-th, from the first).
+pub fn messages_for(periods: u64) -> u64 {
+    CHANNELS.iter().map(|c| periods.div_ceil(c.every)).sum()
 }
 
 /// The topics, in channel order.

@@ -50,7 +50,8 @@ impl RunFiles {
             None
         };
         let mcap = if file.is_some() || stream {
-            Some(McapThread::start(file, setup.record().every).map_err(mcap_io(&path))?)
+            let robot = crate::recording_channels::Robot::of(setup.model());
+            Some(McapThread::start(file, setup.record().every, robot).map_err(mcap_io(&path))?)
         } else {
             None
         };

@@ -4,6 +4,7 @@
 #![allow(clippy::unwrap_used)]
 
 use scenario::{ScenarioFile, Setup};
+use sim::recording_channels::{TF_EVERY, messages_for};
 use sim::{RunFiles, mcap_topics};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -135,7 +136,7 @@ fn the_mcap_file_has_every_channel_schema_and_period() {
         .unwrap()
         .expect("a summary section");
     let stats = summary.stats.as_ref().expect("statistics");
-    assert_eq!(stats.message_count, n_ch * ticks);
+    assert_eq!(stats.message_count, messages_for(ticks));
     assert_eq!(stats.channel_count as u64, n_ch);
     assert_eq!(stats.schema_count as u64, n_ch);
     assert!(!summary.chunk_indexes.is_empty(), "chunk index");
@@ -157,7 +158,8 @@ fn the_mcap_file_has_every_channel_schema_and_period() {
         let s = c.schema.as_ref().expect("schema");
         assert_eq!(s.encoding, "protobuf");
         let set = prost_types::FileDescriptorSet::decode(&s.data[..]).unwrap();
-        assert_eq!(stats.channel_message_counts[&c.id], ticks, "{}", c.topic);
+        let every = if c.topic == "/tf" { TF_EVERY } else { 1 };
+        assert_eq!(stats.channel_message_counts[&c.id], ticks.div_ceil(every), "{}", c.topic);
         if s.name.starts_with("satbot.") {
             assert_eq!(set.file.len(), 1);
             let d = set.file[0].message_type[0].clone();
@@ -170,30 +172,49 @@ fn the_mcap_file_has_every_channel_schema_and_period() {
     assert_eq!(schemas.len() as u64, n_ch - 1);
     // The messages, in order, with their times, and a look at the values.
     let mut n = 0u64;
+    let mut tf_times = Vec::new();
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         let m = m.unwrap();
         assert_eq!(m.log_time, m.publish_time);
-        assert_eq!(m.log_time, (n / n_ch) * 1_000_000, "message {n}");
+        assert!(m.log_time <= 299_000_000 && m.log_time % 1_000_000 == 0, "message {n}");
+        if m.channel.topic == "/tf" {
+            tf_times.push(m.log_time);
+        }
         if m.channel.topic == "/tf" {
             let tf = foxglove::schemas::FrameTransforms::decode(&m.data[..]).unwrap();
             let t = &tf.transforms[0];
             assert_eq!((t.parent_frame_id.as_str(), t.child_frame_id.as_str()), ("world", "satellite"));
             assert!(t.rotation.as_ref().unwrap().w.abs() > 0.9);
+            // Then the seven moving links, each in its parent link.
+            assert_eq!(tf.transforms.len(), 8);
+            assert_eq!(tf.transforms[1].parent_frame_id, "satellite");
+            assert_eq!(tf.transforms[1].child_frame_id, "lwr_link_1");
+            assert_eq!(tf.transforms[7].parent_frame_id, "lwr_link_6");
+            assert_eq!(tf.transforms[7].child_frame_id, "lwr_link_7");
+            for t in &tf.transforms {
+                let r = t.rotation.as_ref().unwrap();
+                let n = r.w * r.w + r.x * r.x + r.y * r.y + r.z * r.z;
+                assert!((n - 1.0).abs() < 1e-12, "{}: {n}", t.child_frame_id);
+            }
         } else {
             let v = check_against_schema(&schemas[&m.channel.id], &m.data);
             if m.channel.topic == "/plant/state" {
-                assert!(matches!(v["tick"], Wire::Varint(k) if k == n / n_ch));
+                let Wire::Varint(k) = v["tick"] else { panic!() };
+                assert_eq!(m.log_time, k * 1_000_000);
                 assert_eq!(doubles(&v["q"]).len(), 7);
                 assert_eq!(doubles(&v["e_true"]).len(), 6);
             }
-            if m.channel.topic == "/errors" && n == 4 {
+            if m.channel.topic == "/errors" && m.log_time == 0 {
                 let e = doubles(&v["base_pos_norm"])[0];
                 assert!((e - 0.1224744871391589).abs() < 1e-12, "{e}");
             }
         }
         n += 1;
     }
-    assert_eq!(n, n_ch * ticks);
+    assert_eq!(n, stats.message_count);
+    // `/tf` at every `TF_EVERY`-th period.
+    let want: Vec<u64> = (0..ticks).step_by(TF_EVERY as usize).map(|k| k * 1_000_000).collect();
+    assert_eq!(tf_times, want);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -206,7 +227,7 @@ fn record_every_and_the_off_switch_apply_to_the_mcap_file() {
     let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
     assert_eq!(
         summary.stats.unwrap().message_count,
-        mcap_topics().len() as u64 * 30
+        messages_for(30)
     );
     let _ = std::fs::remove_dir_all(&dir);
 
@@ -233,7 +254,7 @@ fn a_dropped_recorder_still_leaves_an_indexed_file() {
     let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
     assert_eq!(
         summary.stats.unwrap().message_count,
-        mcap_topics().len() as u64 * 50
+        messages_for(50)
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
