@@ -1,0 +1,49 @@
+//! `foxglove/satbot_layout.json` names only what the recording has: every plot path is
+//! `/topic.field` or `/topic.field[i]` of a channel of the table, `i` within the field's length,
+//! and the 3D panel's URDF is the one the live view serves.
+#![allow(clippy::unwrap_used)]
+
+use sim::recording_channels::{CHANNELS, Kind, Schema};
+use std::path::PathBuf;
+
+#[test]
+fn every_path_of_the_layout_is_a_field_of_the_recording() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../foxglove/satbot_layout.json");
+    let layout: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let mut plots = 0;
+    for (id, panel) in layout["configById"].as_object().unwrap() {
+        let Some(paths) = panel["paths"].as_array() else {
+            continue;
+        };
+        plots += 1;
+        for p in paths {
+            let value = p["value"].as_str().unwrap();
+            let (topic, field) = value.split_once('.').unwrap();
+            let (name, index) = match field.split_once('[') {
+                Some((n, i)) => (n, Some(i.trim_end_matches(']').parse::<usize>().unwrap())),
+                None => (field, None),
+            };
+            let c = CHANNELS
+                .iter()
+                .find(|c| c.topic == topic)
+                .unwrap_or_else(|| panic!("{id}: no channel {topic}"));
+            let Schema::Own { fields, .. } = &c.schema else {
+                panic!("{id}: {topic} is not one of ours");
+            };
+            let (_, kind, _) = fields
+                .iter()
+                .find(|f| f.0 == name)
+                .unwrap_or_else(|| panic!("{id}: {topic} has no field {name}"));
+            match (kind, index) {
+                (Kind::Arr(n), Some(i)) => assert!(i < *n, "{id}: {value}"),
+                (Kind::Arr(_), None) => panic!("{id}: {value} is an array"),
+                (_, Some(_)) => panic!("{id}: {value} is not an array"),
+                _ => {}
+            }
+        }
+    }
+    assert_eq!(plots, 8, "the paper's figures: 4 + 2 + 2 panels");
+    let urdf = &layout["configById"]["3D!robot"]["layers"]["urdf"]["url"];
+    assert_eq!(urdf, "package://satbot/robot.urdf");
+}
