@@ -1,11 +1,11 @@
 //! `launcher sim`: one scenario in one process, recorded.
 
 use anyhow::{Context, Result};
+use launcher::live_view::LiveView;
 use launcher::out_dir;
 use scenario::{Overrides, Setup};
-use sim::{Failure, RunEnd, RunFiles};
-use launcher::live_view::LiveView;
 use serde_json::Value;
+use sim::{Failure, RunEnd, RunFiles};
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -36,14 +36,13 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
     }
     let out = out_dir::prepare(o.out, setup.name(), o.force, &out_dir::RUN_FILES)?;
     let out = out.as_path();
-    let mut files = RunFiles::create_streaming(out, &setup, o.view.live.is_some()).with_context(
-        || {
+    let mut files =
+        RunFiles::create_streaming(out, &setup, o.view.live.is_some()).with_context(|| {
             format!(
                 "--out {}: cannot create the output folder or write in it",
                 out.display()
             )
-        },
-    )?;
+        })?;
     let mut live = start_live(&o.view, &files, &setup)?;
     let mut pacer = o.view.pace.map(launcher::pace::Pacer::new);
     let span = tracing::info_span!("sim", node = "launcher", scenario = %setup.name());

@@ -209,7 +209,10 @@ fn sim_interrupted_with_sigint_finishes_its_files() {
     let s = mcap::read::Summary::read(&mcap)
         .expect("readable")
         .expect("a summary section");
-    assert_eq!(s.stats.expect("statistics").message_count, sim::recording_channels::messages_for(ticks));
+    assert_eq!(
+        s.stats.expect("statistics").message_count,
+        sim::recording_channels::messages_for(ticks)
+    );
     let _ = std::fs::remove_dir_all(&out);
 }
 

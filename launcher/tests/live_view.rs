@@ -118,7 +118,12 @@ fn check(d: &prost_types::DescriptorProto, b: &[u8]) {
     assert_eq!(i, b.len());
     for f in &d.field {
         if f.label() != Label::Repeated {
-            assert!(seen.contains(&f.number()), "{}.{} missing", d.name(), f.name());
+            assert!(
+                seen.contains(&f.number()),
+                "{}.{} missing",
+                d.name(),
+                f.name()
+            );
         }
     }
 }
@@ -133,15 +138,10 @@ fn connect(addr: SocketAddr) -> tungstenite::WebSocket<TcpStream> {
         .set_read_timeout(Some(Duration::from_secs(30)))
         .unwrap();
     let mut req = format!("ws://{addr}").into_client_request().unwrap();
-    req.headers_mut().insert(
-        "Sec-WebSocket-Protocol",
-        SUBPROTOCOL.parse().unwrap(),
-    );
+    req.headers_mut()
+        .insert("Sec-WebSocket-Protocol", SUBPROTOCOL.parse().unwrap());
     let (ws, resp) = tungstenite::client::client(req, stream).unwrap();
-    assert_eq!(
-        resp.headers()["Sec-WebSocket-Protocol"],
-        SUBPROTOCOL
-    );
+    assert_eq!(resp.headers()["Sec-WebSocket-Protocol"], SUBPROTOCOL);
     ws
 }
 
@@ -264,9 +264,15 @@ fn a_live_viewer_gets_every_channel_and_a_stalled_one_does_not_slow_the_run() {
     );
     assert!(stalled_for >= STALL);
     assert!(states < sent, "the stall lost nothing: it did not back up");
-    assert!(last_t as f64 * 1e-9 > DURATION_S - 1.0, "the stream went on");
+    assert!(
+        last_t as f64 * 1e-9 > DURATION_S - 1.0,
+        "the stream went on"
+    );
     assert_eq!(b["live"]["max_clients"], 1);
-    assert!(b["live"]["dropped"].is_null(), "not counted by the SDK: null");
+    assert!(
+        b["live"]["dropped"].is_null(),
+        "not counted by the SDK: null"
+    );
     // The run did not wait for the viewer: paced to real time, its wall time is the plain
     // run's (a writer blocked by the viewer would hold the run up to 3 s once its 2 s of
     // queue filled).

@@ -104,7 +104,10 @@ fn sigterm_stops_every_node_within_a_second_and_keeps_the_recording() {
             .find(|e| e.topic == c.topic)
             .expect("a channel of the table")
             .every;
-        assert_eq!(stats.channel_message_counts[&c.id], (rows - 1).div_ceil(every));
+        assert_eq!(
+            stats.channel_message_counts[&c.id],
+            (rows - 1).div_ceil(every)
+        );
     }
     let mut streamed = 0u64;
     for m in mcap::MessageStream::new(&mcap).expect("stream") {

@@ -85,7 +85,11 @@ fn assert_interrupted(what: &str, out: &Path, sent_at: f64) {
     let m = mcap::read::Summary::read(&mcap)
         .unwrap()
         .unwrap_or_else(|| panic!("{what}: MCAP not finished"));
-    assert_eq!(m.stats.unwrap().message_count, sim::recording_channels::messages_for(ticks), "{what}");
+    assert_eq!(
+        m.stats.unwrap().message_count,
+        sim::recording_channels::messages_for(ticks),
+        "{what}"
+    );
     assert!(s["invocation"]["command_line"].is_string(), "{what}");
     assert!(s["invocation"]["scenario_sha1"].is_string(), "{what}");
 }

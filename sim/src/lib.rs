@@ -18,10 +18,10 @@
 mod in_process;
 mod mcap_recorder;
 mod mcap_thread;
-mod protobuf_writer;
-pub mod recording_channels;
 mod pose_errors;
+mod protobuf_writer;
 mod recorder;
+pub mod recording_channels;
 mod robot_side;
 mod run_end;
 mod run_files;
@@ -31,10 +31,10 @@ mod summary;
 
 pub use in_process::{run, run_until};
 pub use mcap_recorder::{McapRecordError, McapRecorder};
-pub use recording_channels::recording_topics as mcap_topics;
 pub use mcap_thread::McapThread;
 pub use pose_errors::{PoseErrors, pose_errors};
 pub use recorder::{CSV_HEADER, CsvRecorder};
+pub use recording_channels::recording_topics as mcap_topics;
 pub use robot_side::{Commands, RobotSide, Taken};
 pub use run_end::{
     Failure, Interruption, RunEnd, exit_status, input_node, signal_name, signal_number,

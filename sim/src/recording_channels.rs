@@ -87,14 +87,26 @@ pub const CHANNELS: &[Channel] = &[
                 ("tick", Uint, "fast period k"),
                 ("t_s", Num, "simulated time (s)"),
                 ("base_pos", Arr(3), "base centre of mass in world (m)"),
-                ("base_quat", Arr(4), "base orientation [w, x, y, z], base to world"),
+                (
+                    "base_quat",
+                    Arr(4),
+                    "base orientation [w, x, y, z], base to world",
+                ),
                 ("q", Arr(7), "joint angles (rad)"),
                 ("base_vel", Arr(3), "base linear velocity, world (m/s)"),
                 ("base_omega", Arr(3), "base angular velocity, world (rad/s)"),
                 ("dq", Arr(7), "joint rates (rad/s)"),
-                ("base_wrench", Arr(6), "wrench on the base over the period, PC included [N x3, N m x3]"),
+                (
+                    "base_wrench",
+                    Arr(6),
+                    "wrench on the base over the period, PC included [N x3, N m x3]",
+                ),
                 ("pc_applied", Arr(6), "PC part of base_wrench"),
-                ("e_true", Arr(6), "true energy absorbed through the base port since the start, per dof (J); empty: not measured"),
+                (
+                    "e_true",
+                    Arr(6),
+                    "true energy absorbed through the base port since the start, per dof (J); empty: not measured",
+                ),
             ],
         },
         write: |t, _, buf| {
@@ -146,7 +158,11 @@ pub const CHANNELS: &[Channel] = &[
             fields: &[
                 ("tick", Uint, "period of the command"),
                 ("state_tick", Uint, "period of the state it answers"),
-                ("f_b", Arr(6), "base controller wrench F_b (N, N m), eq. 16, held"),
+                (
+                    "f_b",
+                    Arr(6),
+                    "base controller wrench F_b (N, N m), eq. 16, held",
+                ),
                 ("f_pc", Arr(6), "PC wrench added at the slow rate (N, N m)"),
             ],
         },
@@ -168,7 +184,11 @@ pub const CHANNELS: &[Channel] = &[
                 ("state_tick", Uint, "period of the state it answers"),
                 ("f_pc", Arr(6), "PC wrench F_pc (N, N m), eq. 21"),
                 ("e_obs", Arr(6), "observed energy per dof (J), eq. 19"),
-                ("beta", Arr(6), "variable damping (N s/m x3, N m s/rad x3), eq. 20"),
+                (
+                    "beta",
+                    Arr(6),
+                    "variable damping (N s/m x3, N m s/rad x3), eq. 20",
+                ),
             ],
         },
         write: |t, _, buf| {
@@ -187,17 +207,37 @@ pub const CHANNELS: &[Channel] = &[
             name: "Errors",
             fields: &[
                 ("t_s", Num, "simulated time (s)"),
-                ("base_pos", Arr(3), "desired minus actual base position, world (m)"),
-                ("base_ypr", Arr(3), "base orientation error, yaw/pitch/roll of R_d R^T (rad)"),
+                (
+                    "base_pos",
+                    Arr(3),
+                    "desired minus actual base position, world (m)",
+                ),
+                (
+                    "base_ypr",
+                    Arr(3),
+                    "base orientation error, yaw/pitch/roll of R_d R^T (rad)",
+                ),
                 ("base_pos_norm", Num, "norm of base_pos (m)"),
-                ("ee_pos", Arr(3), "desired minus actual end-effector position, world (m)"),
+                (
+                    "ee_pos",
+                    Arr(3),
+                    "desired minus actual end-effector position, world (m)",
+                ),
                 ("ee_ypr", Arr(3), "end-effector orientation error (rad)"),
                 ("ee_pos_norm", Num, "norm of ee_pos (m)"),
                 ("kinetic_energy", Num, "kinetic energy of the robot (J)"),
-                ("arm_cmd_age_ticks", Int, "periods since the arm command the plant holds was sent (-1: none yet)"),
+                (
+                    "arm_cmd_age_ticks",
+                    Int,
+                    "periods since the arm command the plant holds was sent (-1: none yet)",
+                ),
                 ("base_cmd_age_ticks", Int, "the same for the base command"),
                 ("pc_cmd_age_ticks", Int, "the same for the PC command"),
-                ("safe_state_mask", Uint, "inputs in the safe state: bit 0 arm, 1 base, 2 passivity"),
+                (
+                    "safe_state_mask",
+                    Uint,
+                    "inputs in the safe state: bit 0 arm, 1 base, 2 passivity",
+                ),
             ],
         },
         write: |t, _, buf| {

@@ -84,10 +84,7 @@ fn decode(b: &[u8]) -> Vec<(i32, Wire)> {
 /// Checks a message against its channel's descriptor: every field of the schema present once
 /// (an empty repeated field may be absent), with the wire type its type implies, and nothing
 /// else. Returns the fields by name.
-fn check_against_schema(
-    d: &prost_types::DescriptorProto,
-    msg: &[u8],
-) -> BTreeMap<String, Wire> {
+fn check_against_schema(d: &prost_types::DescriptorProto, msg: &[u8]) -> BTreeMap<String, Wire> {
     use prost_types::field_descriptor_proto::{Label, Type};
     let mut by_name = BTreeMap::new();
     for (number, v) in decode(msg) {
@@ -102,11 +99,20 @@ fn check_against_schema(
             (Label::Optional, Type::Uint64 | Type::Int64, Wire::Varint(_)) => {}
             other => panic!("{}: {other:?}", f.name()),
         }
-        assert!(by_name.insert(f.name().to_string(), v).is_none(), "{} twice", f.name());
+        assert!(
+            by_name.insert(f.name().to_string(), v).is_none(),
+            "{} twice",
+            f.name()
+        );
     }
     for f in &d.field {
         if f.label() != Label::Repeated {
-            assert!(by_name.contains_key(f.name()), "{} missing in {}", f.name(), d.name());
+            assert!(
+                by_name.contains_key(f.name()),
+                "{} missing in {}",
+                f.name(),
+                d.name()
+            );
         }
     }
     by_name
@@ -159,7 +165,12 @@ fn the_mcap_file_has_every_channel_schema_and_period() {
         assert_eq!(s.encoding, "protobuf");
         let set = prost_types::FileDescriptorSet::decode(&s.data[..]).unwrap();
         let every = if c.topic == "/tf" { TF_EVERY } else { 1 };
-        assert_eq!(stats.channel_message_counts[&c.id], ticks.div_ceil(every), "{}", c.topic);
+        assert_eq!(
+            stats.channel_message_counts[&c.id],
+            ticks.div_ceil(every),
+            "{}",
+            c.topic
+        );
         if s.name.starts_with("satbot.") {
             assert_eq!(set.file.len(), 1);
             let d = set.file[0].message_type[0].clone();
@@ -176,14 +187,20 @@ fn the_mcap_file_has_every_channel_schema_and_period() {
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         let m = m.unwrap();
         assert_eq!(m.log_time, m.publish_time);
-        assert!(m.log_time <= 299_000_000 && m.log_time % 1_000_000 == 0, "message {n}");
+        assert!(
+            m.log_time <= 299_000_000 && m.log_time % 1_000_000 == 0,
+            "message {n}"
+        );
         if m.channel.topic == "/tf" {
             tf_times.push(m.log_time);
         }
         if m.channel.topic == "/tf" {
             let tf = foxglove::schemas::FrameTransforms::decode(&m.data[..]).unwrap();
             let t = &tf.transforms[0];
-            assert_eq!((t.parent_frame_id.as_str(), t.child_frame_id.as_str()), ("world", "satellite"));
+            assert_eq!(
+                (t.parent_frame_id.as_str(), t.child_frame_id.as_str()),
+                ("world", "satellite")
+            );
             assert!(t.rotation.as_ref().unwrap().w.abs() > 0.9);
             // Then the seven moving links, each in its parent link.
             assert_eq!(tf.transforms.len(), 8);
@@ -213,7 +230,10 @@ fn the_mcap_file_has_every_channel_schema_and_period() {
     }
     assert_eq!(n, stats.message_count);
     // `/tf` at every `TF_EVERY`-th period.
-    let want: Vec<u64> = (0..ticks).step_by(TF_EVERY as usize).map(|k| k * 1_000_000).collect();
+    let want: Vec<u64> = (0..ticks)
+        .step_by(TF_EVERY as usize)
+        .map(|k| k * 1_000_000)
+        .collect();
     assert_eq!(tf_times, want);
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -225,10 +245,7 @@ fn record_every_and_the_off_switch_apply_to_the_mcap_file() {
     record(&setup, &dir);
     let bytes = std::fs::read(dir.join("recording.mcap")).unwrap();
     let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
-    assert_eq!(
-        summary.stats.unwrap().message_count,
-        messages_for(30)
-    );
+    assert_eq!(summary.stats.unwrap().message_count, messages_for(30));
     let _ = std::fs::remove_dir_all(&dir);
 
     let setup = short_setup(0.3, 1, false);
@@ -252,9 +269,6 @@ fn a_dropped_recorder_still_leaves_an_indexed_file() {
     }
     let bytes = std::fs::read(dir.join("recording.mcap")).unwrap();
     let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
-    assert_eq!(
-        summary.stats.unwrap().message_count,
-        messages_for(50)
-    );
+    assert_eq!(summary.stats.unwrap().message_count, messages_for(50));
     let _ = std::fs::remove_dir_all(&dir);
 }
