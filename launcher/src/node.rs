@@ -53,6 +53,9 @@ pub struct NodeArgs {
     /// Simulated time (s) in place of the scenario's `duration_s`, as given to the launcher.
     #[arg(long)]
     pub duration: Option<f64>,
+    /// Lock-step only (the plant): simulated time paced to wall time by this factor.
+    #[arg(long)]
+    pub pace: Option<f64>,
 }
 
 /// A node's start: arguments, logging, the scenario, and the stop flag that SIGINT and SIGTERM

@@ -28,6 +28,8 @@ struct PlantLoop<'a, B: Transport> {
     /// Periods run.
     k: u64,
     trip: Option<sim::GuardTrip>,
+    /// Lock-step `--pace`: waits for each period's wall-clock deadline.
+    pacer: Option<crate::pace::Pacer>,
 }
 
 /// The plant node's `main`.
@@ -52,6 +54,7 @@ pub fn run_plant<B: Transport>(shell: &NodeShell, bus: &B) -> Result<()> {
         stats: LoopStats::new("plant")?,
         k: 0,
         trip: None,
+        pacer: None,
         bus,
         shell,
     };
@@ -95,7 +98,12 @@ impl<B: Transport> PlantLoop<'_, B> {
         self.shell.pin_lockstep("plant");
         let handover = PlantHandover::lockstep(&self.shell.setup, self.bus)?;
         self.shell.ready("plant");
+        self.pacer = self.shell.args.pace.map(crate::pace::Pacer::new);
+        let t_m = self.shell.setup.t_m_s();
         while self.running() {
+            if let Some(p) = &mut self.pacer {
+                p.wait_until(self.k as f64 * t_m);
+            }
             let state = self.plant.message();
             self.state_out.send(&state)?;
             // The schedule's hand-over: on update periods the chain arm -> base -> observer
@@ -209,8 +217,17 @@ impl<B: Transport> PlantLoop<'_, B> {
             trip: self.trip.take(),
         };
         let report = self.inputs.robot.report();
+        let pace = self
+            .pacer
+            .as_ref()
+            .map_or(serde_json::Value::Null, crate::pace::Pacer::report);
         self.files
-            .finish(&self.shell.setup, end, wall, Some(("inputs", report)))
+            .finish(
+                &self.shell.setup,
+                end,
+                wall,
+                [("inputs", report), ("pace", pace)],
+            )
             .with_context(|| {
                 format!("{}: writing the run's files", self.shell.args.out.display())
             })?;

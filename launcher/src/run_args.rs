@@ -52,6 +52,10 @@ pub struct RunArgs {
     /// scenario's `bridge.hardware_addr`.
     #[arg(long, value_name = "ADDR:PORT")]
     pub robot: Option<std::net::SocketAddr>,
+    /// Lock-step with the simulated plant: pace simulated time to wall time so a person can
+    /// watch (1.0 real time, 0.5 half speed); the plant waits for each period's deadline.
+    #[arg(long, value_name = "FACTOR")]
+    pub pace: Option<f64>,
 }
 
 fn usage(message: impl Into<String>) -> anyhow::Error {
@@ -62,6 +66,18 @@ impl RunArgs {
     /// The flags that only go with another one, or with one mode, refused with the flag named.
     /// `--link-delay-ms` is handed to the bridge node through its environment.
     pub fn check(&self) -> Result<()> {
+        if let Some(p) = self.pace {
+            if self.mode != Mode::Lockstep || self.plant != PlantSide::Sim {
+                return Err(usage(
+                    "--pace: lock-step with --plant sim only (real time runs on the clock already)",
+                ));
+            }
+            if !(p.is_finite() && p > 0.0) {
+                return Err(usage(format!(
+                    "--pace {p}: the factor must be a positive number (1.0: real time)"
+                )));
+            }
+        }
         if self.robot.is_some() && self.plant != PlantSide::Bridge {
             return Err(usage(
                 "--robot needs --plant bridge (the robot takes the plant's place behind the bridge)",
@@ -128,6 +144,7 @@ impl RunArgs {
             },
             placement: self.placement,
             robot: self.robot,
+            pace: self.pace,
             cpu: match self.mode {
                 Mode::Lockstep => self.cpu.or_else(launcher::node::last_allowed_cpu),
                 Mode::Realtime => None,

@@ -53,6 +53,8 @@ pub struct RunOptions<'a> {
     pub placement: Placement,
     /// `--plant bridge` with an external robot at this address instead of the emulator.
     pub robot: Option<std::net::SocketAddr>,
+    /// Lock-step: simulated time paced to wall time by this factor.
+    pub pace: Option<f64>,
 }
 
 /// `sim::Verdict` of a summary's `verdict` string.

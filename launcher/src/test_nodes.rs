@@ -29,6 +29,7 @@ pub fn shell(out: &Path, stop: &Arc<AtomicBool>, impair: &[&str], duration_s: f6
             trigger: Trigger::State,
             cpu: None,
             duration: None,
+            pace: None,
         },
         setup: scenario::Setup::load_with_overrides(&scenario, &overrides).unwrap(),
         stop: stop.clone(),

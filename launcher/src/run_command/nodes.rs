@@ -135,6 +135,9 @@ fn node_command(bin: &str, o: &RunOptions, out: &Path) -> Result<Command> {
     if let Some(cpu) = o.cpu {
         cmd.arg("--cpu").arg(cpu.to_string());
     }
+    if let Some(p) = o.pace {
+        cmd.arg("--pace").arg(p.to_string());
+    }
     cmd.arg("--trigger").arg(match o.trigger {
         launcher::node::Trigger::Deadline => "deadline",
         launcher::node::Trigger::State => "state",

@@ -165,6 +165,7 @@ fn invocation_flags(o: &RunOptions) -> Value {
         "prefix": o.prefix,
         "out": o.out.map(|p| p.display().to_string()),
         "force": o.force,
+        "pace": o.pace,
     })
 }
 
