@@ -145,6 +145,8 @@ pub(super) fn complete(
         obj.insert("mode".into(), json!(format!("{:?}", o.mode).to_lowercase()));
         obj.insert("timing".into(), Value::Object(timing.clone()));
         obj.insert("scheduling".into(), scheduling_report(o, perm));
+        // `run` has no live view yet (`launcher sim --live`): not live.
+        obj.insert("live".into(), Value::Null);
         obj.insert(
             "invocation".into(),
             launcher::provenance::invocation(o.scenario, invocation_flags(o)),
