@@ -28,6 +28,12 @@ fn mcap_io(path: &Path) -> impl Fn(crate::McapRecordError) -> std::io::Error + '
 impl RunFiles {
     /// Creates `dir`, its `recording.csv` and, when the scenario records it, `recording.mcap`.
     pub fn create(dir: &Path, setup: &Setup) -> std::io::Result<Self> {
+        Self::create_streaming(dir, setup, false)
+    }
+
+    /// As [`RunFiles::create`]; with `stream`, the MCAP channels are logged (into
+    /// [`RunFiles::stream_context`]) even when the scenario records no MCAP file, for a live view.
+    pub fn create_streaming(dir: &Path, setup: &Setup, stream: bool) -> std::io::Result<Self> {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
         let csv = dir.join("recording.csv");
         let file = File::create(&csv).map_err(io(&csv))?;
@@ -37,11 +43,16 @@ impl RunFiles {
         )
         .map_err(io(&csv))?
         .with_references(setup.ee_reference().clone(), setup.base_reference().clone());
-        let mcap = if setup.record().mcap {
-            let path = dir.join("recording.mcap");
+        let path = dir.join("recording.mcap");
+        let file = if setup.record().mcap {
             let file = File::create(&path).map_err(io(&path))?;
-            let w = BufWriter::with_capacity(1 << 20, file);
-            Some(McapThread::start(w, setup.record().every).map_err(mcap_io(&path))?)
+            Some(BufWriter::with_capacity(1 << 20, file))
+        } else {
+            None
+        };
+        let mcap = if file.is_some() || stream {
+            let robot = crate::recording_channels::Robot::of(setup.model());
+            Some(McapThread::start(file, setup.record().every, robot).map_err(mcap_io(&path))?)
         } else {
             None
         };
@@ -53,6 +64,12 @@ impl RunFiles {
         })
     }
 
+    /// The context the recording's channels log into, for a WebSocket server to join; `None`
+    /// when neither a file nor a stream was asked for.
+    pub fn stream_context(&self) -> Option<std::sync::Arc<foxglove::Context>> {
+        self.mcap.as_ref().map(|m| m.context().clone())
+    }
+
     pub fn add(&mut self, tick: &Tick) -> std::io::Result<()> {
         self.summary.add(tick);
         if let Some(m) = &mut self.mcap {
@@ -60,6 +77,17 @@ impl RunFiles {
                 .map_err(mcap_io(&self.dir.join("recording.mcap")))?;
         }
         self.recorder.record(tick)
+    }
+
+    /// Ends the MCAP file and stream now (every queued period written, the file indexed), so
+    /// that a live view has had them all before it stops; [`RunFiles::finish`] does it otherwise.
+    pub fn finish_mcap(&mut self) -> std::io::Result<()> {
+        match self.mcap.take() {
+            Some(m) => m
+                .finish()
+                .map_err(mcap_io(&self.dir.join("recording.mcap"))),
+            None => Ok(()),
+        }
     }
 
     /// Whether the periods recorded so far are the whole run.
