@@ -13,6 +13,7 @@ use foxglove::schemas::{FrameTransform, FrameTransforms, Quaternion, Timestamp, 
 use prost::Message;
 use prost_types::field_descriptor_proto::{Label, Type};
 use prost_types::{DescriptorProto, FieldDescriptorProto, FileDescriptorProto, FileDescriptorSet};
+use trajectory::Reference;
 
 /// What a field of one of our messages is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -48,21 +49,28 @@ pub struct Channel {
     pub write: fn(&Tick, &Robot, &mut Vec<u8>),
 }
 
-/// What the 3D panel needs of the model to draw the arm: each moving link with its parent's
-/// name and its joint (the model's bodies after the base; body `i` moves with `q[i - 1]`).
+/// What the channels need of the scenario beyond a period's [`Tick`]: for the 3D panel, each
+/// moving link with its parent's name and its joint (the model's bodies after the base; body
+/// `i` moves with `q[i - 1]`); for `/references`, the end effector's and the base's reference
+/// (constant ones when the scenario tracks nothing, "Tracking" in README).
 pub struct Robot {
     links: Vec<(String, model::Body)>,
+    /// `[end effector, base]`.
+    references: [Reference; 2],
 }
 
 impl Robot {
-    pub fn of(m: &model::Model) -> Self {
+    pub fn of(m: &model::Model, ee: Reference, base: Reference) -> Self {
         let links = m
             .bodies
             .iter()
             .skip(1)
             .filter_map(|b| Some((m.bodies.get(b.parent?)?.name.clone(), b.clone())))
             .collect();
-        Self { links }
+        Self {
+            links,
+            references: [ee, base],
+        }
     }
 }
 
@@ -255,6 +263,60 @@ pub const CHANNELS: &[Channel] = &[
             p.int(t.cmd_age[1]);
             p.int(t.cmd_age[2]);
             p.uint(u64::from(t.safe_mask));
+        },
+    },
+    Channel {
+        topic: "/references",
+        // The references are smooth (minimum jerk, slews): 100 Hz draws them as well as 1 kHz,
+        // and a constant one would otherwise add 14 doubles a period to every regulation run.
+        every: TF_EVERY,
+        schema: Schema::Own {
+            name: "References",
+            fields: &[
+                (
+                    "t_s",
+                    Num,
+                    "simulated time (s) the references are sampled at",
+                ),
+                (
+                    "ee_pos",
+                    Arr(3),
+                    "end-effector reference position, world (m)",
+                ),
+                (
+                    "ee_quat",
+                    Arr(4),
+                    "end-effector reference orientation [w, x, y, z], to world",
+                ),
+                (
+                    "ee_twist",
+                    Arr(6),
+                    "end-effector reference velocity [v (m/s) x3, omega (rad/s) x3], world",
+                ),
+                ("base_pos", Arr(3), "base reference position, world (m)"),
+                (
+                    "base_quat",
+                    Arr(4),
+                    "base reference orientation [w, x, y, z], to world",
+                ),
+                (
+                    "base_twist",
+                    Arr(6),
+                    "base reference velocity [v (m/s) x3, omega (rad/s) x3], world",
+                ),
+            ],
+        },
+        write: |t, robot, buf| {
+            let t_s = t.state.t_s;
+            let mut p = Pb::start(buf);
+            p.num(t_s);
+            for r in &robot.references {
+                let r = r.sample(t_s);
+                let q = r.orientation.quaternion();
+                p.arr(r.position.as_slice());
+                p.arr(&[q.w, q.i, q.j, q.k]);
+                p.arr(r.twist.as_slice());
+            }
         },
     },
     Channel {

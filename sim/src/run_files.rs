@@ -51,7 +51,11 @@ impl RunFiles {
             None
         };
         let mcap = if file.is_some() || stream {
-            let robot = crate::recording_channels::Robot::of(setup.model());
+            let robot = crate::recording_channels::Robot::of(
+                setup.model(),
+                setup.ee_reference().clone(),
+                setup.base_reference().clone(),
+            );
             Some(McapThread::start(file, setup.record().every, robot).map_err(mcap_io(&path))?)
         } else {
             None

@@ -164,7 +164,11 @@ fn the_mcap_file_has_every_channel_schema_and_period() {
         let s = c.schema.as_ref().expect("schema");
         assert_eq!(s.encoding, "protobuf");
         let set = prost_types::FileDescriptorSet::decode(&s.data[..]).unwrap();
-        let every = if c.topic == "/tf" { TF_EVERY } else { 1 };
+        let every = sim::recording_channels::CHANNELS
+            .iter()
+            .find(|ch| ch.topic == c.topic)
+            .expect("a channel of the table")
+            .every;
         assert_eq!(
             stats.channel_message_counts[&c.id],
             ticks.div_ceil(every),
@@ -220,6 +224,17 @@ fn the_mcap_file_has_every_channel_schema_and_period() {
                 assert_eq!(m.log_time, k * 1_000_000);
                 assert_eq!(doubles(&v["q"]).len(), 7);
                 assert_eq!(doubles(&v["e_true"]).len(), 6);
+            }
+            if m.channel.topic == "/references" {
+                // A regulation scenario: the references are its desired poses, at rest.
+                let t_s = doubles(&v["t_s"])[0];
+                assert_eq!(sim::recording_channels::sim_nanos(t_s), m.log_time);
+                let (p, q) = setup.ee_reference().pose(t_s);
+                assert_eq!(doubles(&v["ee_pos"]), p.as_slice());
+                let q = q.quaternion();
+                assert_eq!(doubles(&v["ee_quat"]), [q.w, q.i, q.j, q.k]);
+                assert_eq!(doubles(&v["base_twist"]), [0.0; 6]);
+                assert_eq!(doubles(&v["base_pos"]).len(), 3);
             }
             if m.channel.topic == "/errors" && m.log_time == 0 {
                 let e = doubles(&v["base_pos_norm"])[0];
