@@ -19,6 +19,8 @@ pub mod controller_ports;
 pub(crate) mod emulator_lockstep;
 pub mod emulator_realtime;
 pub mod emulator_runner;
+#[cfg(feature = "zenoh")]
+pub mod gateway;
 pub mod lockstep_runner;
 pub mod logging;
 pub mod node;
@@ -30,6 +32,8 @@ pub mod plant_runner;
 pub mod progress;
 pub mod provenance;
 pub mod realtime_runner;
+#[cfg(feature = "zenoh")]
+pub mod remote_node;
 pub mod rt_sched;
 pub mod signals;
 pub mod state_input;

@@ -28,15 +28,19 @@ const OURS: [&str; 18] = [
     "emulator_node",
 ];
 
+/// The default: info, but Zenoh's own crates only from warnings up (their info lines are per
+/// session), and not its warning that gossip is off (off on purpose: README, "Several hosts").
+const QUIET_ZENOH: &str = "info,zenoh=warn,zenoh::net::routing::hat::peer=error";
+
 /// The filter for `verbose` (count of `-v`): `info` everywhere, and `debug` (`-v`) or `trace`
 /// (`-vv`) for this project's crates.
 pub fn filter_directives(verbose: u8) -> String {
     let level = match verbose {
-        0 => return "info".to_string(),
+        0 => return QUIET_ZENOH.to_string(),
         1 => "debug",
         _ => "trace",
     };
-    let mut s = String::from("info");
+    let mut s = String::from(QUIET_ZENOH);
     for c in OURS {
         s.push_str(&format!(",{c}={level}"));
     }
@@ -100,7 +104,7 @@ mod tests {
 
     #[test]
     fn verbosity_raises_only_our_crates() {
-        assert_eq!(filter_directives(0), "info");
+        assert_eq!(filter_directives(0), QUIET_ZENOH);
         let v = filter_directives(2);
         assert!(v.starts_with("info,") && v.contains(",model=trace") && !v.contains("xml"));
         // Parses as a filter.

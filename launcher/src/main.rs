@@ -5,6 +5,7 @@
 //! * `launcher report DIR`: redraws the figures of a recording.
 //! * `launcher sweep SCENARIO`: a stability map over `T_b` and the base damping or a delay.
 
+mod remote_hosts;
 mod run_args;
 mod run_command;
 mod scenario_args;
@@ -50,6 +51,10 @@ enum Command {
     /// Stability map: verdict and worst settled error over T_b and a second parameter, PC off and
     /// on (at most 4096 cells per map; Ctrl-C writes what is done).
     Sweep(sweep_command::SweepArgs),
+    /// Run one node on this computer, over the Zenoh link to the plant's host (README,
+    /// "Several hosts"): `launcher node base_ctrl SCENARIO --connect tcp/ADDR:PORT`.
+    #[cfg(feature = "zenoh")]
+    Node(launcher::remote_node::RemoteNodeArgs),
 }
 
 fn main() -> ExitCode {
@@ -103,6 +108,10 @@ fn run(command: Command) -> Result<ExitCode> {
         }
         Command::Sweep(args) => sweep_command::sweep(&args),
         Command::Report { dir } => report_command(&dir),
+        #[cfg(feature = "zenoh")]
+        Command::Node(args) => {
+            launcher::remote_node::remote_node(&args).map(|()| ExitCode::SUCCESS)
+        }
     }
 }
 

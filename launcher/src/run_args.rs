@@ -52,6 +52,19 @@ pub struct RunArgs {
     /// scenario's `bridge.hardware_addr`.
     #[arg(long, value_name = "ADDR:PORT")]
     pub robot: Option<std::net::SocketAddr>,
+    /// A node on another computer, over the Zenoh link, and the endpoint this host listens on
+    /// for it: `base_ctrl=tcp/ADDR:PORT` (README, "Several hosts"; needs `--features zenoh`).
+    #[arg(long, value_name = "NODE=ENDPOINT")]
+    pub host: Vec<String>,
+    /// With --host: the link's credentials file (`user:password` lines; this host is the first).
+    #[arg(long, value_name = "FILE")]
+    pub link_auth: Option<std::path::PathBuf>,
+    /// With --host: what a lost link does to the run.
+    #[arg(long, value_enum, default_value = "stop")]
+    pub on_link_loss: crate::remote_hosts::LinkLoss,
+    /// With --host: how long to wait for the remote node to connect (s).
+    #[arg(long, default_value_t = 60.0)]
+    pub peer_wait: f64,
 }
 
 fn usage(message: impl Into<String>) -> anyhow::Error {
@@ -62,6 +75,19 @@ impl RunArgs {
     /// The flags that only go with another one, or with one mode, refused with the flag named.
     /// `--link-delay-ms` is handed to the bridge node through its environment.
     pub fn check(&self) -> Result<()> {
+        let remote = crate::remote_hosts::parse(&self.host)?;
+        if remote.is_some() && self.plant == PlantSide::Bridge {
+            return Err(usage("--host: only with --plant sim"));
+        }
+        if remote.is_none() && self.link_auth.is_some() {
+            return Err(usage("--link-auth: only with --host"));
+        }
+        if !(self.peer_wait.is_finite() && self.peer_wait >= 0.0) {
+            return Err(usage(format!(
+                "--peer-wait must be a number of seconds, got {}",
+                self.peer_wait
+            )));
+        }
         if self.robot.is_some() && self.plant != PlantSide::Bridge {
             return Err(usage(
                 "--robot needs --plant bridge (the robot takes the plant's place behind the bridge)",
@@ -128,6 +154,15 @@ impl RunArgs {
             },
             placement: self.placement,
             robot: self.robot,
+            remote_base: crate::remote_hosts::parse(&self.host)
+                .ok()
+                .flatten()
+                .map(|listen| crate::remote_hosts::RemoteBase {
+                    listen,
+                    auth: self.link_auth.as_deref(),
+                    on_loss: self.on_link_loss,
+                    peer_wait_s: self.peer_wait,
+                }),
             cpu: match self.mode {
                 Mode::Lockstep => self.cpu.or_else(launcher::node::last_allowed_cpu),
                 Mode::Realtime => None,

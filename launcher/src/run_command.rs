@@ -6,6 +6,7 @@
 //! shown ([`finish`], [`timing`]).
 
 mod baseline;
+mod link_table;
 mod nodes;
 mod summary;
 mod supervisor;
@@ -53,6 +54,8 @@ pub struct RunOptions<'a> {
     pub placement: Placement,
     /// `--plant bridge` with an external robot at this address instead of the emulator.
     pub robot: Option<std::net::SocketAddr>,
+    /// The base controller on another host (`--host`), if placed there.
+    pub remote_base: Option<crate::remote_hosts::RemoteBase<'a>>,
 }
 
 /// `sim::Verdict` of a summary's `verdict` string.
@@ -170,7 +173,10 @@ fn finish(
     let json = serde_json::to_string_pretty(summary)?;
     std::fs::write(&summary_path, &json)
         .with_context(|| format!("{}: cannot write", summary_path.display()))?;
-    for line in timing::table(timing) {
+    for line in timing::table(timing)
+        .into_iter()
+        .chain(link_table::rows(timing))
+    {
         launcher::progress::eprint_line(&line);
     }
     if o.figures && summary["ticks"].as_u64().is_some_and(|t| t > 0) && plant_wrote {

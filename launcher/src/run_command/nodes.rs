@@ -26,12 +26,19 @@ const NODES: [(&str, &str); 4] = [
 /// [`NODES`] for `plant`: with the bridge, the emulator (the robot) starts first and the
 /// bridge, which reports ready once the robot answers, stands in as "plant" for the supervisor
 /// (its end ends the run, it is stopped first).
-/// With `--robot` (an external robot) there is no emulator.
+/// With `--robot` (an external robot) there is no emulator. With the base controller on
+/// another host (`--host`), the gateway takes its place here.
 pub(super) fn node_list(
     plant: PlantSide,
     external_robot: bool,
+    remote_base: bool,
 ) -> Vec<(&'static str, &'static str)> {
     let mut v = NODES.to_vec();
+    if remote_base {
+        for n in v.iter_mut().filter(|n| n.1 == "base_node") {
+            n.1 = "gateway_node";
+        }
+    }
     if plant == PlantSide::Bridge {
         v.retain(|(name, _)| *name != "plant");
         if !external_robot {
@@ -142,6 +149,14 @@ fn node_command(bin: &str, o: &RunOptions, out: &Path) -> Result<Command> {
     if let (Some(robot), "bridge_node") = (o.robot, bin) {
         cmd.arg("--robot").arg(robot.to_string());
     }
+    if let (Some(r), "gateway_node") = (&o.remote_base, bin) {
+        cmd.arg("--listen").arg(&r.listen);
+        cmd.arg("--on-link-loss").arg(r.on_loss.flag());
+        cmd.arg("--peer-wait").arg(r.peer_wait_s.to_string());
+        if let Some(a) = r.auth {
+            cmd.arg("--auth").arg(a);
+        }
+    }
     Ok(cmd)
 }
 
@@ -183,7 +198,11 @@ pub(super) fn spawn(
         .take()
         .ok_or_else(|| anyhow!("{name}: no stderr"))?;
     let pidfd = pidfd_open(child.id());
-    let label = if bin == "bridge_node" { "bridge" } else { name };
+    let label = match bin {
+        "bridge_node" => "bridge",
+        "gateway_node" => "base_link",
+        _ => name,
+    };
     let running = Running {
         name,
         label,

@@ -87,12 +87,18 @@ fn start_nodes(
     w: &mut Watch,
     perm: Option<&Permission>,
 ) -> Result<Option<Supervised>> {
-    for (name, bin) in nodes::node_list(o.plant, o.robot.is_some()) {
+    let remote = o.remote_base.as_ref();
+    for (name, bin) in nodes::node_list(o.plant, o.robot.is_some(), remote.is_some()) {
         let (running, stdout, stderr) = nodes::spawn(name, bin, o, out, perm)?;
         w.nodes.push(running);
         nodes::forward(name, stdout, w.tx.clone(), (w.bar.clone(), setup.t_m_s()));
         w.logs.push(nodes::forward_stderr(stderr));
-        if let Some(early) = await_ready(name, w)? {
+        // The gateway is ready once the remote node connected.
+        let within = match (bin, remote) {
+            ("gateway_node", Some(r)) => READY_WITHIN + Duration::from_secs_f64(r.peer_wait_s),
+            _ => READY_WITHIN,
+        };
+        if let Some(early) = await_ready(name, w, within)? {
             return Ok(Some(early));
         }
         tracing::debug!(node = name, "ready");
@@ -102,7 +108,7 @@ fn start_nodes(
 
 /// Waits for node `name`'s ready report; an error if a node exits or it takes too long,
 /// `Some` when a signal came meanwhile.
-fn await_ready(name: &'static str, w: &mut Watch) -> Result<Option<Supervised>> {
+fn await_ready(name: &'static str, w: &mut Watch, within: Duration) -> Result<Option<Supervised>> {
     let t0 = Instant::now();
     loop {
         if signals::stopped() {
@@ -120,8 +126,11 @@ fn await_ready(name: &'static str, w: &mut Watch) -> Result<Option<Supervised>> 
                 bail!("node {} exited while starting ({status})", n.label);
             }
         }
-        if t0.elapsed() > READY_WITHIN {
-            bail!("node {name} did not report ready within 20 s");
+        if t0.elapsed() > within {
+            bail!(
+                "node {name} did not report ready within {} s",
+                within.as_secs()
+            );
         }
     }
 }

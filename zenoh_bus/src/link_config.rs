@@ -95,7 +95,10 @@ impl LinkConfig {
         set("scouting/multicast/enabled", "false".into())?;
         set("scouting/gossip/enabled", "false".into())?;
         // Zenoh's own shared-memory and timestamping are not wanted: bytes as they are.
-        set("timestamping/enabled", "{router: false, peer: false, client: false}".into())?;
+        set(
+            "timestamping/enabled",
+            "{router: false, peer: false, client: false}".into(),
+        )?;
         if let Some(a) = &self.auth {
             if !a.dictionary.is_file() {
                 return Err(LinkError::Config(format!(
@@ -104,7 +107,10 @@ impl LinkConfig {
                 )));
             }
             set("transport/auth/usrpwd/user", format!("{:?}", a.user))?;
-            set("transport/auth/usrpwd/password", format!("{:?}", a.password))?;
+            set(
+                "transport/auth/usrpwd/password",
+                format!("{:?}", a.password),
+            )?;
             set(
                 "transport/auth/usrpwd/dictionary_file",
                 format!("{:?}", a.dictionary.display().to_string()),

@@ -7,8 +7,8 @@ use messages::{BaseCommand, PlantState};
 use schedule::NodeId;
 use std::time::Duration;
 use transport::{Drain, Listen, Notify, Publish, Transport};
-use zenoh_transport::frame::{self, Kind};
-use zenoh_transport::{Credentials, LinkConfig, Side, ZenohBus};
+use zenoh_bus::frame::{self, Kind};
+use zenoh_bus::{Credentials, LinkConfig, Side, ZenohBus};
 
 fn free_port() -> u16 {
     std::net::TcpListener::bind("127.0.0.1:0")
@@ -98,7 +98,11 @@ fn messages_and_wakes_cross_in_order_and_bad_frames_are_counted_and_dropped() {
     assert_eq!(base_wake.wait_ids(Duration::from_secs(10)).unwrap(), 1 << 3);
     let mut got = vec![];
     states.drain(|s| got.push(s.tick)).unwrap();
-    assert_eq!(got, [11, 12, 13, 14], "depth 4: the oldest dropped, order kept");
+    assert_eq!(
+        got,
+        [11, 12, 13, 14],
+        "depth 4: the oldest dropped, order kept"
+    );
 
     // A type that does not cross is refused at the port.
     assert!(host.publisher::<messages::Supervision>().is_err());
@@ -114,7 +118,9 @@ fn messages_and_wakes_cross_in_order_and_bad_frames_are_counted_and_dropped() {
         .unwrap();
     let mut seen = 0;
     for _ in 0..100 {
-        seen = host.wait_activity(seen, Duration::from_millis(100)).unwrap();
+        seen = host
+            .wait_activity(seen, Duration::from_millis(100))
+            .unwrap();
         if let Some(c) = cmds.latest().unwrap() {
             assert_eq!(c.tick, 7);
             break;
@@ -122,7 +128,12 @@ fn messages_and_wakes_cross_in_order_and_bad_frames_are_counted_and_dropped() {
     }
     let r = remote.report();
     assert_eq!(
-        (r.dropped_garbage, r.dropped_version, r.dropped_size, r.dropped_unknown),
+        (
+            r.dropped_garbage,
+            r.dropped_version,
+            r.dropped_size,
+            r.dropped_unknown
+        ),
         (1, 1, 1, 1),
         "{r:?}"
     );
@@ -137,7 +148,9 @@ fn messages_and_wakes_cross_in_order_and_bad_frames_are_counted_and_dropped() {
         if !remote.peer_alive() {
             break;
         }
-        seen = remote.wait_activity(seen, Duration::from_millis(100)).unwrap();
+        seen = remote
+            .wait_activity(seen, Duration::from_millis(100))
+            .unwrap();
     }
     assert!(!remote.peer_alive(), "a closed peer is seen gone");
     assert_eq!(remote.report().peer_losses, 1);
@@ -185,7 +198,9 @@ fn a_peer_without_the_credentials_is_refused_and_cannot_command() {
     let mut seen = 0;
     let mut got = None;
     for _ in 0..100 {
-        seen = host.wait_activity(seen, Duration::from_millis(100)).unwrap();
+        seen = host
+            .wait_activity(seen, Duration::from_millis(100))
+            .unwrap();
         got = cmds.latest().unwrap();
         if got.is_some() {
             break;

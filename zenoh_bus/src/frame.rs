@@ -3,7 +3,7 @@
 //! header's version and size checks refuse anything else).
 //!
 //! Header (32 bytes, little endian): magic `SATZ`, format version (u16), kind (u16: message,
-//! wake, bye, ready), type id (u32: FNV-1a of the topic name; for a wake the target node), payload
+//! wake, bye, ready, report), type id (u32: FNV-1a of the topic name; for a wake the target node), payload
 //! size (u32), the sender's frame count (u64, from 0: a gap is a lost frame), the sender's
 //! monotonic clock when sent (u64, ns).
 
@@ -27,7 +27,12 @@ pub enum Kind {
     Bye = 3,
     /// The sender's ports are open: what it is sent from now on is read.
     Ready = 4,
+    /// The sender's closing report (JSON text, at most [`MAX_REPORT`] bytes), after a bye.
+    Report = 5,
 }
+
+/// The longest closing report a frame may carry.
+pub const MAX_REPORT: usize = 64 * 1024;
 
 /// Why a received frame was dropped without being decoded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -134,7 +139,11 @@ pub fn message_from<T: Topic>(payload: &[u8]) -> Option<T> {
 
 /// The event id of a wake frame's payload (4 bytes, checked by [`decode`]).
 pub fn message_id(payload: &[u8]) -> u32 {
-    if payload.len() == 4 { u32_at(payload, 0) } else { 0 }
+    if payload.len() == 4 {
+        u32_at(payload, 0)
+    } else {
+        0
+    }
 }
 
 fn u16_at(b: &[u8], at: usize) -> u16 {
@@ -169,6 +178,7 @@ pub fn decode(b: &[u8]) -> Result<Frame<'_>, Reject> {
         2 if (id as usize) < NodeId::ALL.len() => (Kind::Wake, 4),
         3 => (Kind::Bye, 0),
         4 => (Kind::Ready, 0),
+        5 if size <= MAX_REPORT => (Kind::Report, size),
         _ => return Err(Reject::Unknown),
     };
     if size != expected {
@@ -194,7 +204,13 @@ mod tests {
             ..Default::default()
         };
         let mut out = vec![];
-        encode(&mut out, Kind::Message, type_id(PlantState::NAME), (3, 7), message_bytes(&s).unwrap());
+        encode(
+            &mut out,
+            Kind::Message,
+            type_id(PlantState::NAME),
+            (3, 7),
+            message_bytes(&s).unwrap(),
+        );
         out
     }
 
@@ -233,7 +249,13 @@ mod tests {
         // PlantState).
         let a = ArmCommand::default();
         let mut out = vec![];
-        encode(&mut out, Kind::Message, type_id(PlantState::NAME), (0, 0), message_bytes(&a).unwrap());
+        encode(
+            &mut out,
+            Kind::Message,
+            type_id(PlantState::NAME),
+            (0, 0),
+            message_bytes(&a).unwrap(),
+        );
         assert_eq!(decode(&out), Err(Reject::Size));
         // A wake with a payload of the wrong length.
         encode(&mut out, Kind::Wake, NodeId::Base as u32, (0, 0), &[1, 2]);
@@ -243,7 +265,13 @@ mod tests {
     #[test]
     fn unknown_topics_kinds_and_nodes_are_rejected() {
         let mut out = vec![];
-        encode(&mut out, Kind::Message, type_id("launcher/supervision"), (0, 0), &[0; 16]);
+        encode(
+            &mut out,
+            Kind::Message,
+            type_id("launcher/supervision"),
+            (0, 0),
+            &[0; 16],
+        );
         assert_eq!(decode(&out), Err(Reject::Unknown));
         encode(&mut out, Kind::Wake, 99, (0, 0), &0u32.to_le_bytes());
         assert_eq!(decode(&out), Err(Reject::Unknown));

@@ -9,14 +9,14 @@
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+mod bus;
 pub mod frame;
 mod link_config;
 mod link_stats;
-mod zenoh_bus;
 
+pub use bus::{ZenohBus, ZenohListener, ZenohNotifier, ZenohPublisher, ZenohSubscriber};
 pub use link_config::{Credentials, LinkConfig, Side, check_endpoint};
 pub use link_stats::{LinkReport, TopicLatency};
-pub use zenoh_bus::{ZenohBus, ZenohListener, ZenohNotifier, ZenohPublisher, ZenohSubscriber};
 
 /// The link could not be configured or opened.
 #[derive(Debug, thiserror::Error)]

@@ -53,6 +53,8 @@ struct State {
     /// The peer said its ports are open ([`ZenohBus::ready`]).
     ready: bool,
     bye: bool,
+    /// The peer's closing report, once sent.
+    report: Option<Vec<u8>>,
     next_seq: Option<u64>,
     shared_clock: bool,
 }
@@ -121,6 +123,7 @@ impl Shared {
             }
             Kind::Bye => st.bye = true,
             Kind::Ready => st.ready = true,
+            Kind::Report => st.report = Some(f.payload.to_vec()),
         }
         st.activity += 1;
         drop(st);
@@ -261,7 +264,10 @@ impl ZenohBus {
             .tx
             .lock()
             .map_err(|_| tx_err("sender", "a lock was poisoned"))?;
-        tx.publisher.put(bytes).wait().map_err(|e| tx_err("sending", e))
+        tx.publisher
+            .put(bytes)
+            .wait()
+            .map_err(|e| tx_err("sending", e))
     }
 
     /// Tells the peer this end stops on purpose (the run ended), not a lost link.
@@ -272,6 +278,22 @@ impl ZenohBus {
     /// Tells the peer this end's ports are open (after its subscribers are declared here).
     pub fn ready(&self) -> Result<(), TransportError> {
         self.send_frame(Kind::Ready, 0, &[])
+    }
+
+    /// Sends this end's closing report (JSON) to the peer.
+    pub fn send_report(&self, json: &[u8]) -> Result<(), TransportError> {
+        if json.len() > frame::MAX_REPORT {
+            return Err(tx_err("report", "longer than a frame may carry"));
+        }
+        self.send_frame(Kind::Report, 0, json)
+    }
+
+    /// The peer's closing report, waited for up to `timeout`.
+    pub fn wait_report(&self, timeout: Duration) -> Result<Option<Vec<u8>>, TransportError> {
+        if !self.wait_for(timeout, |st| st.report.is_some())? {
+            return Ok(None);
+        }
+        Ok(self.inner.shared.lock_state()?.report.take())
     }
 
     /// Whether the peer said goodbye since it last appeared.
@@ -293,7 +315,11 @@ impl ZenohBus {
         self.wait_for(timeout, |st| st.peer_alive && st.ready)
     }
 
-    fn wait_for(&self, timeout: Duration, done: impl Fn(&State) -> bool) -> Result<bool, TransportError> {
+    fn wait_for(
+        &self,
+        timeout: Duration,
+        done: impl Fn(&State) -> bool,
+    ) -> Result<bool, TransportError> {
         let until = Instant::now() + timeout;
         let mut st = self.inner.shared.lock_state()?;
         while !done(&st) {

@@ -65,7 +65,9 @@ impl Latency {
             .iter()
             .zip(h.iter())
             .map(|(&(name, _), h)| {
-                let us = |q: f64| (measured && !h.is_empty()).then(|| h.value_at_quantile(q) as f64 / 1e3);
+                let us = |q: f64| {
+                    (measured && !h.is_empty()).then(|| h.value_at_quantile(q) as f64 / 1e3)
+                };
                 TopicLatency {
                     topic: name,
                     frames: h.len(),
@@ -105,6 +107,8 @@ pub struct LinkReport {
     pub peer_joins: u64,
     /// Times it disappeared (a lost link or a stopped peer).
     pub peer_losses: u64,
+    /// Times it came back after a loss.
+    pub reconnects: u64,
     /// Whether both ends read one monotonic clock (same kernel), so latency is measured.
     pub shared_clock: bool,
     pub latency: Vec<TopicLatency>,
@@ -129,6 +133,7 @@ pub(crate) fn report(c: &Counts, l: &Latency, shared_clock: bool) -> LinkReport 
         lost: g(&c.lost),
         peer_joins: g(&c.peer_joins),
         peer_losses: g(&c.peer_losses),
+        reconnects: g(&c.peer_joins).saturating_sub(1),
         shared_clock,
         latency: l.report(shared_clock),
     }
