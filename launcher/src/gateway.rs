@@ -168,6 +168,7 @@ fn uplink(shell: &NodeShell, link: &ZenohBus, outcome: OnLinkLoss) -> Result<Lin
     };
     let start = Instant::now();
     let mut events = LinkEvents::default();
+    let mut seen_losses = link.peer_losses();
     shell.ready(NodeId::Base.name());
     while !shell.stopped() {
         let ids = wake.wait_ids(every)?;
@@ -177,7 +178,10 @@ fn uplink(shell: &NodeShell, link: &ZenohBus, outcome: OnLinkLoss) -> Result<Lin
         for id in (0..64).filter(|b| ids & (1 << b) != 0) {
             to_base.notify_id(id)?;
         }
-        if !link.peer_alive() {
+        // A send blocks while Zenoh waits out a silent link (1 s): the loss and the return
+        // may both have happened meanwhile, so the count decides, not the present state.
+        let losses = link.peer_losses();
+        if losses > seen_losses || !link.peer_alive() {
             let t = start.elapsed().as_secs_f64();
             events.losses.push(t);
             tracing::warn!(
@@ -199,6 +203,7 @@ fn uplink(shell: &NodeShell, link: &ZenohBus, outcome: OnLinkLoss) -> Result<Lin
                     "link to the remote base_ctrl back; resuming"
                 );
             }
+            seen_losses = link.peer_losses();
         }
     }
     Ok(events)

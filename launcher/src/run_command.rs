@@ -6,6 +6,7 @@
 //! shown ([`finish`], [`timing`]).
 
 mod baseline;
+mod link_summary;
 mod link_table;
 mod nodes;
 mod summary;
@@ -239,6 +240,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
         summary::mark_unfinished(&mut summary, out);
     }
     summary::complete(&mut summary, o, &timing, perm.as_ref());
+    link_summary::record(&mut summary, &timing);
     finish(o, &setup, out, &summary, &timing, plant_wrote)?;
     Ok(ExitCode::from(sim::exit_status(
         verdict_of(&summary),

@@ -111,7 +111,7 @@ fn lockstep_with_the_base_across_the_link_records_what_sim_records() {
     let remote_link = &remote_timing.expect("remote timing line")["link"];
     assert_eq!(remote_link["lost"], 0, "{remote_link}");
     // The remote's report reached the host's summary too.
-    let reported = &summary(&run_out)["timing"]["base_link"]["remote_node"]["link"];
+    let reported = &summary(&run_out)["timing"]["base_ctrl"]["link"];
     assert_eq!(reported["received"], remote_link["received"], "{reported}");
     // 30 s at 1 kHz: every state crossed (the base's queue keeps what it needs of them).
     assert!(

@@ -301,6 +301,12 @@ impl ZenohBus {
         self.inner.shared.lock_state().is_ok_and(|s| s.bye)
     }
 
+    /// How often the peer was lost so far (a loss and its return may both fall between two
+    /// looks at [`ZenohBus::peer_alive`]).
+    pub fn peer_losses(&self) -> u64 {
+        self.inner.shared.counts.peer_losses.load(Relaxed)
+    }
+
     pub fn peer_alive(&self) -> bool {
         self.inner.shared.lock_state().is_ok_and(|s| s.peer_alive)
     }

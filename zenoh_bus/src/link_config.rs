@@ -92,6 +92,10 @@ impl LinkConfig {
             "connect/retry",
             "{period_init_ms: 200, period_max_ms: 500, period_increase_factor: 1.5}".into(),
         )?;
+        // A silent peer is declared gone after 1 s (Zenoh's default is 10 s, as long as the
+        // base's own watchdog): keep-alives every 250 ms.
+        set("transport/link/tx/lease", "1000".into())?;
+        set("transport/link/tx/keep_alive", "4".into())?;
         set("scouting/multicast/enabled", "false".into())?;
         set("scouting/gossip/enabled", "false".into())?;
         // Zenoh's own shared-memory and timestamping are not wanted: bytes as they are.

@@ -1,4 +1,5 @@
-//! The Zenoh link's rows under the timing table (with `--host`): per topic and direction the
+//! The Zenoh link's rows under the timing table (with `--host`: the gateway's report is
+//! `base_link`, the remote node's `base_ctrl`): per topic and direction the
 //! frames that crossed, the latency from the sender's stamp to receipt (µs; `-` where the ends
 //! do not share a clock), and per direction the frames lost, dropped unread and the reconnects.
 
@@ -45,7 +46,7 @@ fn direction(lines: &mut Vec<String>, to: &str, link: &Value) {
 
 /// The rows, or none when no node ran across the link.
 pub(super) fn rows(timing: &serde_json::Map<String, Value>) -> Vec<String> {
-    let Some(gw) = timing.values().find(|v| v["link"].is_object()) else {
+    let Some(gw) = timing.get("base_link") else {
         return Vec::new();
     };
     let mut lines = vec![
@@ -59,8 +60,9 @@ pub(super) fn rows(timing: &serde_json::Map<String, Value>) -> Vec<String> {
         ),
     ];
     direction(&mut lines, "host", &gw["link"]);
-    if gw["remote_node"]["link"].is_object() {
-        direction(&mut lines, "remote", &gw["remote_node"]["link"]);
+    let remote = timing.get("base_ctrl").map_or(&Value::Null, |r| &r["link"]);
+    if remote.is_object() {
+        direction(&mut lines, "remote", remote);
     } else {
         lines.push("  to remote: no report from the remote node".into());
     }
@@ -86,8 +88,11 @@ mod tests {
         t.insert("plant".into(), json!({"cycles": 1}));
         t.insert(
             "base_link".into(),
-            json!({"link": link(true, "base_ctrl/command"),
-                   "remote_node": {"link": link(false, "plant/state")}}),
+            json!({"link": link(true, "base_ctrl/command")}),
+        );
+        t.insert(
+            "base_ctrl".into(),
+            json!({"link": link(false, "plant/state")}),
         );
         let r = rows(&t);
         assert_eq!(r.len(), 6, "{r:#?}");

@@ -24,6 +24,15 @@ pub(super) fn collect(
     if let Some(b) = baseline {
         timing.insert("baseline".to_string(), b);
     }
+    // A base controller on another host sent its report through the gateway: its row.
+    if let Some(remote) = timing
+        .get_mut("base_link")
+        .and_then(|g| g.as_object_mut())
+        .and_then(|g| g.remove("remote_node"))
+        .filter(Value::is_object)
+    {
+        timing.insert("base_ctrl".to_string(), remote);
+    }
     timing
 }
 
