@@ -19,6 +19,7 @@ pub mod controller_ports;
 pub(crate) mod emulator_lockstep;
 pub mod emulator_realtime;
 pub mod emulator_runner;
+pub mod endpoint;
 #[cfg(feature = "zenoh")]
 pub mod gateway;
 pub mod lockstep_runner;

@@ -35,6 +35,19 @@ pub struct RemoteBase<'a> {
     pub peer_wait_s: f64,
 }
 
+/// The credentials a link on `ep` needs: required unless it is on the loopback (anyone who
+/// reaches the port could otherwise take the base controller's place); the file must exist.
+pub fn check_auth(ep: &str, auth: Option<&Path>, flag: &str) -> anyhow::Result<()> {
+    match auth {
+        None if !launcher::endpoint::is_loopback(ep) => Err(usage(format!(
+            "{ep}: a link off the loopback needs {flag} FILE (`user:password` lines, README \
+             \"Several hosts\"): without it anyone who reaches the port could command the base"
+        ))),
+        Some(f) if !f.is_file() => Err(usage(format!("{flag} {}: no such file", f.display()))),
+        _ => Ok(()),
+    }
+}
+
 fn usage(m: String) -> anyhow::Error {
     UsageError(m).into()
 }
@@ -77,6 +90,7 @@ pub fn parse(hosts: &[String]) -> anyhow::Result<Option<String>> {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 
@@ -106,5 +120,19 @@ mod tests {
             assert!(e.contains(&format!("--host {bad}")), "{e}");
         }
         assert_eq!(parse(&[]).unwrap(), None);
+    }
+
+    #[test]
+    fn credentials_are_required_off_the_loopback_and_must_exist() {
+        assert!(check_auth("tcp/127.0.0.1:7447", None, "--link-auth").is_ok());
+        assert!(check_auth("tcp/[::1]:7447", None, "--link-auth").is_ok());
+        let e = check_auth("tcp/10.0.0.1:7447", None, "--link-auth").unwrap_err();
+        assert!(e.to_string().contains("needs --link-auth FILE"), "{e}");
+        let e = check_auth("tcp/10.0.0.1:7447", Some(Path::new("/no/such")), "--auth");
+        assert!(
+            e.unwrap_err()
+                .to_string()
+                .contains("--auth /no/such: no such file")
+        );
     }
 }

@@ -68,6 +68,16 @@ pub fn remote_node(a: &RemoteNodeArgs) -> Result<()> {
         ))
         .into());
     }
+    for ep in &a.connect {
+        zenoh_bus::check_endpoint("--connect", ep)
+            .map_err(|e| crate::usage::UsageError(e.to_string()))?;
+        if a.auth.is_none() && !crate::endpoint::is_loopback(ep) {
+            return Err(crate::usage::UsageError(format!(
+                "--connect {ep}: a link off the loopback needs --auth FILE (README, \"Several hosts\")"
+            ))
+            .into());
+        }
+    }
     let shell = shell_of(a)?;
     let cfg = LinkConfig {
         side: Side::Remote,

@@ -82,6 +82,9 @@ impl RunArgs {
         if remote.is_none() && self.link_auth.is_some() {
             return Err(usage("--link-auth: only with --host"));
         }
+        if let Some(ep) = &remote {
+            crate::remote_hosts::check_auth(ep, self.link_auth.as_deref(), "--link-auth")?;
+        }
         if !(self.peer_wait.is_finite() && self.peer_wait >= 0.0) {
             return Err(usage(format!(
                 "--peer-wait must be a number of seconds, got {}",

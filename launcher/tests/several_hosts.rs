@@ -123,3 +123,99 @@ fn lockstep_with_the_base_across_the_link_records_what_sim_records() {
     let _ = std::fs::remove_dir_all(&sim_out);
     let _ = std::fs::remove_dir_all(&run_out);
 }
+
+/// A remote node without the credentials is refused: the run waits for a peer that never
+/// joins, starts no plant and fails naming the endpoint; nothing it sent was read.
+#[test]
+fn a_remote_node_without_the_credentials_never_joins_the_run() {
+    let _machine = beside_others();
+    let (out, p) = (temp_dir("zauth"), prefix("za"));
+    let secret = out.with_extension("secret");
+    std::fs::write(&secret, "host:7c1e9a4f0b3d6e2a\n").unwrap();
+    let scenario = "scenarios/paper_passivity.toml";
+    let port = free_port();
+    let intruder = remote_base(scenario, "lockstep", port, &["--duration", "2"]);
+    let mut c = launcher();
+    run_args(&mut c, scenario, "lockstep", &out, &p);
+    c.args(["--duration", "2", "--peer-wait", "3", "--link-auth"])
+        .arg(&secret)
+        .arg("--host")
+        .arg(format!("base_ctrl=tcp/127.0.0.1:{port}"));
+    let r = c.output().expect("run");
+    let (_, _) = finish(intruder, Duration::from_millis(100));
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(1), "{err}");
+    assert!(err.contains("no remote node connected"), "{err}");
+    let s = summary(&out);
+    assert_eq!(s["verdict"], "failed", "{s}");
+    assert!(
+        s["ticks"].as_u64().unwrap_or(0) == 0,
+        "the plant never ran: {}",
+        s["ticks"]
+    );
+    assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
+    assert!(live_nodes(&p).is_empty());
+    let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_file(&secret);
+}
+
+#[test]
+fn placement_flags_that_cannot_work_are_refused_with_the_flag_named() {
+    let scenario = "scenarios/paper_passivity.toml";
+    for (args, needle) in [
+        (
+            vec!["run", scenario, "--host", "arm_ctrl=tcp/127.0.0.1:7447"],
+            "only base_ctrl",
+        ),
+        (
+            vec!["run", scenario, "--host", "base_ctrl=tcp/10.9.9.9:7447"],
+            "needs --link-auth FILE",
+        ),
+        (
+            vec![
+                "run",
+                scenario,
+                "--host",
+                "base_ctrl=tcp/127.0.0.1:7447",
+                "--link-auth",
+                "/no/such",
+            ],
+            "--link-auth /no/such: no such file",
+        ),
+        (
+            vec![
+                "node",
+                "arm_ctrl",
+                scenario,
+                "--connect",
+                "tcp/127.0.0.1:7447",
+            ],
+            "only base_ctrl",
+        ),
+        (
+            vec![
+                "node",
+                "base_ctrl",
+                scenario,
+                "--connect",
+                "udp/127.0.0.1:7447",
+            ],
+            "--connect `udp/",
+        ),
+        (
+            vec![
+                "node",
+                "base_ctrl",
+                scenario,
+                "--connect",
+                "tcp/10.9.9.9:7447",
+            ],
+            "needs --auth FILE",
+        ),
+    ] {
+        let o = launcher().args(&args).output().expect("launcher");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}

@@ -118,11 +118,15 @@ fn run_with_a_cut(ns: &Netns, outcome: &str, duration_s: f64) -> serde_json::Val
     );
     let scenario = short_scenario("paper_passivity", duration_s, &out);
     let ep = format!("tcp/{}:7447", ns.host_addr);
+    // Off the loopback the link must authenticate (README, "Several hosts").
+    let secret = out.with_extension("secret");
+    std::fs::write(&secret, "satlink:0f9c2e6b1d7a4c3e8b5a\n").unwrap();
     let mut remote = ns
         .exec(&ns.remote)
         .args(["node", "base_ctrl"])
         .arg(&scenario)
-        .args(["--mode", "realtime", "--connect", &ep])
+        .args(["--mode", "realtime", "--connect", &ep, "--auth"])
+        .arg(&secret)
         .stdout(Stdio::null())
         .stderr(Stdio::inherit())
         .spawn()
@@ -145,6 +149,8 @@ fn run_with_a_cut(ns: &Netns, outcome: &str, duration_s: f64) -> serde_json::Val
             "--on-link-loss",
             outcome,
         ])
+        .arg("--link-auth")
+        .arg(&secret)
         .stdout(Stdio::null())
         .stderr(Stdio::piped());
     let mut child = run.spawn().unwrap();
@@ -183,6 +189,7 @@ fn run_with_a_cut(ns: &Netns, outcome: &str, duration_s: f64) -> serde_json::Val
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     let _ = std::fs::remove_dir_all(&out);
     let _ = std::fs::remove_file(&scenario);
+    let _ = std::fs::remove_file(&secret);
     s
 }
 
