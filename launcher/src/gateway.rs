@@ -99,6 +99,7 @@ pub fn gateway_main(args: GatewayArgs) -> Result<()> {
         listen: vec![listen.clone()],
         connect: vec![],
         auth: auth.as_deref().map(credentials).transpose()?,
+        lossless: shell.args.mode == Mode::Lockstep,
     };
     let link = ZenohBus::open(&cfg)?;
     tracing::info!(endpoint = %listen, "waiting for the remote base_ctrl");
@@ -178,8 +179,8 @@ fn uplink(shell: &NodeShell, link: &ZenohBus, outcome: OnLinkLoss) -> Result<Lin
         for id in (0..64).filter(|b| ids & (1 << b) != 0) {
             to_base.notify_id(id)?;
         }
-        // A send blocks while Zenoh waits out a silent link (1 s): the loss and the return
-        // may both have happened meanwhile, so the count decides, not the present state.
+        // In lock-step a send blocks while Zenoh waits out a silent link: the loss and the
+        // return may both have happened meanwhile, so the count decides, not the present state.
         let losses = link.peer_losses();
         if losses > seen_losses || !link.peer_alive() {
             let t = start.elapsed().as_secs_f64();

@@ -88,6 +88,7 @@ pub fn remote_node(a: &RemoteNodeArgs) -> Result<()> {
             .as_deref()
             .map(crate::gateway::credentials)
             .transpose()?,
+        lossless: a.mode == Mode::Lockstep,
     };
     let link = ZenohBus::open(&cfg)?;
     tracing::info!(node = "base_ctrl", endpoint = ?a.connect, "connecting to the plant's host");

@@ -48,6 +48,10 @@ pub struct LinkConfig {
     /// `tcp/ADDR:PORT` endpoints this end connects to (retried until they answer).
     pub connect: Vec<String>,
     pub auth: Option<Credentials>,
+    /// Lock-step: a send waits while the link's queue is full (nothing may be lost, and a
+    /// cut stalls the run). Real time: a send that finds it full is dropped and counted as
+    /// lost by the receiver, so no sender ever waits on the link.
+    pub lossless: bool,
 }
 
 /// Checks an endpoint: `tcp/` and an `ADDR:PORT` that parses (a name is looked up by Zenoh).
@@ -149,6 +153,7 @@ mod tests {
                 password: "b".into(),
                 dictionary: "/nonexistent/peers.txt".into(),
             }),
+            lossless: true,
         };
         let e = c.zenoh_config().unwrap_err().to_string();
         assert!(e.contains("/nonexistent/peers.txt"), "{e}");

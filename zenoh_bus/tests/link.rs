@@ -35,6 +35,7 @@ fn end(side: Side, port: u16, auth: Option<Credentials>) -> ZenohBus {
         listen,
         connect,
         auth,
+        lossless: true,
     })
     .unwrap()
 }
