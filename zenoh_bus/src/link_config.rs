@@ -49,8 +49,8 @@ pub struct LinkConfig {
     pub connect: Vec<String>,
     pub auth: Option<Credentials>,
     /// Lock-step: a send waits while the link's queue is full (nothing may be lost, and a
-    /// cut stalls the run). Real time: a send that finds it full is dropped and counted as
-    /// lost by the receiver, so no sender ever waits on the link.
+    /// cut stalls the run). Real time: a send that finds it full for 20 ms is dropped and
+    /// counted as lost by the receiver, so no sender waits longer on the link.
     pub lossless: bool,
 }
 
@@ -100,6 +100,13 @@ impl LinkConfig {
         // base's own watchdog): keep-alives every 250 ms.
         set("transport/link/tx/lease", "1000".into())?;
         set("transport/link/tx/keep_alive", "4".into())?;
+        // Real time (frames dropped, not waited for, on a full queue): Zenoh's 1 ms wait for
+        // room lost 0.14 % of the 1 kHz frames of a 60 s run to short host stalls; 20 ms
+        // bounds what a sender may wait and rides those out.
+        set(
+            "transport/link/tx/queue/congestion_control/drop/wait_before_drop",
+            "20000".into(),
+        )?;
         set("scouting/multicast/enabled", "false".into())?;
         set("scouting/gossip/enabled", "false".into())?;
         // Zenoh's own shared-memory and timestamping are not wanted: bytes as they are.
