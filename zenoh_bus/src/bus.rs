@@ -4,8 +4,8 @@
 //! the order sent, so a wake-up never overtakes the state it announces (lock-step depends on
 //! it). Received frames are checked ([`crate::frame::decode`]) in Zenoh's receiving task and
 //! land in bounded queues and event masks as the in-process bus keeps them; nothing here
-//! blocks but a listener's wait, and in lock-step ([`LinkConfig::lossless`]) a send into a
-//! full link queue. Sending allocates one buffer per frame: this is for the 2 Hz
+//! blocks but a listener's wait and a send into a full link queue (lock-step: until there is
+//! room; real time: at most 20 ms, then the frame is dropped; [`LinkConfig::lossless`]). Sending allocates one buffer per frame: this is for the 2 Hz
 //! base link and its gateway, never a 1 kHz loop.
 
 use crate::frame::{self, Kind};
