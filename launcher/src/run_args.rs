@@ -56,6 +56,19 @@ pub struct RunArgs {
     /// watch (1.0 real time, 0.5 half speed); the plant waits for each period's deadline.
     #[arg(long, value_name = "FACTOR")]
     pub pace: Option<f64>,
+    /// A node on another computer, over the Zenoh link, and the endpoint this host listens on
+    /// for it: `base_ctrl=tcp/ADDR:PORT` (README, "Several hosts"; needs `--features zenoh`).
+    #[arg(long, value_name = "NODE=ENDPOINT")]
+    pub host: Vec<String>,
+    /// With --host: the link's credentials file (`user:password` lines; this host is the first).
+    #[arg(long, value_name = "FILE")]
+    pub link_auth: Option<std::path::PathBuf>,
+    /// With --host: what a lost link does to the run.
+    #[arg(long, value_enum, default_value = "stop")]
+    pub on_link_loss: crate::remote_hosts::LinkLoss,
+    /// With --host: how long to wait for the remote node to connect (s).
+    #[arg(long, default_value_t = 60.0)]
+    pub peer_wait: f64,
 }
 
 fn usage(message: impl Into<String>) -> anyhow::Error {
@@ -77,6 +90,22 @@ impl RunArgs {
                     "--pace {p}: the factor must be a positive number (1.0: real time)"
                 )));
             }
+        }
+        let remote = crate::remote_hosts::parse(&self.host)?;
+        if remote.is_some() && self.plant == PlantSide::Bridge {
+            return Err(usage("--host: only with --plant sim"));
+        }
+        if remote.is_none() && self.link_auth.is_some() {
+            return Err(usage("--link-auth: only with --host"));
+        }
+        if let Some(ep) = &remote {
+            crate::remote_hosts::check_auth(ep, self.link_auth.as_deref(), "--link-auth")?;
+        }
+        if !(self.peer_wait.is_finite() && self.peer_wait >= 0.0) {
+            return Err(usage(format!(
+                "--peer-wait must be a number of seconds, got {}",
+                self.peer_wait
+            )));
         }
         if self.robot.is_some() && self.plant != PlantSide::Bridge {
             return Err(usage(
@@ -145,6 +174,15 @@ impl RunArgs {
             placement: self.placement,
             robot: self.robot,
             pace: self.pace,
+            remote_base: crate::remote_hosts::parse(&self.host)
+                .ok()
+                .flatten()
+                .map(|listen| crate::remote_hosts::RemoteBase {
+                    listen,
+                    auth: self.link_auth.as_deref(),
+                    on_loss: self.on_link_loss,
+                    peer_wait_s: self.peer_wait,
+                }),
             cpu: match self.mode {
                 Mode::Lockstep => self.cpu.or_else(launcher::node::last_allowed_cpu),
                 Mode::Realtime => None,

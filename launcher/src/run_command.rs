@@ -6,6 +6,8 @@
 //! shown ([`finish`], [`timing`]).
 
 mod baseline;
+mod link_summary;
+mod link_table;
 mod nodes;
 mod summary;
 mod supervisor;
@@ -55,6 +57,8 @@ pub struct RunOptions<'a> {
     pub robot: Option<std::net::SocketAddr>,
     /// Lock-step: simulated time paced to wall time by this factor.
     pub pace: Option<f64>,
+    /// The base controller on another host (`--host`), if placed there.
+    pub remote_base: Option<crate::remote_hosts::RemoteBase<'a>>,
 }
 
 /// `sim::Verdict` of a summary's `verdict` string.
@@ -172,7 +176,10 @@ fn finish(
     let json = serde_json::to_string_pretty(summary)?;
     std::fs::write(&summary_path, &json)
         .with_context(|| format!("{}: cannot write", summary_path.display()))?;
-    for line in timing::table(timing) {
+    for line in timing::table(timing)
+        .into_iter()
+        .chain(link_table::rows(timing))
+    {
         launcher::progress::eprint_line(&line);
     }
     if o.figures && summary["ticks"].as_u64().is_some_and(|t| t > 0) && plant_wrote {
@@ -237,6 +244,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
         summary::mark_unfinished(&mut summary, out);
     }
     summary::complete(&mut summary, o, &timing, perm.as_ref());
+    link_summary::record(&mut summary, &timing);
     finish(o, &setup, out, &summary, &timing, plant_wrote)?;
     Ok(ExitCode::from(sim::exit_status(
         verdict_of(&summary),
