@@ -352,22 +352,8 @@ impl ZenohBus {
     /// Waits until something arrives after `seen` (a frame, the peer coming or going), up to
     /// `timeout`; the new count, to pass next time.
     pub fn wait_activity(&self, seen: u64, timeout: Duration) -> Result<u64, TransportError> {
-        let until = Instant::now() + timeout;
-        let mut st = self.inner.shared.lock_state()?;
-        while st.activity == seen {
-            let now = Instant::now();
-            if now >= until {
-                break;
-            }
-            st = self
-                .inner
-                .shared
-                .changed
-                .wait_timeout(st, until - now)
-                .map_err(|_| tx_err("state", "a lock was poisoned"))?
-                .0;
-        }
-        Ok(st.activity)
+        self.wait_for(timeout, |st| st.activity != seen)?;
+        Ok(self.inner.shared.lock_state()?.activity)
     }
 
     /// Takes every pending wake-up, per node (bit masks of event ids).
