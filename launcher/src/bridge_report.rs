@@ -40,6 +40,7 @@ impl<B: Transport> Bridge<'_, B> {
                     reason: e.to_string(),
                     t_s: Some(k as f64 * setup.t_m_s()),
                     status: None,
+                    plant_stall_ms: None,
                 }),
                 _ => None,
             }),

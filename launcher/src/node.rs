@@ -80,10 +80,15 @@ pub const PASSIVITY_PHASE: u64 = 40;
 
 /// Notices an input that stopped: no fresh message for `limit` of the node's own periods. The
 /// node says so once (the plant's watchdog acts on it; here it is only reported).
+///
+/// Armed by the input's first message: before it the sender has not begun (in real time the
+/// plant waits for the next multiple of `T_b` before its first period, up to 0.5 s), and an
+/// input that never began is not one that stopped.
 pub struct Staleness {
     input: &'static str,
     limit: u64,
     quiet: u64,
+    armed: bool,
     pub stale_spells: u64,
 }
 
@@ -93,6 +98,7 @@ impl Staleness {
             input,
             limit: limit.max(1),
             quiet: 0,
+            armed: false,
             stale_spells: 0,
         }
     }
@@ -101,6 +107,10 @@ impl Staleness {
     pub fn period(&mut self, fresh: bool, node: &str) {
         if fresh {
             self.quiet = 0;
+            self.armed = true;
+            return;
+        }
+        if !self.armed {
             return;
         }
         self.quiet += 1;
@@ -258,4 +268,38 @@ pub fn report(
         obj.insert("sched".into(), crate::rt_sched::describe());
     }
     v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Staleness;
+
+    #[test]
+    fn an_input_is_stale_only_after_it_began() {
+        let mut s = Staleness::new("plant/state", 3);
+        // The plant waits for its grid: 10 quiet periods before the first state are nothing.
+        for _ in 0..10 {
+            s.period(false, "arm_ctrl");
+        }
+        assert_eq!(s.stale_spells, 0);
+        s.period(true, "arm_ctrl");
+        for _ in 0..2 {
+            s.period(false, "arm_ctrl");
+        }
+        assert_eq!(
+            s.stale_spells, 0,
+            "two quiet periods are within the limit of three"
+        );
+        s.period(false, "arm_ctrl");
+        assert_eq!(s.stale_spells, 1, "the third is the limit");
+        for _ in 0..10 {
+            s.period(false, "arm_ctrl");
+        }
+        assert_eq!(s.stale_spells, 1, "one spell is said once");
+        s.period(true, "arm_ctrl");
+        for _ in 0..3 {
+            s.period(false, "arm_ctrl");
+        }
+        assert_eq!(s.stale_spells, 2, "a new spell after a fresh message");
+    }
 }

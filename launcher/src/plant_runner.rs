@@ -30,6 +30,9 @@ struct PlantLoop<'a, B: Transport> {
     trip: Option<sim::GuardTrip>,
     /// Lock-step `--pace`: waits for each period's wall-clock deadline.
     pacer: Option<crate::pace::Pacer>,
+    /// Real time: how late (ms) the loop woke before the catch-up in which the first input
+    /// was latched, if it was latched there (`sim::Failure::plant_stall_ms`).
+    stall_at_latch: Option<f64>,
 }
 
 /// The plant node's `main`.
@@ -55,6 +58,7 @@ pub fn run_plant<B: Transport>(shell: &NodeShell, bus: &B) -> Result<()> {
         k: 0,
         trip: None,
         pacer: None,
+        stall_at_latch: None,
         bus,
         shell,
     };
@@ -186,7 +190,13 @@ impl<B: Transport> PlantLoop<'_, B> {
     /// holds, through the watchdog (which replaces a command held past its limit by the safe
     /// state), and recorded, but not published: no controller could answer it any more. Then
     /// the loop goes on from the current period, on its grid. False if the guard tripped.
+    ///
+    /// An input the watchdog latches here went stale while the plant itself published no
+    /// state, so no controller could have answered: the failure says so, with how late the
+    /// plant woke (a stall of the host, every node's, not a fault of the node it names).
     fn catch_up(&mut self, next: &mut u64, period: u64) -> Result<bool> {
+        let late_ns = deadline::now_ns().saturating_sub(*next);
+        let none_latched = self.inputs.robot.guard.mask() == 0;
         loop {
             let now = deadline::now_ns();
             if self.k >= self.shell.setup.ticks() || now < *next + period {
@@ -197,6 +207,10 @@ impl<B: Transport> PlantLoop<'_, B> {
             let taken = self.inputs.take(&state, now, &mut self.stats)?;
             let going = self.close_period(state, &taken)?;
             self.stats.skip(1);
+            if none_latched && self.stall_at_latch.is_none() && self.inputs.robot.guard.mask() != 0
+            {
+                self.stall_at_latch = Some(late_ns as f64 / 1e6);
+            }
             if !going {
                 return Ok(false);
             }
@@ -213,7 +227,11 @@ impl<B: Transport> PlantLoop<'_, B> {
         // period.
         let end = sim::RunEnd {
             interrupted: self.shell.interruption(&self.files),
-            failure: self.inputs.robot.failure(),
+            failure: self
+                .inputs
+                .robot
+                .failure()
+                .map(|f| f.during_plant_stall(self.stall_at_latch)),
             trip: self.trip.take(),
         };
         let report = self.inputs.robot.report();

@@ -1,7 +1,9 @@
 //! The real-time runner: a controller runs on absolute deadlines of the monotonic clock at
 //! its declared period and phase ([`schedule::UnitDecl`]), or, with `--trigger state`, on the
 //! plant's event as it publishes a state (units of period `T_m` only). Missed periods are
-//! skipped and counted, never replayed.
+//! skipped and counted, never replayed. Woken by the state, the loop counts a period without
+//! one as a miss only once the plant has begun: it waits for the `T_b` grid before its first
+//! period, and those waits are no misses of this loop.
 
 use crate::controller_ports::ControllerPorts;
 use crate::node::{NodeShell, Trigger};
@@ -34,12 +36,16 @@ pub fn run_realtime<B: Transport>(
     let mut next = deadline::aligned_start(period, decl.phase_percent * t_m / 100);
     // The plant period last answered (`--trigger state`).
     let mut answered: Option<u64> = None;
+    // A state has arrived: the plant has begun its periods.
+    let mut begun = false;
     while !shell.stopped() {
         match &wake {
             Some(w) => {
                 if !w.wait(Duration::from_nanos(2 * period))? {
-                    node.quiet_period();
-                    stats.miss();
+                    if begun {
+                        node.quiet_period();
+                        stats.miss();
+                    }
                     continue;
                 }
             }
@@ -52,6 +58,7 @@ pub fn run_realtime<B: Transport>(
         }
         let woke = deadline::now_ns();
         let done = node.period(Some(woke), &schedule)?;
+        begun |= done.state_stamp.is_some();
         // Measured against the deadline, or the plant's stamp of the state that woke it.
         let reference = match wake {
             Some(_) => done.state_stamp.unwrap_or(u64::MAX).min(woke),

@@ -36,8 +36,12 @@ pub fn verdict_text(summary: &Value) -> String {
                 .as_str()
                 .map(|s| format!(" ({s})"))
                 .unwrap_or_default();
+            let stall = f["plant_stall_ms"]
+                .as_f64()
+                .map(|ms| format!(", {}", sim::stall_words(ms)))
+                .unwrap_or_default();
             format!(
-                "failed: node {} {}{status}{}",
+                "failed: node {} {}{status}{}{stall}",
                 f["node"].as_str().unwrap_or("?"),
                 f["reason"].as_str().unwrap_or("?"),
                 t(&f["t_s"])
@@ -76,6 +80,13 @@ mod tests {
         assert_eq!(
             verdict_text(&s),
             "failed: node arm_ctrl exited (signal: 9 (SIGKILL)) at t = 1.500 s"
+        );
+        let s = serde_json::json!({"verdict": "failed", "failure": {"node": "arm_ctrl",
+            "reason": "stale", "status": null, "t_s": 7.4, "plant_stall_ms": 95.2}});
+        assert_eq!(
+            verdict_text(&s),
+            "failed: node arm_ctrl stale at t = 7.400 s, while the plant itself stalled \
+             (95 ms late, no state published): a host stall"
         );
         assert_eq!(
             verdict_text(&serde_json::json!({"verdict": "converged"})),

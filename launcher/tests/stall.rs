@@ -18,6 +18,8 @@
 //!   stalled input's safe state, `summary.json` must say so (`inputs.safe_state`) and the
 //!   launcher must exit non-zero. The plant stalled is the same to its inputs: the robot moved
 //!   on under the held commands, which the plant integrates when it resumes, watchdog included.
+//!   A latch during the plant's own stall names the host, not the node, in `failure`
+//!   (`plant_stall_ms`, how late the plant woke); a stalled controller's latch does not.
 //!   The base controller is the exception, by design: its command is due every `T_b` = 0.5 s
 //!   and a 100 ms late update is held (`base_stale_periods` = 20 `T_b`), not latched.
 //! * Every stall is centred on an update instant of the base controller (a multiple of `T_b`
@@ -306,6 +308,18 @@ fn stalls_up_to_20_ms_are_ridden_out_and_100_ms_latch_the_safe_state() {
                 }
                 if !o.stderr.contains("failed: node") || !o.stderr.contains("stale at t =") {
                     fail(format!("not said: {}", o.stderr));
+                }
+                // Only the plant's own stall is the host's, said with how late it woke (at
+                // least the watchdog's 80 periods, or nothing would have latched).
+                let stall = s["failure"]["plant_stall_ms"].as_f64();
+                match (node == "plant", stall) {
+                    (true, Some(ms)) if ms >= 80.0 => {
+                        if !o.stderr.contains("while the plant itself stalled") {
+                            fail(format!("the plant's stall not said: {}", o.stderr));
+                        }
+                    }
+                    (false, None) => {}
+                    _ => fail(format!("plant_stall_ms {stall:?} for a stall of {node}")),
                 }
             } else {
                 if !events.is_empty() {

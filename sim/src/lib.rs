@@ -39,7 +39,7 @@ pub use recorder::{CSV_HEADER, CsvRecorder};
 pub use recording_channels::recording_topics as mcap_topics;
 pub use robot_side::{Commands, RobotSide, Taken};
 pub use run_end::{
-    Failure, Interruption, RunEnd, exit_status, input_node, signal_name, signal_number,
+    Failure, Interruption, RunEnd, exit_status, input_node, signal_name, signal_number, stall_words,
 };
 pub use run_files::RunFiles;
 pub use schedule::{GuardTrip, HeldInputs, Outcome, Tick, TickMaker, guard, inputs_report};

@@ -29,6 +29,11 @@ pub struct Failure {
     pub t_s: Option<f64>,
     /// The process's exit status, for a node that died.
     pub status: Option<String>,
+    /// Real time: the input went stale while the plant's own loop was stalled (it woke this
+    /// many ms after its deadline and published no state in between, so no controller could
+    /// answer): the host stalled, every node with it, and the node named is not at fault.
+    /// Null otherwise, and on virtual time.
+    pub plant_stall_ms: Option<f64>,
 }
 
 impl Failure {
@@ -45,7 +50,16 @@ impl Failure {
             },
             t_s: Some(first.t_s),
             status: None,
+            plant_stall_ms: None,
         })
+    }
+
+    /// The same failure, latched during a stall of the plant's own loop of `ms` (if any).
+    pub fn during_plant_stall(self, ms: Option<f64>) -> Self {
+        Self {
+            plant_stall_ms: ms,
+            ..self
+        }
     }
 }
 
@@ -58,8 +72,16 @@ impl std::fmt::Display for Failure {
         if let Some(t) = self.t_s {
             write!(f, " at simulated t = {t:.3} s")?;
         }
+        if let Some(ms) = self.plant_stall_ms {
+            write!(f, ", {}", stall_words(ms))?;
+        }
         Ok(())
     }
+}
+
+/// What a failure latched during a stall of the plant's own loop adds to its sentence.
+pub fn stall_words(ms: f64) -> String {
+    format!("while the plant itself stalled ({ms:.0} ms late, no state published): a host stall")
 }
 
 /// The node that sends input `i` to the plant.
@@ -173,6 +195,7 @@ mod tests {
             reason: "dead".into(),
             t_s: Some(1.5),
             status: None,
+            plant_stall_ms: None,
         };
         let conv = || Verdict::Converged;
         let cases = [

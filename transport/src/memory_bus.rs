@@ -49,7 +49,8 @@ pub struct MemoryListener {
 
 fn poisoned(what: &str) -> TransportError {
     TransportError {
-        what: format!("memory bus: {what}"),
+        via: "memory bus",
+        what: what.to_string(),
         detail: "a lock was poisoned by a panicking thread".into(),
     }
 }

@@ -71,7 +71,8 @@ struct Shared {
 
 fn tx_err(what: &str, e: impl std::fmt::Display) -> TransportError {
     TransportError {
-        what: format!("zenoh link: {what}"),
+        via: "zenoh link",
+        what: what.to_string(),
         detail: e.to_string(),
     }
 }

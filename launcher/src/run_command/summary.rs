@@ -40,6 +40,7 @@ pub(super) fn record_start_failure(summary: &mut Value, path: &Path, e: &anyhow:
     summary["verdict"] = json!("failed");
     summary["failure"] = json!({
         "node": "launcher", "reason": format!("{e:#}"), "t_s": null, "status": null,
+        "plant_stall_ms": null,
     });
     let _ = serde_json::to_string_pretty(&summary).map(|j| std::fs::write(path, j));
 }
@@ -76,6 +77,7 @@ pub(super) fn record_outcome(
             if !plant_wrote {
                 summary["failure"] = json!({
                     "node": nodes::label_of(nodes, "plant"), "reason": "wrote no summary", "t_s": null, "status": null,
+                    "plant_stall_ms": null,
                 });
             }
         }
@@ -114,6 +116,7 @@ fn record_death(
             "reason": "exited",
             "status": status,
             "t_s": t_s,
+            "plant_stall_ms": null,
             "wall_s": wall_s,
             // Where the plant had got to by its last progress report (every 1000
             // periods): a lower bound of the simulated time when no input records it.
