@@ -227,6 +227,10 @@ impl<T: Stamped> ImpairedChannel<T> {
         self.last_sent = Some(tick);
         self.counts.sent += 1;
         if self.direct {
+            // One not yet polled is replaced unseen: counted, so sent = delivered + the rest.
+            if !self.queue.is_empty() {
+                self.counts.superseded += 1;
+            }
             self.queue.clear();
             self.queue.push((0, msg));
             return;
@@ -470,5 +474,24 @@ mod tests {
             assert!(e.to_string().starts_with(&format!("`{key}` ")), "{e}");
         }
         assert!(Impairment::default().validate().is_ok());
+    }
+
+    #[test]
+    fn a_direct_channel_counts_what_it_replaced_unseen() {
+        let mut c = ImpairedChannel::new(
+            &Impairment::default(),
+            3,
+            42,
+            Clock::Wall { t_m_s: T_M },
+            64,
+        );
+        for tick in 1..=3 {
+            c.offer(msg(tick));
+        }
+        assert_eq!(c.poll(0).map(|m| m.tick), Some(3));
+        c.offer(msg(4));
+        assert_eq!(c.poll(0).map(|m| m.tick), Some(4));
+        let n = c.counts;
+        assert_eq!((n.sent, n.delivered, n.superseded), (4, 2, 2));
     }
 }

@@ -15,6 +15,11 @@ pub struct LoopStats {
     /// Periods not run at all: the loop woke a whole period or more late and went on from the
     /// current period ([`crate::deadline::skip_missed`]).
     skipped: u64,
+    /// Wake-up of the last cycle (ns), and the longest span between two wake-ups with the
+    /// wake-up that ended it: a loop woken by an event measures its wake-up against the
+    /// newest state's stamp, which hides a spell in which it did not run at all.
+    last_woke: Option<u64>,
+    longest_gap: Option<(u64, u64)>,
 }
 
 fn histogram() -> Result<Histogram<u64>, crate::TransportError> {
@@ -32,13 +37,26 @@ impl LoopStats {
             cycles: 0,
             misses: 0,
             skipped: 0,
+            last_woke: None,
+            longest_gap: None,
         })
+    }
+
+    fn woke(&mut self, woke_ns: u64) {
+        if let Some(last) = self.last_woke {
+            let gap = woke_ns.saturating_sub(last);
+            if self.longest_gap.is_none_or(|(g, _)| gap > g) {
+                self.longest_gap = Some((gap, woke_ns));
+            }
+        }
+        self.last_woke = Some(woke_ns);
     }
 
     /// One cycle: woke at `woke_ns` for `deadline_ns`, finished its work at `done_ns`; a cycle
     /// whose work ends after the next deadline (`deadline_ns + period_ns`) is a miss.
     pub fn cycle(&mut self, deadline_ns: u64, woke_ns: u64, done_ns: u64, period_ns: u64) {
         self.cycles += 1;
+        self.woke(woke_ns);
         let _ = self.wake.record(woke_ns.saturating_sub(deadline_ns).max(1));
         let _ = self.compute.record(done_ns.saturating_sub(woke_ns).max(1));
         if done_ns > deadline_ns + period_ns {
@@ -97,6 +115,9 @@ impl LoopStats {
             "wake_latency": q(&self.wake),
             "compute": q(&self.compute),
             "state_to_torque_latency": q(&self.latency),
+            // Null: fewer than two cycles (or lock-step, which has no wake-ups).
+            "longest_gap_us": self.longest_gap.map(|(g, _)| g as f64 / 1e3),
+            "longest_gap_end_ns": self.longest_gap.map(|(_, t)| t),
         })
     }
 }
@@ -119,5 +140,19 @@ mod tests {
         assert_eq!(j["deadline_misses"], 1);
         assert_eq!(j["skipped_periods"], 1);
         assert!((j["on_time_fraction"].as_f64().unwrap() - 0.8).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_longest_span_without_a_cycle_is_reported_with_its_end() {
+        let mut s = LoopStats::new("t").unwrap();
+        assert!(s.to_json()["longest_gap_us"].is_null());
+        let t = 1_000_000;
+        // Woken by events: each wake-up on time against its state, but none for 80 periods.
+        for w in [0, t, 2 * t, 82 * t, 83 * t] {
+            s.cycle(w, w + 5_000, w + 6_000, t);
+        }
+        let j = s.to_json();
+        assert_eq!(j["longest_gap_us"], 80_000.0);
+        assert_eq!(j["longest_gap_end_ns"], 82 * t + 5_000);
     }
 }
