@@ -235,7 +235,7 @@ pub fn run_bridge<B: Transport>(
     bus: B,
 ) -> Result<()> {
     let mut b = Bridge::open(shell, cfg, bus)?;
-    crate::node::realtime_setup("bridge");
+    let _rt = crate::node::realtime_setup("bridge");
     // Ready once the robot answers, from where the scenario starts: the link works both ways
     // before the run counts.
     let (first, first_header) = match b.first_state() {

@@ -54,18 +54,17 @@ pub fn emulator_main() -> Result<()> {
     let lockstep = shell.args.mode == Mode::Lockstep;
     let mut link = robot_link(setup.bridge(), setup.t_m_s(), lockstep)?;
     let mut emu = robot(setup);
-    match args.rt_priority {
+    let _rt = match args.rt_priority {
         Some(p) => {
-            transport::deadline::tighten_timer_slack();
             let plan = crate::rt_sched::Plan {
                 priority: Some(p),
                 cpus: None,
                 mlock: true,
             };
-            crate::rt_sched::apply("emulator", &plan);
+            crate::node::realtime_with("emulator", &plan)
         }
         None => crate::node::realtime_setup("emulator"),
-    }
+    };
     shell.ready("emulator");
     if lockstep {
         shell.pin_lockstep("emulator");

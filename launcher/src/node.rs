@@ -240,10 +240,48 @@ pub fn last_allowed_cpu() -> Option<usize> {
 /// Real-time settings for a node's loop: 1 ns timer slack, and the scheduling the launcher
 /// planned for it ([`crate::rt_sched`]: SCHED_FIFO at a rate-monotonic priority, memory
 /// locked, a CPU placement), handed over in the environment. Call it from the thread that runs
-/// the loop: priority and CPUs are per thread.
-pub fn realtime_setup(node: &str) {
+/// the loop: priority and CPUs are per thread. They last as long as the returned scope.
+#[must_use = "the loop's scheduling ends when the scope is dropped"]
+pub fn realtime_setup(node: &str) -> RealtimeScope {
+    realtime_with(node, &crate::rt_sched::plan_from_env())
+}
+
+/// [`realtime_setup`] with a plan of the caller's (a node with a priority flag of its own).
+pub fn realtime_with(node: &str, plan: &crate::rt_sched::Plan) -> RealtimeScope {
     transport::deadline::tighten_timer_slack();
-    crate::rt_sched::apply_from_env(node);
+    let cpus = crate::rt_sched::allowed_cpus();
+    crate::rt_sched::apply(node, plan);
+    LOOP_SCHED.with(|s| *s.borrow_mut() = Some(crate::rt_sched::describe()));
+    RealtimeScope { cpus }
+}
+
+thread_local! {
+    /// What the kernel said this thread's loop got, read while it was in force: the closing
+    /// report is written after the loop's scheduling ended.
+    static LOOP_SCHED: std::cell::RefCell<Option<serde_json::Value>> =
+        const { std::cell::RefCell::new(None) };
+}
+
+/// The scheduling this thread's loop ran under (what the kernel says now, if it ran none).
+pub fn loop_sched() -> serde_json::Value {
+    LOOP_SCHED
+        .with(|s| s.borrow().clone())
+        .unwrap_or_else(crate::rt_sched::describe)
+}
+
+/// The span of a loop's real-time scheduling. Dropped, it puts the thread back on the default
+/// scheduler and every CPU, so that what a node does after its loop (its report, the summary,
+/// closing the recording) never runs at SCHED_FIFO on the fast loops' CPU: there it would hold
+/// up, for as long as it takes, every loop of equal or lower priority, another run's too.
+pub struct RealtimeScope {
+    /// The thread's CPUs before the loop's placement.
+    cpus: Vec<usize>,
+}
+
+impl Drop for RealtimeScope {
+    fn drop(&mut self) {
+        crate::rt_sched::reset_to(&self.cpus);
+    }
 }
 
 /// A node's closing report (its `timing` line): loop timing, what its input channels did, and
@@ -265,7 +303,7 @@ pub fn report(
             .map(|s| (s.input.to_string(), s.stale_spells.into()))
             .collect();
         obj.insert("stale_spells".into(), spells.into());
-        obj.insert("sched".into(), crate::rt_sched::describe());
+        obj.insert("sched".into(), loop_sched());
     }
     v
 }

@@ -146,7 +146,7 @@ impl<B: Transport> PlantLoop<'_, B> {
 
     /// Returns the scheduling the loop ran under (for the timing report).
     fn realtime(&mut self) -> Result<serde_json::Value> {
-        crate::node::realtime_setup("plant");
+        let _rt = crate::node::realtime_setup("plant");
         let sched = crate::rt_sched::describe();
         let setup = &self.shell.setup;
         // With `--trigger state` the arm and the observer answer the plant's event.

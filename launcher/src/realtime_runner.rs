@@ -23,7 +23,7 @@ pub fn run_realtime<B: Transport>(
     stats: &mut LoopStats,
 ) -> Result<()> {
     let id = node.id();
-    crate::node::realtime_setup(id.name());
+    let _rt = crate::node::realtime_setup(id.name());
     let schedule = shell.setup.schedule();
     let decl = *schedule.unit(id);
     let t_m = (shell.setup.t_m_s() * 1e9) as u64;

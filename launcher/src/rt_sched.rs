@@ -11,7 +11,7 @@
 //!   (it tells the plant a node died) runs with the base controller.
 //! * The launcher decides and probes once, warns once where the system does not permit it, and
 //!   hands each node its plan in the environment ([`PRIORITY_ENV`], [`CPUS_ENV`], [`MLOCK_ENV`]);
-//!   a node applies it in [`apply_from_env`] and reports what the kernel says it got
+//!   a node applies it (`node::realtime_setup`, for the span of its loop) and reports what the kernel says it got
 //!   ([`describe`]), so `summary.json` shows what was in force, not what was asked for.
 //! * Only real time: a lock-step run is a chain of hand-overs that keeps one CPU busy from start
 //!   to end; under SCHED_FIFO it would starve that CPU for the whole run.
@@ -335,25 +335,24 @@ pub fn apply(node: &str, plan: &Plan) {
     }
 }
 
-/// Back to the default scheduler and every permitted CPU, for the calling thread (memory
-/// stays locked).
-pub fn reset() {
+/// Back to the default scheduler and the CPUs `cpus` (those the thread had before
+/// [`apply`]: a user's `taskset` stays in force), for the calling thread (memory stays
+/// locked).
+pub fn reset_to(cpus: &[usize]) {
     let p = libc::sched_param { sched_priority: 0 };
     // SAFETY: sched_setscheduler and sched_setaffinity on the calling thread with valid
     // arguments; lowering the policy needs no permission.
     unsafe {
         libc::sched_setscheduler(0, libc::SCHED_OTHER, &p);
+        if cpus.is_empty() {
+            return;
+        }
         let mut set: libc::cpu_set_t = std::mem::zeroed();
-        for c in 0..libc::CPU_SETSIZE as usize {
+        for &c in cpus {
             libc::CPU_SET(c, &mut set);
         }
         libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set);
     }
-}
-
-/// [`apply`] of the plan the launcher put in the environment.
-pub fn apply_from_env(node: &str) {
-    apply(node, &plan_from_env());
 }
 
 /// What the kernel says the calling thread got: policy, priority, CPUs, locked memory.

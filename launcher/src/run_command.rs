@@ -215,8 +215,10 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
         supervision: bus.publisher::<messages::Supervision>()?,
         start: Instant::now(),
     };
+    // The supervision runs at SCHED_FIFO on its CPUs; the closing work does not.
+    let cpus = rt_sched::allowed_cpus();
     let result = supervise(o, out, &setup, &mut w, perm.as_ref());
-    rt_sched::reset();
+    rt_sched::reset_to(&cpus);
     let (nodes, rx) = stop(w, bus, remove_resources);
     let baseline = baseline.and_then(Baseline::stop);
     let timing = timing::collect(&rx, &nodes, baseline);
