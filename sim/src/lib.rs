@@ -32,7 +32,7 @@ mod summary;
 mod tracking_summary;
 
 pub use in_process::{run, run_until};
-pub use mcap_recorder::{McapRecordError, McapRecorder};
+pub use mcap_recorder::{CHUNK_BYTES, McapRecordError, McapRecorder, ZSTD_LEVEL};
 pub use mcap_thread::McapThread;
 pub use pose_errors::{PoseErrors, pose_errors};
 pub use recorder::{CSV_HEADER, CsvRecorder};

@@ -14,6 +14,15 @@ use foxglove::{ChannelBuilder, Context, McapWriterHandle, PartialMetadata, RawCh
 use std::io::{Seek, Write};
 use std::sync::Arc;
 
+/// zstd level of the chunks. Measured on the 60 s paper scenario (README, "Speed"): level 3
+/// makes the file 5.6 % smaller than level 1 for 0.06 s more CPU on the writer thread (0.38 s
+/// in all, still less than the control thread's 0.55 s, so the run is not longer on two free
+/// cores); level 5 gains 0.5 % more for 0.3 s more and makes the writer the slower thread.
+pub const ZSTD_LEVEL: u32 = 3;
+
+/// Uncompressed bytes of a chunk: 1 and 4 MiB compressed no better (within 0.1 %).
+pub const CHUNK_BYTES: u64 = 256 * 1024;
+
 /// Why the MCAP recording failed.
 #[derive(Debug, thiserror::Error)]
 pub enum McapRecordError {
@@ -37,15 +46,16 @@ pub struct McapRecorder<W: Write + Seek + Send + 'static> {
 }
 
 impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
-    /// Starts the file (header) when there is one, and the channels. zstd level 1 chunks of
-    /// 256 KiB, compressed on the writing thread (no zstd worker threads beside the 1 kHz loops).
+    /// Starts the file (header) when there is one, and the channels. zstd chunks of
+    /// [`CHUNK_BYTES`] at [`ZSTD_LEVEL`], compressed on the writing thread (no zstd worker
+    /// threads beside the 1 kHz loops).
     pub fn new(out: Option<W>, every: u32, robot: Robot) -> Result<Self, McapRecordError> {
         let context = Context::new();
         let options = foxglove::McapWriteOptions::new()
             .compression(Some(foxglove::McapCompression::Zstd))
-            .compression_level(1)
+            .compression_level(ZSTD_LEVEL)
             .compression_threads(0)
-            .chunk_size(Some(256 * 1024));
+            .chunk_size(Some(CHUNK_BYTES));
         let file = match out {
             Some(w) => Some(context.mcap_writer_with_options(options).create(w)?),
             None => None,

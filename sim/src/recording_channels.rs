@@ -5,6 +5,9 @@
 //! Encoding: protobuf, which Foxglove decodes without a plugin. Our own messages are described
 //! by a `FileDescriptorSet` built from the entry's field list (field `i` of the list is protobuf
 //! field `i + 1`); the 3D panel's poses use Foxglove's well-known `foxglove.FrameTransforms`.
+//!
+//! A message's simulated time is its log (and publish) time, `t_s` in nanoseconds: no message
+//! repeats it as a field (a double at 1 kHz on two channels was 1.3 MB of the 60 s file).
 
 use crate::Tick;
 use crate::protobuf_writer::Pb;
@@ -93,7 +96,6 @@ pub const CHANNELS: &[Channel] = &[
             name: "PlantState",
             fields: &[
                 ("tick", Uint, "fast period k"),
-                ("t_s", Num, "simulated time (s)"),
                 ("base_pos", Arr(3), "base centre of mass in world (m)"),
                 (
                     "base_quat",
@@ -121,7 +123,6 @@ pub const CHANNELS: &[Channel] = &[
             let s = &t.state;
             let mut p = Pb::start(buf);
             p.uint(s.tick);
-            p.num(s.t_s);
             p.arr(&s.base_pos);
             p.arr(&s.base_quat);
             p.arr(&s.q);
@@ -214,7 +215,6 @@ pub const CHANNELS: &[Channel] = &[
         schema: Schema::Own {
             name: "Errors",
             fields: &[
-                ("t_s", Num, "simulated time (s)"),
                 (
                     "base_pos",
                     Arr(3),
@@ -249,9 +249,7 @@ pub const CHANNELS: &[Channel] = &[
             ],
         },
         write: |t, _, buf| {
-            let s = &t.state;
             let mut p = Pb::start(buf);
-            p.num(s.t_s);
             p.arr(t.base_err.pos.as_slice());
             p.arr(&t.base_err.ypr);
             p.num(t.base_err.pos.norm());
@@ -273,11 +271,6 @@ pub const CHANNELS: &[Channel] = &[
         schema: Schema::Own {
             name: "References",
             fields: &[
-                (
-                    "t_s",
-                    Num,
-                    "simulated time (s) the references are sampled at",
-                ),
                 (
                     "ee_pos",
                     Arr(3),
@@ -309,7 +302,6 @@ pub const CHANNELS: &[Channel] = &[
         write: |t, robot, buf| {
             let t_s = t.state.t_s;
             let mut p = Pb::start(buf);
-            p.num(t_s);
             for r in &robot.references {
                 let r = r.sample(t_s);
                 let q = r.orientation.quaternion();

@@ -226,9 +226,10 @@ fn the_mcap_file_has_every_channel_schema_and_period() {
                 assert_eq!(doubles(&v["e_true"]).len(), 6);
             }
             if m.channel.topic == "/references" {
-                // A regulation scenario: the references are its desired poses, at rest.
-                let t_s = doubles(&v["t_s"])[0];
-                assert_eq!(sim::recording_channels::sim_nanos(t_s), m.log_time);
+                // A regulation scenario: the references are its desired poses, at rest. The
+                // time they are sampled at is the message's log time (no field repeats it).
+                assert!(!v.contains_key("t_s"));
+                let t_s = m.log_time as f64 * 1e-9;
                 let (p, q) = setup.ee_reference().pose(t_s);
                 assert_eq!(doubles(&v["ee_pos"]), p.as_slice());
                 let q = q.quaternion();
