@@ -13,7 +13,7 @@
 //! values when they are laid out by field and byte plane (every message's byte `i` together,
 //! zstd level 19 over the whole run): MCAP's chunks of whole messages cannot hold that layout,
 //! so it says how much of the size is the values' own entropy rather than the layout.
-#![allow(clippy::unwrap_used, clippy::print_stdout)]
+#![allow(clippy::print_stdout)]
 
 use anyhow::{Context, Result};
 use mcap::{Compression, Message, WriteOptions};
@@ -22,7 +22,9 @@ use std::io::Cursor;
 
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let file = args.first().context("usage: mcap_size FILE [--topics a,b,...]")?;
+    let file = args
+        .first()
+        .context("usage: mcap_size FILE [--topics a,b,...]")?;
     let subset: Option<Vec<String>> = args
         .iter()
         .position(|a| a == "--topics")
@@ -33,20 +35,27 @@ fn main() -> Result<()> {
     println!("{file}: {} bytes, {} messages", bytes.len(), messages.len());
     parts(&bytes)?;
     channels(&messages)?;
-    entropy(&messages);
+    entropy(&messages)?;
     if args.iter().any(|a| a == "--fields") {
         fields(&messages)?;
     }
     if !args.iter().any(|a| a == "--variants") {
         return Ok(());
     }
-    println!("\nrewritten (all channels{}):", if subset.is_some() { " / subset" } else { "" });
+    println!(
+        "\nrewritten (all channels{}):",
+        if subset.is_some() { " / subset" } else { "" }
+    );
     println!("{:<34} {:>12} {:>12}", "settings", "all", "subset");
     for (name, options) in variants() {
         let all = rewrite(&messages, |_| true, options.clone())?;
         let sub = match &subset {
-            Some(s) => rewrite(&messages, |m| s.iter().any(|t| *t == m.channel.topic), options)?
-                .to_string(),
+            Some(s) => rewrite(
+                &messages,
+                |m| s.iter().any(|t| *t == m.channel.topic),
+                options,
+            )?
+            .to_string(),
             None => "-".into(),
         };
         println!("{name:<34} {all:>12} {sub:>12}");
@@ -79,7 +88,9 @@ fn parts(bytes: &[u8]) -> Result<()> {
 fn channels(messages: &[Message]) -> Result<()> {
     let mut topics: BTreeMap<u16, (&str, u64, u64)> = BTreeMap::new();
     for m in messages {
-        let e = topics.entry(m.channel.id).or_insert((&m.channel.topic, 0, 0));
+        let e = topics
+            .entry(m.channel.id)
+            .or_insert((&m.channel.topic, 0, 0));
         e.1 += 1;
         e.2 += m.data.len() as u64;
     }
@@ -108,12 +119,19 @@ fn fields(messages: &[Message]) -> Result<()> {
     println!("{:<20} {:<22} {:>10}", "topic", "field", "saves");
     let mut seen = std::collections::BTreeSet::new();
     for m in messages {
-        let Some(schema) = m.channel.schema.as_ref() else { continue };
+        let Some(schema) = m.channel.schema.as_ref() else {
+            continue;
+        };
         if !schema.name.starts_with("satbot.") || !seen.insert(m.channel.id) {
             continue;
         }
         let set = prost_types::FileDescriptorSet::decode(&schema.data[..])?;
-        for f in &set.file[0].message_type[0].field {
+        let message = set
+            .file
+            .first()
+            .and_then(|f| f.message_type.first())
+            .context("a schema without a message")?;
+        for f in &message.field {
             let number = f.number() as u64;
             let id = m.channel.id;
             let stripped: Vec<Message> = messages
@@ -121,13 +139,18 @@ fn fields(messages: &[Message]) -> Result<()> {
                 .map(|x| {
                     let mut x = x.clone();
                     if x.channel.id == id {
-                        x.data = std::borrow::Cow::Owned(strip(&x.data, number));
+                        x.data = std::borrow::Cow::Owned(strip(&x.data, number)?);
                     }
-                    x
+                    Ok(x)
                 })
-                .collect();
+                .collect::<Result<_>>()?;
             let size = rewrite(&stripped, |_| true, recorder_options())?;
-            println!("{:<20} {:<22} {:>10}", m.channel.topic, f.name(), whole as i64 - size as i64);
+            println!(
+                "{:<20} {:<22} {:>10}",
+                m.channel.topic,
+                f.name(),
+                whole as i64 - size as i64
+            );
         }
     }
     Ok(())
@@ -137,13 +160,20 @@ fn fields(messages: &[Message]) -> Result<()> {
 /// the exponent): order-0 entropy in bits of each byte over the run, of the value and of the
 /// value XOR the same field's in the message before. 8 bits is noise that no lossless coder
 /// of the byte alone can shorten.
-fn entropy(messages: &[Message]) {
+fn entropy(messages: &[Message]) -> Result<()> {
     println!("\nentropy of the doubles' bytes (bits; byte 0 lowest mantissa ... 7 sign/exponent):");
     let mut by_topic: BTreeMap<&str, Vec<Vec<u64>>> = BTreeMap::new();
     for m in messages {
-        let own = m.channel.schema.as_ref().is_some_and(|s| s.name.starts_with("satbot."));
+        let own = m
+            .channel
+            .schema
+            .as_ref()
+            .is_some_and(|s| s.name.starts_with("satbot."));
         if own {
-            by_topic.entry(&m.channel.topic).or_default().push(doubles(&m.data));
+            by_topic
+                .entry(&m.channel.topic)
+                .or_default()
+                .push(doubles(&m.data)?);
         }
     }
     for (topic, rows) in by_topic {
@@ -160,16 +190,20 @@ fn entropy(messages: &[Message]) {
                     }
                 }
             }
-            let bits: Vec<f64> = counts.iter().map(|c| shannon(c)).collect();
+            let bits: Vec<f64> = counts.iter().map(shannon).collect();
             let doubles = rows.iter().map(Vec::len).sum::<usize>();
             println!(
                 "{topic:<20} {:<6} {} = {:.2} bytes/double, {doubles} doubles",
                 if xor { "xor" } else { "value" },
-                bits.iter().map(|b| format!("{b:4.2}")).collect::<Vec<_>>().join(" "),
+                bits.iter()
+                    .map(|b| format!("{b:4.2}"))
+                    .collect::<Vec<_>>()
+                    .join(" "),
                 bits.iter().sum::<f64>() / 8.0
             );
         }
     }
+    Ok(())
 }
 
 fn shannon(counts: &[u64; 256]) -> f64 {
@@ -185,69 +219,84 @@ fn shannon(counts: &[u64; 256]) -> f64 {
 }
 
 /// The doubles of a flat message (64-bit fields and packed arrays), as bits.
-fn doubles(data: &[u8]) -> Vec<u64> {
-    let (mut out, mut i) = (Vec::new(), 0);
-    while i < data.len() {
-        let key = varint(data, &mut i);
-        match key & 7 {
-            0 => {
-                varint(data, &mut i);
-            }
-            1 => {
-                out.push(u64::from_le_bytes(data[i..i + 8].try_into().unwrap()));
-                i += 8;
-            }
-            2 => {
-                let n = varint(data, &mut i) as usize;
-                for c in data[i..i + n].chunks_exact(8) {
-                    out.push(u64::from_le_bytes(c.try_into().unwrap()));
-                }
-                i += n;
-            }
-            _ => i += 4,
+fn doubles(data: &[u8]) -> Result<Vec<u64>> {
+    let mut out = Vec::new();
+    for f in walk(data)? {
+        if matches!(f.wire, 1 | 2) {
+            out.extend(data[f.value].chunks_exact(8).map(|c| {
+                let mut b = [0u8; 8];
+                b.copy_from_slice(c);
+                u64::from_le_bytes(b)
+            }));
         }
     }
-    out
+    Ok(out)
 }
 
 /// A protobuf message without field `number` (top level).
-fn strip(data: &[u8], number: u64) -> Vec<u8> {
+fn strip(data: &[u8], number: u64) -> Result<Vec<u8>> {
     let mut out = Vec::with_capacity(data.len());
-    let mut i = 0;
-    while i < data.len() {
-        let start = i;
-        let key = varint(data, &mut i);
-        match key & 7 {
-            0 => {
-                varint(data, &mut i);
-            }
-            1 => i += 8,
-            2 => {
-                let n = varint(data, &mut i) as usize;
-                i += n;
-            }
-            5 => i += 4,
-            _ => panic!("wire type {}", key & 7),
-        }
-        if key >> 3 != number {
-            out.extend_from_slice(&data[start..i]);
-        }
+    for f in walk(data)?.into_iter().filter(|f| f.number != number) {
+        out.extend_from_slice(&data[f.whole]);
     }
-    out
+    Ok(out)
 }
 
-fn varint(data: &[u8], i: &mut usize) -> u64 {
+/// One top-level field of a protobuf message: number, wire type, where its value and the
+/// whole field (key included) are.
+struct Field {
+    number: u64,
+    wire: u64,
+    value: std::ops::Range<usize>,
+    whole: std::ops::Range<usize>,
+}
+
+/// The top-level fields of a protobuf message, by the wire format alone.
+fn walk(data: &[u8]) -> Result<Vec<Field>> {
+    let (mut out, mut i) = (Vec::new(), 0);
+    while i < data.len() {
+        let start = i;
+        let key = varint(data, &mut i)?;
+        let value = match key & 7 {
+            0 => {
+                let s = i;
+                varint(data, &mut i)?;
+                s..i
+            }
+            1 => i..i + 8,
+            2 => {
+                let n = usize::try_from(varint(data, &mut i)?)?;
+                i..i + n
+            }
+            5 => i..i + 4,
+            w => anyhow::bail!("wire type {w} at byte {start}"),
+        };
+        anyhow::ensure!(
+            value.end <= data.len(),
+            "field at byte {start} runs past the message"
+        );
+        i = value.end;
+        out.push(Field {
+            number: key >> 3,
+            wire: key & 7,
+            value,
+            whole: start..i,
+        });
+    }
+    Ok(out)
+}
+
+fn varint(data: &[u8], i: &mut usize) -> Result<u64> {
     let mut v = 0u64;
-    let mut shift = 0;
-    loop {
-        let b = data[*i];
+    for shift in (0..64).step_by(7) {
+        let b = *data.get(*i).context("a varint runs past the message")?;
         *i += 1;
         v |= u64::from(b & 0x7f) << shift;
-        shift += 7;
         if b < 0x80 {
-            return v;
+            return Ok(v);
         }
     }
+    anyhow::bail!("a varint longer than 10 bytes")
 }
 
 /// The recorder's settings (`McapRecorder::new`).
@@ -268,7 +317,10 @@ fn variants() -> Vec<(&'static str, WriteOptions)> {
     ];
     for level in [1, 3, 6, 9, 19] {
         let name: &'static str = Box::leak(format!("zstd {level}, no msg idx").into_boxed_str());
-        v.push((name, base().compression_level(level).emit_message_indexes(false)));
+        v.push((
+            name,
+            base().compression_level(level).emit_message_indexes(false),
+        ));
     }
     for kib in [1024u64, 4096] {
         let name: &'static str =
@@ -286,7 +338,11 @@ fn variants() -> Vec<(&'static str, WriteOptions)> {
 }
 
 /// Bytes of a file holding the messages `keep` selects, written with `options`.
-fn rewrite(messages: &[Message], keep: impl Fn(&Message) -> bool, options: WriteOptions) -> Result<u64> {
+fn rewrite(
+    messages: &[Message],
+    keep: impl Fn(&Message) -> bool,
+    options: WriteOptions,
+) -> Result<u64> {
     let mut w = options.create(Cursor::new(Vec::new()))?;
     for m in messages.iter().filter(|m| keep(m)) {
         w.write(m)?;

@@ -15,12 +15,13 @@ use std::io::{Seek, Write};
 use std::sync::Arc;
 
 /// zstd level of the chunks. Measured on the 60 s paper scenario (README, "Speed"): level 3
-/// makes the file 5.6 % smaller than level 1 for 0.06 s more CPU on the writer thread (0.38 s
+/// makes the file 5.6 % smaller than level 1 for 0.08 s more CPU on the writer thread (0.38 s
 /// in all, still less than the control thread's 0.55 s, so the run is not longer on two free
 /// cores); level 5 gains 0.5 % more for 0.3 s more and makes the writer the slower thread.
 pub const ZSTD_LEVEL: u32 = 3;
 
-/// Uncompressed bytes of a chunk: 1 and 4 MiB compressed no better (within 0.1 %).
+/// Uncompressed bytes of a chunk: 1 and 4 MiB chunks make the file only 0.3 % smaller, and a
+/// SIGKILL loses up to a chunk.
 pub const CHUNK_BYTES: u64 = 256 * 1024;
 
 /// Why the MCAP recording failed.
