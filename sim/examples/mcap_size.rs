@@ -308,32 +308,30 @@ fn recorder_options() -> WriteOptions {
         .chunk_size(Some(sim::CHUNK_BYTES))
 }
 
-fn variants() -> Vec<(&'static str, WriteOptions)> {
+/// Writer settings to compare (name, options). Without message indexes is a measure only:
+/// Foxglove's indexed reader refuses such a file (README, "The MCAP file").
+fn variants() -> Vec<(String, WriteOptions)> {
     let base = recorder_options;
     let mut v = vec![
-        ("recorder's", base()),
-        ("zstd 1", base().compression_level(1)),
-        ("no message indexes", base().emit_message_indexes(false)),
+        ("recorder's".to_string(), base()),
+        (
+            "no message indexes".to_string(),
+            base().emit_message_indexes(false),
+        ),
     ];
     for level in [1, 3, 6, 9, 19] {
-        let name: &'static str = Box::leak(format!("zstd {level}, no msg idx").into_boxed_str());
+        let options = base().compression_level(level);
+        v.push((format!("zstd {level}"), options.clone()));
         v.push((
-            name,
-            base().compression_level(level).emit_message_indexes(false),
+            format!("zstd {level}, no msg idx"),
+            options.emit_message_indexes(false),
         ));
     }
     for kib in [1024u64, 4096] {
-        let name: &'static str =
-            Box::leak(format!("zstd 3, {kib} KiB, no msg idx").into_boxed_str());
-        v.push((
-            name,
-            base()
-                .compression_level(3)
-                .chunk_size(Some(kib * 1024))
-                .emit_message_indexes(false),
-        ));
+        let options = base().compression_level(3).chunk_size(Some(kib * 1024));
+        v.push((format!("zstd 3, {kib} KiB"), options));
     }
-    v.push(("uncompressed", base().compression(None)));
+    v.push(("uncompressed".to_string(), base().compression(None)));
     v
 }
 
