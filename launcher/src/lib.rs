@@ -8,6 +8,7 @@
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 pub mod arm_ports;
+pub mod background_threads;
 pub mod base_ports;
 mod bridge_lockstep;
 mod bridge_realtime;
@@ -22,6 +23,7 @@ pub mod emulator_runner;
 pub mod endpoint;
 #[cfg(feature = "zenoh")]
 pub mod gateway;
+pub mod live_proxy;
 pub mod live_view;
 pub mod lockstep_runner;
 pub mod logging;

@@ -56,6 +56,9 @@ pub struct NodeArgs {
     /// Lock-step only (the plant): simulated time paced to wall time by this factor.
     #[arg(long)]
     pub pace: Option<f64>,
+    /// The plant: serve the run live to Foxglove on this address (`launcher run --live`).
+    #[arg(long, value_name = "ADDR:PORT")]
+    pub live: Option<std::net::SocketAddr>,
 }
 
 /// A node's start: arguments, logging, the scenario, and the stop flag that SIGINT and SIGTERM

@@ -47,6 +47,7 @@ fn shell_of(a: &RemoteNodeArgs) -> Result<NodeShell> {
         duration: a.duration,
         // Pacing is the plant's, on the first host.
         pace: None,
+        live: None,
     };
     let overrides = scenario::Overrides {
         impair: a.impair.clone(),

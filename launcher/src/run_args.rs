@@ -56,6 +56,13 @@ pub struct RunArgs {
     /// watch (1.0 real time, 0.5 half speed); the plant waits for each period's deadline.
     #[arg(long, value_name = "FACTOR")]
     pub pace: Option<f64>,
+    /// With --plant sim: serve the run live to Foxglove over WebSocket (Foxglove: "Open
+    /// connection", ws://ADDR:PORT); default 127.0.0.1:8765, the loopback only; port 0 picks
+    /// a free port. The plant node serves it on threads of its own, off the 1 kHz loops' CPU;
+    /// a slow viewer loses messages (counted in summary.json), never slows the run.
+    #[arg(long, value_name = "ADDR:PORT", num_args = 0..=1,
+          default_missing_value = launcher::live_view::DEFAULT_ADDR)]
+    pub live: Option<String>,
     /// A node on another computer, over the Zenoh link, and the endpoint this host listens on
     /// for it: `base_ctrl=tcp/ADDR:PORT` (README, "Several hosts"; needs `--features zenoh`).
     #[arg(long, value_name = "NODE=ENDPOINT")]
@@ -91,6 +98,12 @@ impl RunArgs {
                 )));
             }
         }
+        if self.live.is_some() && self.plant != PlantSide::Sim {
+            return Err(usage(
+                "--live: only with --plant sim (the bridge does not serve a live view yet)",
+            ));
+        }
+        self.live_addr()?;
         let remote = crate::remote_hosts::parse(&self.host)?;
         if remote.is_some() && self.plant == PlantSide::Bridge {
             return Err(usage("--host: only with --plant sim"));
@@ -152,6 +165,14 @@ impl RunArgs {
         Ok(())
     }
 
+    /// The `--live` address, checked (see [`crate::view_args::parse_live`]).
+    fn live_addr(&self) -> Result<Option<std::net::SocketAddr>, UsageError> {
+        self.live
+            .as_deref()
+            .map(crate::view_args::parse_live)
+            .transpose()
+    }
+
     /// What the run is asked to do, the defaults that depend on the mode filled in.
     pub fn options(&self) -> RunOptions<'_> {
         let c = &self.common;
@@ -174,6 +195,7 @@ impl RunArgs {
             placement: self.placement,
             robot: self.robot,
             pace: self.pace,
+            live: self.live_addr().ok().flatten(),
             remote_base: crate::remote_hosts::parse(&self.host)
                 .ok()
                 .flatten()

@@ -57,6 +57,8 @@ pub struct RunOptions<'a> {
     pub robot: Option<std::net::SocketAddr>,
     /// Lock-step: simulated time paced to wall time by this factor.
     pub pace: Option<f64>,
+    /// `--live`: the plant serves the run to Foxglove on this address.
+    pub live: Option<std::net::SocketAddr>,
     /// The base controller on another host (`--host`), if placed there.
     pub remote_base: Option<crate::remote_hosts::RemoteBase<'a>>,
 }

@@ -57,15 +57,13 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
         if let Some(p) = &mut pacer {
             p.wait_until(tick.state.t_s);
         }
-        if let Some(l) = &mut live
-            && tick.state.tick.is_multiple_of(1000)
-        {
-            l.sample_clients();
-        }
         Ok::<(), std::io::Error>(())
     })?;
     let wall = start.elapsed().as_secs_f64();
     // The stream's last periods reach the viewer before the server stops.
+    if let Some(l) = &mut live {
+        l.note_threads(&files);
+    }
     files.finish_mcap()?;
     let live = live.map_or(Value::Null, LiveView::stop);
     let end = RunEnd {
@@ -139,12 +137,7 @@ fn start_live(
     let (Some(addr), Some(context)) = (view.live, files.stream_context()) else {
         return Ok(None);
     };
-    let urdf = setup
-        .path()
-        .parent()
-        .unwrap_or(Path::new("."))
-        .join(&setup.file().robot);
-    let live = LiveView::start(&context, addr, urdf)?;
+    let live = LiveView::start(&context, addr, launcher::live_view::urdf_of(setup), None)?;
     eprintln!(
         "launcher: live at ws://{} (Foxglove: Open connection; the 3D panel's URDF: {})",
         live.addr(),

@@ -30,6 +30,7 @@ pub fn shell(out: &Path, stop: &Arc<AtomicBool>, impair: &[&str], duration_s: f6
             cpu: None,
             duration: None,
             pace: None,
+            live: None,
         },
         setup: scenario::Setup::load_with_overrides(&scenario, &overrides).unwrap(),
         stop: stop.clone(),

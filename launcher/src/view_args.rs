@@ -17,6 +17,19 @@ pub struct ViewArgs {
     pub pace: Option<f64>,
 }
 
+/// A `--live` value: an address ADDR:PORT this host can listen on now (checked by binding it
+/// and letting it go, so that a taken port is refused before the run starts anything).
+pub fn parse_live(a: &str) -> Result<SocketAddr, UsageError> {
+    let addr = a.parse::<SocketAddr>().map_err(|e| {
+        UsageError(format!(
+            "--live {a}: not an address ADDR:PORT such as {DEFAULT_ADDR} ({e})"
+        ))
+    })?;
+    std::net::TcpListener::bind(addr)
+        .map_err(|e| UsageError(format!("--live {a}: cannot listen on this address ({e})")))?;
+    Ok(addr)
+}
+
 /// What the flags asked for, checked.
 pub struct View {
     pub live: Option<SocketAddr>,
@@ -26,14 +39,7 @@ pub struct View {
 impl ViewArgs {
     /// The address and the factor, or a usage error naming the flag.
     pub fn check(&self) -> Result<View, UsageError> {
-        let live = match &self.live {
-            None => None,
-            Some(a) => Some(a.parse::<SocketAddr>().map_err(|e| {
-                UsageError(format!(
-                    "--live {a}: not an address ADDR:PORT such as {DEFAULT_ADDR} ({e})"
-                ))
-            })?),
-        };
+        let live = self.live.as_deref().map(parse_live).transpose()?;
         if let Some(p) = self.pace
             && !(p.is_finite() && p > 0.0)
         {

@@ -3,7 +3,12 @@
 //! channel and decodes a message of each against the schema the server advertised; then it
 //! stalls for 5 s, reading nothing, with a small receive buffer so that the server's queue
 //! for it fills. The run must not notice: its wall time, paced to real time, is the same as
-//! a run without a viewer (by ratio), and its MCAP file is the same, byte for byte.
+//! a run without a viewer (by ratio), and its MCAP file is the same, byte for byte. What the
+//! viewer lost is counted (`live.dropped`): with what it got, every message from its first on.
+//!
+//! `launcher run --mode realtime --live`: the same against the plant node's server, with a
+//! second viewer that keeps up (and loses nothing), the plant's loop statistics compared with
+//! a run without a viewer; and bad `--live` values refused before anything starts.
 #![allow(clippy::unwrap_used)]
 
 mod support;
@@ -184,6 +189,11 @@ fn decode(ch: &Advertised, payload: &[u8]) {
     }
 }
 
+/// The period of a message's log time (ns of simulated time, `T_m` = 1 ms).
+fn period_of(t_ns: u64) -> u64 {
+    (t_ns as f64 / 1e6).round() as u64
+}
+
 #[test]
 fn a_live_viewer_gets_every_channel_and_a_stalled_one_does_not_slow_the_run() {
     let _machine = beside_others();
@@ -219,16 +229,21 @@ fn a_live_viewer_gets_every_channel_and_a_stalled_one_does_not_slow_the_run() {
     // One decoded message of every channel.
     let mut decoded = BTreeMap::new();
     let mut states = 0u64;
+    let mut first_k = None;
     while decoded.len() < channels.len() {
         if let Message::Binary(b) = ws.read().unwrap()
-            && let Some((sub, _, payload)) = message_data(&b)
+            && let Some((sub, t, payload)) = message_data(&b)
         {
             let ch = &channels[&sub];
             decode(ch, payload);
-            states += u64::from(ch.topic == "/plant/state");
+            if ch.topic == "/plant/state" {
+                states += 1;
+                first_k.get_or_insert(period_of(t));
+            }
             *decoded.entry(sub).or_insert(0u32) += 1;
         }
     }
+    let first_k = first_k.unwrap();
     // The viewer stalls; then reads what still comes until the server closes.
     let stalled_at = Instant::now();
     std::thread::sleep(STALL);
@@ -269,9 +284,21 @@ fn a_live_viewer_gets_every_channel_and_a_stalled_one_does_not_slow_the_run() {
         "the stream went on"
     );
     assert_eq!(b["live"]["max_clients"], 1);
-    assert!(
-        b["live"]["dropped"].is_null(),
-        "not counted by the SDK: null"
+    assert_eq!(
+        b["live"]["writer_waits"], 0,
+        "the run waited for the MCAP writer"
+    );
+    // What the viewer did not get is counted: with what it got, every /plant/state message
+    // from its first on.
+    let dropped = b["live"]["dropped_by_channel"]["/plant/state"]
+        .as_u64()
+        .unwrap_or(0);
+    assert!(b["live"]["dropped"].as_u64().unwrap() >= dropped && dropped > 0);
+    assert_eq!(
+        states + dropped,
+        sent - first_k,
+        "received {states} + dropped {dropped} of the {} from period {first_k}",
+        sent - first_k
     );
     // The run did not wait for the viewer: paced to real time, its wall time is the plain
     // run's (a writer blocked by the viewer would hold the run up to 3 s once its 2 s of
@@ -284,4 +311,231 @@ fn a_live_viewer_gets_every_channel_and_a_stalled_one_does_not_slow_the_run() {
     assert!(fa == fb, "the viewer changed the recording");
     let _ = std::fs::remove_dir_all(&plain);
     let _ = std::fs::remove_dir_all(&live);
+}
+
+const RUN_S: f64 = 8.0;
+
+fn run_cmd(out: &std::path::Path, prefix: &str) -> std::process::Command {
+    let mut c = launcher();
+    run_args(
+        &mut c,
+        "scenarios/paper_passivity.toml",
+        "realtime",
+        out,
+        prefix,
+    );
+    c.args(["--duration", &RUN_S.to_string()]);
+    c
+}
+
+/// A viewer that reads everything as it comes: the /plant/state messages it got and the
+/// period of its first.
+fn keep_up(addr: SocketAddr) -> (u64, u64) {
+    let mut ws = connect(addr);
+    let channels = subscribe_all(&mut ws);
+    let (mut n, mut first) = (0, None);
+    loop {
+        match ws.read() {
+            Ok(Message::Binary(b)) => {
+                if let Some((sub, t, payload)) = message_data(&b)
+                    && channels[&sub].topic == "/plant/state"
+                {
+                    decode(&channels[&sub], payload);
+                    n += 1;
+                    first.get_or_insert(period_of(t));
+                }
+            }
+            Ok(_) => {}
+            Err(_) => return (n, first.unwrap()),
+        }
+    }
+}
+
+/// A kernel CPU list (`0`, `0-1`, `0,2-3`).
+fn cpu_list(s: &str) -> Vec<u64> {
+    s.split(',')
+        .flat_map(|r| match r.split_once('-') {
+            Some((a, b)) => (a.trim().parse().unwrap()..=b.trim().parse().unwrap()).collect(),
+            None => vec![r.trim().parse::<u64>().unwrap()],
+        })
+        .collect()
+}
+
+/// The plant's share of periods not run on time (deadline missed, or skipped whole).
+fn late_share(summary: &serde_json::Value) -> f64 {
+    let p = &summary["timing"]["plant"];
+    let late = p["deadline_misses"].as_u64().unwrap() + p["skipped_periods"].as_u64().unwrap();
+    late as f64 / summary["ticks"].as_f64().unwrap()
+}
+
+/// The ending of a real-time run as `assert_ran_to_its_end` judges it, for a spawned run.
+fn ran_to_its_end(status: std::process::ExitStatus, out: &std::path::Path) -> serde_json::Value {
+    let s = summary(out);
+    if status.code() == Some(1) && s["failure"]["reason"] == "stale" {
+        eprintln!("host stall: {} latched stale", s["failure"]["node"]);
+    } else {
+        assert!(status.success(), "{status}");
+    }
+    assert!(s["verdict"].is_string());
+    s
+}
+
+/// `launcher run --mode realtime --live`: two viewers on the plant's server; one reads all
+/// along and loses nothing, the other decodes every channel, stalls 5 s and loses what its
+/// queue could not hold, counted. The plant's loop is on time as often as in the same run
+/// without a viewer (by ratio), and the server's threads are not real-time ones.
+#[test]
+fn a_real_time_run_is_served_live_and_a_stalled_viewer_does_not_slow_its_loops() {
+    let _machine = realtime_alone();
+    let (plain, live) = (temp_dir("run-none"), temp_dir("run-live"));
+    let p = prefix("lvr");
+    let r = run_cmd(&plain, &p).output().unwrap();
+    let a = assert_ran_to_its_end(&r, &plain);
+    assert!(a["live"].is_null(), "not live: null");
+
+    let mut child = run_cmd(&live, &p)
+        .args(["--live", "127.0.0.1:0"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stderr = BufReader::new(child.stderr.take().unwrap());
+    let addr: SocketAddr = loop {
+        let mut line = String::new();
+        assert!(stderr.read_line(&mut line).unwrap() > 0, "no address line");
+        if let Some(rest) = line.split("live at ws://").nth(1) {
+            break rest.split_whitespace().next().unwrap().parse().unwrap();
+        }
+    };
+    std::thread::spawn(move || std::io::copy(&mut stderr, &mut std::io::sink()));
+    let mut ws = connect(addr);
+    let channels = subscribe_all(&mut ws);
+    let reader = std::thread::spawn(move || keep_up(addr));
+    let mut decoded = std::collections::BTreeSet::new();
+    let (mut states, mut first_k) = (0u64, None);
+    let mut stalled = false;
+    while let Ok(m) = ws.read() {
+        if let Message::Binary(b) = m
+            && let Some((sub, t, payload)) = message_data(&b)
+        {
+            decode(&channels[&sub], payload);
+            if channels[&sub].topic == "/plant/state" {
+                states += 1;
+                first_k.get_or_insert(period_of(t));
+            }
+            decoded.insert(sub);
+        }
+        if !stalled && decoded.len() == channels.len() {
+            // One decoded message of every channel: now the viewer stalls.
+            std::thread::sleep(STALL);
+            stalled = true;
+        }
+    }
+    assert!(stalled, "not every channel came");
+    let b = ran_to_its_end(child.wait().unwrap(), &live);
+    let (kept, kept_first) = reader.join().unwrap();
+    let (n, first_k) = (b["ticks"].as_u64().unwrap(), first_k.unwrap());
+    let l = &b["live"];
+    let dropped = l["dropped_by_channel"]["/plant/state"]
+        .as_u64()
+        .unwrap_or(0);
+    eprintln!(
+        "stalled viewer: {states} + {dropped} dropped of {} /plant/state; keeping up: {kept} of {}; \
+         plant late share {:.4} without a viewer, {:.4} with; live {l}",
+        n - first_k,
+        n - kept_first,
+        late_share(&a),
+        late_share(&b)
+    );
+    assert_eq!(l["max_clients"], 2);
+    assert_eq!(
+        l["viewers"][1]["dropped"], 0,
+        "the viewer that kept up lost nothing"
+    );
+    assert_eq!(
+        kept,
+        n - kept_first,
+        "and got every message from its first on"
+    );
+    assert!(dropped > 0, "the stall did not back up");
+    assert_eq!(l["viewers"][0]["dropped"], l["dropped"]);
+    assert_eq!(
+        states + dropped,
+        n - first_k,
+        "what the stalled viewer got or lost"
+    );
+    // The server's, the proxy's and the writer's threads: never real-time ones, and off the
+    // CPU of the 1 kHz loops where the plant was placed on one.
+    let plant_cpus = &b["timing"]["plant"]["sched"]["cpus"];
+    let placed = b["scheduling"]["host"]["cpus_allowed"]
+        .as_array()
+        .is_some_and(|c| c.len() > 1);
+    let threads = l["threads"].as_array().unwrap();
+    for name in ["live-view", "live-accept", "live-out", "mcap-writer"] {
+        assert!(
+            threads.iter().any(|t| t["name"] == name),
+            "{name}: {threads:?}"
+        );
+    }
+    for t in threads {
+        assert_eq!(t["policy"], "other", "{t}");
+        if let (true, Some([c])) = (placed, plant_cpus.as_array().map(Vec::as_slice)) {
+            let cpus = cpu_list(t["cpus"].as_str().unwrap());
+            assert!(
+                !cpus.contains(&c.as_u64().unwrap()),
+                "{t} on the plant's CPU {c}"
+            );
+        }
+    }
+    // The loop did not wait for the viewer: a writer held up by it would have skipped the
+    // 3 s of periods left once its 2 s of queue filled (a late share above 0.3).
+    // Host noise alone has given 0.04 here (other builds on 2 cores), hence the margin.
+    let (la, lb) = (late_share(&a), late_share(&b));
+    assert!(
+        lb <= 2.0 * la + 0.1,
+        "late share {lb} with a stalled viewer, {la} without"
+    );
+    assert_eq!(l["writer_waits"], 0, "the loop waited for the MCAP writer");
+    assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
+    assert!(live_nodes(&p).is_empty());
+    let _ = std::fs::remove_dir_all(&plain);
+    let _ = std::fs::remove_dir_all(&live);
+}
+
+/// A `--live` value that is no address, or one this host cannot listen on: refused before
+/// the run starts anything, the flag named, exit status 2.
+#[test]
+fn a_bad_live_address_is_refused_naming_the_flag() {
+    let taken = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = taken.local_addr().unwrap().port();
+    for (value, says) in [
+        ("localhost", "not an address"),
+        ("127.0.0.1:99999", "not an address"),
+        (&format!("127.0.0.1:{port}")[..], "cannot listen"),
+        ("192.0.2.1:8765", "cannot listen"),
+    ] {
+        let out = temp_dir("live-bad");
+        let p = prefix("lvb");
+        let r = run_cmd(&out, &p).args(["--live", value]).output().unwrap();
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{value}: {err}");
+        assert!(
+            err.contains(&format!("--live {value}")) && err.contains(says),
+            "{err}"
+        );
+        assert!(!out.exists(), "{value}: an output folder was made");
+        assert!(leftovers(&p).is_empty() && live_nodes(&p).is_empty());
+    }
+    let r = launcher()
+        .args([
+            "run",
+            "scenarios/paper_passivity.toml",
+            "--plant",
+            "bridge",
+            "--live",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(r.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("--live: only with --plant sim"));
 }

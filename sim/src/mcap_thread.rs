@@ -10,7 +10,7 @@ use crate::{McapRecordError, McapRecorder, Tick};
 use foxglove::Context;
 use std::io::{Seek, Write};
 use std::sync::Arc;
-use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
+use std::sync::mpsc::{Receiver, SyncSender, TryRecvError, sync_channel};
 use std::thread::JoinHandle;
 
 /// Periods per hand-over.
@@ -26,6 +26,9 @@ pub struct McapThread {
     empty: Receiver<Vec<Tick>>,
     batch: Vec<Tick>,
     every: u64,
+    /// Hand-overs at which no empty batch was back yet: the control thread waited for the
+    /// writer (what a writer held up, e.g. by a viewer, would cost the loop).
+    waits: u64,
     context: Arc<Context>,
     writer: Option<JoinHandle<Result<(), McapRecordError>>>,
 }
@@ -63,6 +66,7 @@ impl McapThread {
             empty,
             batch: Vec::with_capacity(BATCH),
             every: u64::from(every.max(1)),
+            waits: 0,
             context,
             writer: Some(writer),
         })
@@ -71,6 +75,11 @@ impl McapThread {
     /// The context the channels log into (add the WebSocket server to it for a live view).
     pub fn context(&self) -> &Arc<Context> {
         &self.context
+    }
+
+    /// How often the control thread has waited for the writer (see `waits`).
+    pub fn waits(&self) -> u64 {
+        self.waits
     }
 
     /// Queues one period (only every `every`-th is kept). Fails only when the writer thread has
@@ -83,8 +92,16 @@ impl McapThread {
         if self.batch.len() < BATCH {
             return Ok(());
         }
-        let Ok(next) = self.empty.recv() else {
-            return self.join();
+        let next = match self.empty.try_recv() {
+            Ok(b) => b,
+            Err(TryRecvError::Empty) => {
+                self.waits += 1;
+                match self.empty.recv() {
+                    Ok(b) => b,
+                    Err(_) => return self.join(),
+                }
+            }
+            Err(TryRecvError::Disconnected) => return self.join(),
         };
         let batch = std::mem::replace(&mut self.batch, next);
         self.send(batch)

@@ -94,6 +94,12 @@ impl RunFiles {
         }
     }
 
+    /// How often recording a period waited for the MCAP writer thread so far (`None`: no
+    /// MCAP writer, or it has finished).
+    pub fn mcap_writer_waits(&self) -> Option<u64> {
+        self.mcap.as_ref().map(McapThread::waits)
+    }
+
     /// Whether the periods recorded so far are the whole run.
     pub fn complete(&self) -> bool {
         self.summary.complete()

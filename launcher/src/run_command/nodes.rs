@@ -149,6 +149,9 @@ fn node_command(bin: &str, o: &RunOptions, out: &Path) -> Result<Command> {
         launcher::node::Trigger::Deadline => "deadline",
         launcher::node::Trigger::State => "state",
     });
+    if let (Some(live), "plant_node") = (o.live, bin) {
+        cmd.arg("--live").arg(live.to_string());
+    }
     if let (Some(robot), "bridge_node") = (o.robot, bin) {
         cmd.arg("--robot").arg(robot.to_string());
     }
@@ -247,6 +250,13 @@ pub(super) fn forward(
             if launcher::progress::update(&bar, t_m_s, &line) {
                 // The bar's position is the plant's last report (periods).
                 LAST_REPORT.store(bar.position(), Ordering::Relaxed);
+                continue;
+            }
+            if let Some(addr) = line.strip_prefix("live ") {
+                launcher::progress::eprint_line(&format!(
+                    "launcher: live at ws://{addr} (Foxglove: Open connection; the 3D panel's URDF: {})",
+                    launcher::live_view::URDF_URL
+                ));
                 continue;
             }
             if tx.send((name, line)).is_err() {

@@ -145,8 +145,8 @@ pub(super) fn complete(
         obj.insert("mode".into(), json!(format!("{:?}", o.mode).to_lowercase()));
         obj.insert("timing".into(), Value::Object(timing.clone()));
         obj.insert("scheduling".into(), scheduling_report(o, perm));
-        // `run` has no live view yet (`launcher sim --live`): not live.
-        obj.insert("live".into(), Value::Null);
+        // The plant's `live` entry (with `--live`); not live otherwise, or if it wrote none.
+        obj.entry("live").or_insert(Value::Null);
         obj.insert(
             "invocation".into(),
             launcher::provenance::invocation(o.scenario, invocation_flags(o)),
@@ -168,6 +168,7 @@ fn invocation_flags(o: &RunOptions) -> Value {
         "out": o.out.map(|p| p.display().to_string()),
         "force": o.force,
         "pace": o.pace,
+        "live": o.live.map(|a| a.to_string()),
     })
 }
 
