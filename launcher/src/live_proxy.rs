@@ -25,7 +25,9 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 /// How long a viewer still gets, once the server has stopped, to take what its queue holds.
-pub const DRAIN: Duration = Duration::from_secs(1);
+pub const DRAIN: Duration = Duration::from_millis(250);
+/// The most of a viewer's request the proxy holds to read it (bytes).
+const MAX_REQUEST: usize = 1 << 20;
 /// How often a blocked socket operation looks at the stop flag.
 const TICK: Duration = Duration::from_millis(100);
 
@@ -549,7 +551,7 @@ fn settle(c: &Client, s: &Shared, index: usize) {
 fn from_viewer(mut viewer: TcpStream, mut server: TcpStream, c: &Client, s: &Shared) {
     let mut buf = Vec::new();
     let mut chunk = vec![0u8; 1 << 14];
-    let mut handshake = true;
+    let (mut handshake, mut parsing) = (true, true);
     loop {
         let n = match viewer.read(&mut chunk) {
             Ok(0) => break,
@@ -569,6 +571,15 @@ fn from_viewer(mut viewer: TcpStream, mut server: TcpStream, c: &Client, s: &Sha
         };
         if server.write_all(&chunk[..n]).is_err() {
             break;
+        }
+        if buf.len() > MAX_REQUEST {
+            // No request of the protocol is this long: stop reading them (the bytes still
+            // pass; later subscriptions are counted by number, not topic).
+            parsing = false;
+            buf = Vec::new();
+        }
+        if !parsing {
+            continue;
         }
         buf.extend_from_slice(&chunk[..n]);
         let mut used = 0;

@@ -88,6 +88,13 @@ fn every_readme_command_runs_and_writes_the_files_readme_names() {
             }
             "run" | "sim" => {
                 set(&mut args, "--duration", "1");
+                // A live view on a free port: README's default 8765 may be another run's.
+                if let Some(k) = args.iter().position(|a| a == "--live") {
+                    match args.get(k + 1) {
+                        Some(v) if !v.starts_with("--") => args[k + 1] = "127.0.0.1:0".into(),
+                        _ => args.insert(k + 1, "127.0.0.1:0".into()),
+                    }
+                }
                 if args[0] == "run" {
                     set(&mut args, "--prefix", &prefix(&format!("rd{i}")));
                 }
