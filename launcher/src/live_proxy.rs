@@ -26,6 +26,8 @@ use std::time::{Duration, Instant};
 
 /// How long a viewer still gets, once the server has stopped, to take what its queue holds.
 pub const DRAIN: Duration = Duration::from_millis(250);
+/// Viewers served at once (three threads each); more are refused.
+pub const MAX_VIEWERS: usize = 8;
 /// The most of a viewer's request the proxy holds to read it (bytes).
 const MAX_REQUEST: usize = 1 << 20;
 /// How often a blocked socket operation looks at the stop flag.
@@ -285,6 +287,9 @@ impl Proxy {
 fn accept_loop(listener: &TcpListener, s: &Arc<Shared>) {
     while !s.stop.load(Ordering::Relaxed) {
         match listener.accept() {
+            Ok((_, from)) if s.clients_now.load(Ordering::Relaxed) >= MAX_VIEWERS => {
+                tracing::warn!(%from, "live view: {MAX_VIEWERS} viewers already; refused");
+            }
             Ok((viewer, from)) => {
                 if let Err(e) = connect(viewer, s) {
                     tracing::warn!(%from, "live view: cannot serve a viewer: {e}");

@@ -467,9 +467,15 @@ fn a_real_time_run_is_served_live_and_a_stalled_viewer_does_not_slow_its_loops()
     // The server's, the proxy's and the writer's threads: never real-time ones, and off the
     // CPU of the 1 kHz loops where the plant was placed on one.
     let plant_cpus = &b["timing"]["plant"]["sched"]["cpus"];
-    let placed = b["scheduling"]["host"]["cpus_allowed"]
-        .as_array()
-        .is_some_and(|c| c.len() > 1);
+    // Placed only where the run may use more than one CPU (this process's, which the
+    // launcher inherits: `taskset -c 0` leaves nowhere else to go).
+    let status = std::fs::read_to_string("/proc/self/status").unwrap();
+    let allowed = status
+        .lines()
+        .find_map(|l| l.strip_prefix("Cpus_allowed_list:"))
+        .map(cpu_list)
+        .unwrap();
+    let placed = allowed.len() > 1;
     let threads = l["threads"].as_array().unwrap();
     for name in ["live-view", "live-accept", "live-out", "mcap-writer"] {
         assert!(
