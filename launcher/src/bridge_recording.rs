@@ -10,6 +10,8 @@ use sim::{RunFiles, TickMaker, guard};
 pub struct Recording<'a> {
     setup: &'a scenario::Setup,
     pub(crate) files: RunFiles,
+    /// `--live`: the WebSocket server on the recording's channels.
+    pub(crate) live: Option<crate::live_view::LiveView>,
     maker: TickMaker<'a>,
     /// Tick of the last state recorded.
     pub(crate) last: Option<u64>,
@@ -19,9 +21,11 @@ pub struct Recording<'a> {
 impl<'a> Recording<'a> {
     pub fn create(shell: &'a NodeShell) -> Result<Self> {
         let setup = &shell.setup;
+        let (files, live) = crate::node_live::create_files(shell)?;
         Ok(Self {
             setup,
-            files: RunFiles::create(&shell.args.out, setup)?,
+            files,
+            live,
             maker: TickMaker::new(setup),
             last: None,
             trip: None,

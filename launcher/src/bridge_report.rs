@@ -12,7 +12,7 @@ impl<B: Transport> Bridge<'_, B> {
     pub(crate) fn finish(self, ending: Ending, stop: &StopReport, wall: f64) -> Result<()> {
         let (shell, setup, cfg) = (self.shell, self.setup, self.cfg);
         let lockstep = shell.args.mode == Mode::Lockstep;
-        let rec = self.rec;
+        let mut rec = self.rec;
         if let Some(t) = &rec.trip {
             tracing::warn!("{t}; recording kept up to that point");
         }
@@ -58,8 +58,9 @@ impl<B: Transport> Bridge<'_, B> {
         };
         report["robot"] = cfg.hardware_addr.to_string().into();
         report["stop"] = serde_json::to_value(stop)?;
+        let live = crate::node_live::finish_live(shell, &mut rec.files, rec.live.take())?;
         rec.files
-            .finish(setup, end, wall, Some(("inputs", report)))
+            .finish(setup, end, wall, [("inputs", report), ("live", live)])
             .with_context(|| format!("{}: writing the run's files", shell.args.out.display()))?;
         tracing::info!(ticks = k, wall_s = wall, link = %link, "done");
         println!("timing {timing}");

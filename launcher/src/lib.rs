@@ -28,6 +28,7 @@ pub mod live_view;
 pub mod lockstep_runner;
 pub mod logging;
 pub mod node;
+mod node_live;
 pub mod observer_ports;
 pub mod out_dir;
 pub mod pace;

@@ -3,13 +3,7 @@
 //! `launcher sim`). Lock-step: the schedule's hand-overs ([`PlantHandover`]); real time: its
 //! own absolute deadlines at phase 0 of the shared grid.
 //!
-//! With `--live` the plant also serves the run to Foxglove ([`LiveView`]): the recording's
-//! channels live in this process (the MCAP writer's thread), so the server joins them here
-//! rather than copying every period to another process. Its threads and the writer's are
-//! started before the loop takes its real-time plan, on the default scheduler and on the CPUs
-//! the 1 kHz loops do not use ([`crate::background_threads`]); the loop only hands batches of
-//! periods to the writer, which only queues for the server, so a stalled viewer cannot reach
-//! the loop.
+//! With `--live` the plant also serves the run to Foxglove (`crate::node_live`).
 
 use crate::live_view::LiveView;
 use crate::node::{Mode, NodeShell, POLL, Trigger};
@@ -56,12 +50,7 @@ pub fn plant_main() -> Result<()> {
 /// stop; then its files and closing lines.
 pub fn run_plant<B: Transport>(shell: &NodeShell, bus: &B) -> Result<()> {
     let setup = &shell.setup;
-    // The threads started now (the writer's, the server's) inherit this placement; the loop
-    // takes its own plan when it starts.
-    let beside = background_cpus(shell);
-    crate::background_threads::place_calling_thread(beside.as_deref());
-    let files = RunFiles::create_streaming(&shell.args.out, setup, shell.args.live.is_some())?;
-    let live = start_live(shell, &files, beside)?;
+    let (files, live) = crate::node_live::create_files(shell)?;
     let mut p = PlantLoop {
         state_out: bus.publisher::<PlantState>()?,
         inputs: PlantInputs::open(shell, bus)?,
@@ -85,32 +74,6 @@ pub fn run_plant<B: Transport>(shell: &NodeShell, bus: &B) -> Result<()> {
         Mode::Realtime => Some(p.realtime()?),
     };
     p.finish(start.elapsed().as_secs_f64(), sched)
-}
-
-/// The CPUs beside the 1 kHz loops': real time, all but the plan's (`--placement
-/// fast-last`); lock-step, all but the nodes' `--cpu`. None where the loops are not placed.
-fn background_cpus(shell: &NodeShell) -> Option<Vec<usize>> {
-    let fast: Vec<usize> = match shell.args.mode {
-        Mode::Realtime => crate::rt_sched::plan_from_env().cpus.unwrap_or_default(),
-        Mode::Lockstep => shell.args.cpu.into_iter().collect(),
-    };
-    crate::background_threads::cpus_beside(&fast)
-}
-
-/// `--live`: the server on the recording's channels, its address on stdout (`live ADDR`, which
-/// the launcher shows).
-fn start_live(
-    shell: &NodeShell,
-    files: &RunFiles,
-    cpus: Option<Vec<usize>>,
-) -> Result<Option<LiveView>> {
-    let (Some(addr), Some(context)) = (shell.args.live, files.stream_context()) else {
-        return Ok(None);
-    };
-    let urdf = crate::live_view::urdf_of(&shell.setup);
-    let live = LiveView::start(&context, addr, urdf, cpus)?;
-    println!("live {}", live.addr());
-    Ok(Some(live))
 }
 
 impl<B: Transport> PlantLoop<'_, B> {
@@ -266,16 +229,7 @@ impl<B: Transport> PlantLoop<'_, B> {
             .as_ref()
             .map_or(serde_json::Value::Null, crate::pace::Pacer::report);
         // The stream's last periods reach the viewers before the server stops.
-        if let Some(l) = &mut self.live {
-            l.note_threads(&self.files);
-        }
-        self.files
-            .finish_mcap()
-            .with_context(|| format!("{}: the MCAP recording", self.shell.args.out.display()))?;
-        let live = self
-            .live
-            .take()
-            .map_or_else(crate::live_view::not_live, LiveView::stop);
+        let live = crate::node_live::finish_live(self.shell, &mut self.files, self.live.take())?;
         self.files
             .finish(
                 &self.shell.setup,

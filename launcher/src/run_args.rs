@@ -56,9 +56,9 @@ pub struct RunArgs {
     /// watch (1.0 real time, 0.5 half speed); the plant waits for each period's deadline.
     #[arg(long, value_name = "FACTOR")]
     pub pace: Option<f64>,
-    /// With --plant sim: serve the run live to Foxglove over WebSocket (Foxglove: "Open
-    /// connection", ws://ADDR:PORT); default 127.0.0.1:8765, the loopback only; port 0 picks
-    /// a free port. The plant node serves it on threads of its own, off the 1 kHz loops' CPU;
+    /// Serve the run live to Foxglove over WebSocket (Foxglove: "Open connection",
+    /// ws://ADDR:PORT); default 127.0.0.1:8765, the loopback only; port 0 picks a free port.
+    /// The plant (or bridge) node serves it on threads of its own, off the 1 kHz loops' CPU;
     /// a slow viewer loses messages (counted in summary.json), never slows the run.
     #[arg(long, value_name = "ADDR:PORT", num_args = 0..=1,
           default_missing_value = launcher::live_view::DEFAULT_ADDR)]
@@ -97,11 +97,6 @@ impl RunArgs {
                     "--pace {p}: the factor must be a positive number (1.0: real time)"
                 )));
             }
-        }
-        if self.live.is_some() && self.plant != PlantSide::Sim {
-            return Err(usage(
-                "--live: only with --plant sim (the bridge does not serve a live view yet)",
-            ));
         }
         self.live_addr()?;
         let remote = crate::remote_hosts::parse(&self.host)?;

@@ -328,25 +328,26 @@ fn run_cmd(out: &std::path::Path, prefix: &str) -> std::process::Command {
     c
 }
 
-/// A viewer that reads everything as it comes: the /plant/state messages it got and the
-/// period of its first.
-fn keep_up(addr: SocketAddr) -> (u64, u64) {
+/// A viewer that reads everything as it comes and decodes every message: the /plant/state
+/// messages it got, the period of its first, and whether every channel came.
+fn keep_up(addr: SocketAddr) -> (u64, u64, bool) {
     let mut ws = connect(addr);
     let channels = subscribe_all(&mut ws);
-    let (mut n, mut first) = (0, None);
+    let (mut n, mut first, mut seen) = (0, None, std::collections::BTreeSet::new());
     loop {
         match ws.read() {
             Ok(Message::Binary(b)) => {
-                if let Some((sub, t, payload)) = message_data(&b)
-                    && channels[&sub].topic == "/plant/state"
-                {
+                if let Some((sub, t, payload)) = message_data(&b) {
                     decode(&channels[&sub], payload);
-                    n += 1;
-                    first.get_or_insert(period_of(t));
+                    seen.insert(sub);
+                    if channels[&sub].topic == "/plant/state" {
+                        n += 1;
+                        first.get_or_insert(period_of(t));
+                    }
                 }
             }
             Ok(_) => {}
-            Err(_) => return (n, first.unwrap()),
+            Err(_) => return (n, first.unwrap(), seen.len() == channels.len()),
         }
     }
 }
@@ -433,7 +434,11 @@ fn a_real_time_run_is_served_live_and_a_stalled_viewer_does_not_slow_its_loops()
     }
     assert!(stalled, "not every channel came");
     let b = ran_to_its_end(child.wait().unwrap(), &live);
-    let (kept, kept_first) = reader.join().unwrap();
+    let (kept, kept_first, every_channel) = reader.join().unwrap();
+    assert!(
+        every_channel,
+        "the viewer that kept up did not get every channel"
+    );
     let (n, first_k) = (b["ticks"].as_u64().unwrap(), first_k.unwrap());
     let l = &b["live"];
     let dropped = l["dropped_by_channel"]["/plant/state"]
@@ -532,16 +537,56 @@ fn a_bad_live_address_is_refused_naming_the_flag() {
         assert!(!out.exists(), "{value}: an output folder was made");
         assert!(leftovers(&p).is_empty() && live_nodes(&p).is_empty());
     }
-    let r = launcher()
-        .args([
-            "run",
-            "scenarios/paper_passivity.toml",
-            "--plant",
-            "bridge",
-            "--live",
-        ])
-        .output()
+}
+
+/// `launcher run --plant bridge --live` (lock-step): the bridge node writes the recording and
+/// serves it; a viewer decodes every channel, and what it got with what it lost is every
+/// `/plant/state` message from its first on.
+#[test]
+fn a_bridge_run_is_served_live_by_the_bridge_node() {
+    let _machine = beside_others();
+    let out = temp_dir("bridge-live");
+    let sc = support::bridge_kit::scenario(3.0, &out, support::bridge_kit::free_ports(), "");
+    let p = prefix("lvbr");
+    let mut child = support::bridge_kit::launcher_in("lockstep", &sc, &out, &p)
+        .args(["--live", "127.0.0.1:0"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
         .unwrap();
-    assert_eq!(r.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&r.stderr).contains("--live: only with --plant sim"));
+    let mut stderr = BufReader::new(child.stderr.take().unwrap());
+    let addr: SocketAddr = loop {
+        let mut line = String::new();
+        assert!(stderr.read_line(&mut line).unwrap() > 0, "no address line");
+        if let Some(rest) = line.split("live at ws://").nth(1) {
+            break rest.split_whitespace().next().unwrap().parse().unwrap();
+        }
+    };
+    std::thread::spawn(move || std::io::copy(&mut stderr, &mut std::io::sink()));
+    let (got, first, every_channel) = keep_up(addr);
+    let status = child.wait().unwrap();
+    assert!(status.success(), "{status}");
+    let s = summary(&out);
+    let l = &s["live"];
+    let n = s["ticks"].as_u64().unwrap();
+    let lost = l["dropped_by_channel"]["/plant/state"]
+        .as_u64()
+        .unwrap_or(0);
+    eprintln!(
+        "bridge viewer: {got} + {lost} dropped of {} from period {first}",
+        n - first
+    );
+    assert!(every_channel, "not every channel came");
+    assert_eq!(l["max_clients"], 1);
+    assert_eq!(l["dropped_counted"], true);
+    assert_eq!(got + lost, n - first);
+    assert!(
+        l["threads"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|t| t["policy"] == "other")
+    );
+    assert!(leftovers(&p).is_empty() && live_nodes(&p).is_empty());
+    let _ = std::fs::remove_dir_all(&out);
 }

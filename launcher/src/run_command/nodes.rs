@@ -149,7 +149,7 @@ fn node_command(bin: &str, o: &RunOptions, out: &Path) -> Result<Command> {
         launcher::node::Trigger::Deadline => "deadline",
         launcher::node::Trigger::State => "state",
     });
-    if let (Some(live), "plant_node") = (o.live, bin) {
+    if let (Some(live), "plant_node" | "bridge_node") = (o.live, bin) {
         cmd.arg("--live").arg(live.to_string());
     }
     if let (Some(robot), "bridge_node") = (o.robot, bin) {
