@@ -2,7 +2,10 @@
 //! publishes its state, watches its inputs, and records the run (the same files as
 //! `launcher sim`). Lock-step: the schedule's hand-overs ([`PlantHandover`]); real time: its
 //! own absolute deadlines at phase 0 of the shared grid.
+//!
+//! With `--live` the plant also serves the run to Foxglove (`crate::node_live`).
 
+use crate::live_view::LiveView;
 use crate::node::{Mode, NodeShell, POLL, Trigger};
 use crate::plant_handover::PlantHandover;
 use crate::plant_inputs::{PlantInputs, Taken};
@@ -33,6 +36,8 @@ struct PlantLoop<'a, B: Transport> {
     /// Real time: how late (ms) the loop woke before the catch-up in which the first input
     /// was latched, if it was latched there (`sim::Failure::plant_stall_ms`).
     stall_at_latch: Option<f64>,
+    /// `--live`: the WebSocket server on the recording's channels.
+    live: Option<LiveView>,
 }
 
 /// The plant node's `main`.
@@ -48,10 +53,11 @@ pub fn plant_main() -> Result<()> {
 /// stop; then its files and closing lines.
 pub fn run_plant<B: Transport>(shell: &NodeShell, bus: &B) -> Result<()> {
     let setup = &shell.setup;
+    let (files, live) = crate::node_live::create_files(shell)?;
     let mut p = PlantLoop {
         state_out: bus.publisher::<PlantState>()?,
         inputs: PlantInputs::open(shell, bus)?,
-        files: RunFiles::create(&shell.args.out, setup)?,
+        files,
         plant: setup.plant_unit(),
         maker: TickMaker::new(setup),
         stats: LoopStats::new("plant")?,
@@ -59,6 +65,7 @@ pub fn run_plant<B: Transport>(shell: &NodeShell, bus: &B) -> Result<()> {
         trip: None,
         pacer: None,
         stall_at_latch: None,
+        live,
         bus,
         shell,
     };
@@ -239,12 +246,14 @@ impl<B: Transport> PlantLoop<'_, B> {
             .pacer
             .as_ref()
             .map_or(serde_json::Value::Null, crate::pace::Pacer::report);
+        // The stream's last periods reach the viewers before the server stops.
+        let live = crate::node_live::finish_live(self.shell, &mut self.files, self.live.take())?;
         self.files
             .finish(
                 &self.shell.setup,
                 end,
                 wall,
-                [("inputs", report), ("pace", pace)],
+                [("inputs", report), ("pace", pace), ("live", live)],
             )
             .with_context(|| {
                 format!("{}: writing the run's files", self.shell.args.out.display())
