@@ -66,35 +66,9 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
     }
     files.finish_mcap()?;
     let live = live.map_or(Value::Null, LiveView::stop);
-    let end = RunEnd {
-        trip: outcome.trip.clone(),
-        interrupted: outcome
-            .interrupted
-            .then(|| files.interruption(launcher::signals::received().unwrap_or(libc::SIGINT))),
-        failure: Failure::from_safe_events(&outcome.safe_events),
-    };
-    if let Some(trip) = &end.trip {
-        tracing::warn!("{trip}; recording kept up to that point");
-    }
-    if let Some(i) = &end.interrupted {
-        tracing::warn!(
-            "interrupted by {} at simulated t = {:.3} s; recording kept up to that point",
-            i.signal,
-            i.t_s
-        );
-    }
+    let end = run_end(&outcome, &files);
     let inputs = sim::inputs_report(&outcome.safe_events, &outcome.channels);
-    let invocation = launcher::provenance::invocation(
-        o.scenario,
-        serde_json::json!({
-            "impair": o.overrides.impair,
-            "duration_s": o.overrides.duration_s,
-            "out": o.out.map(|p| p.display().to_string()),
-            "force": o.force,
-            "live": o.view.live.map(|a| a.to_string()),
-            "pace": o.view.pace,
-        }),
-    );
+    let invocation = invocation(o);
     let (summary, json) = files.finish(
         &setup,
         end,
@@ -125,6 +99,43 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
         summary.verdict,
         launcher::signals::received(),
     )))
+}
+
+/// How the run ended (`sim::RunEnd`), said in the log as well.
+fn run_end(outcome: &sim::Outcome, files: &RunFiles) -> RunEnd {
+    let end = RunEnd {
+        trip: outcome.trip.clone(),
+        interrupted: outcome
+            .interrupted
+            .then(|| files.interruption(launcher::signals::received().unwrap_or(libc::SIGINT))),
+        failure: Failure::from_safe_events(&outcome.safe_events),
+    };
+    if let Some(trip) = &end.trip {
+        tracing::warn!("{trip}; recording kept up to that point");
+    }
+    if let Some(i) = &end.interrupted {
+        tracing::warn!(
+            "interrupted by {} at simulated t = {:.3} s; recording kept up to that point",
+            i.signal,
+            i.t_s
+        );
+    }
+    end
+}
+
+/// The command line as run, for `summary.json`.
+fn invocation(o: &SimOptions) -> Value {
+    launcher::provenance::invocation(
+        o.scenario,
+        serde_json::json!({
+            "impair": o.overrides.impair,
+            "duration_s": o.overrides.duration_s,
+            "out": o.out.map(|p| p.display().to_string()),
+            "force": o.force,
+            "live": o.view.live.map(|a| a.to_string()),
+            "pace": o.view.pace,
+        }),
+    )
 }
 
 /// The WebSocket server on the recording's channels, when `--live` asks for it; its address on
