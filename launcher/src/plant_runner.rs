@@ -199,8 +199,8 @@ impl<B: Transport> PlantLoop<'_, B> {
     /// the loop goes on from the current period, on its grid. False if the guard tripped.
     ///
     /// An input the watchdog latches here went stale while the plant itself published no
-    /// state, so no controller could have answered: the failure says so, with how late the
-    /// plant woke (a stall of the host, every node's, not a fault of the node it names).
+    /// state, so no controller could have answered for that part of its silence: the failure
+    /// says so, with how late the plant woke (a stall of the plant's host).
     fn catch_up(&mut self, next: &mut u64, period: u64) -> Result<bool> {
         let late_ns = deadline::now_ns().saturating_sub(*next);
         let none_latched = self.inputs.robot.guard.mask() == 0;

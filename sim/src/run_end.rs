@@ -31,8 +31,8 @@ pub struct Failure {
     pub status: Option<String>,
     /// Real time: the input went stale while the plant's own loop was stalled (it woke this
     /// many ms after its deadline and published no state in between, so no controller could
-    /// answer): the host stalled, every node with it, and the node named is not at fault.
-    /// Null otherwise, and on virtual time.
+    /// answer for that part of the input's silence): the plant's host stalled. Null
+    /// otherwise, and on virtual time.
     pub plant_stall_ms: Option<f64>,
 }
 
