@@ -25,25 +25,12 @@ pub fn cpus_beside(fast: &[usize]) -> Option<Vec<usize>> {
 /// The calling thread on the default scheduler and, given `cpus`, on those CPUs; a warning
 /// where the kernel refuses.
 pub fn place_calling_thread(cpus: Option<&[usize]>) {
-    let p = libc::sched_param { sched_priority: 0 };
-    // SAFETY: sched_setscheduler on the calling thread with a valid param; lowering the
-    // policy needs no permission.
-    unsafe { libc::sched_setscheduler(0, libc::SCHED_OTHER, &p) };
-    let Some(cpus) = cpus else { return };
-    // SAFETY: a zeroed cpu_set_t is valid; CPU_SET and sched_setaffinity get valid pointers
-    // and the set's true size.
-    unsafe {
-        let mut set: libc::cpu_set_t = std::mem::zeroed();
-        for &c in cpus {
-            libc::CPU_SET(c, &mut set);
-        }
-        if libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set) != 0 {
-            tracing::warn!(
-                ?cpus,
-                "background thread: CPU placement refused ({})",
-                std::io::Error::last_os_error()
-            );
-        }
+    // The default scheduler; the CPUs below (an empty set leaves them as they are).
+    crate::rt_sched::reset_to(&[]);
+    if let Some(cpus) = cpus
+        && let Err(e) = crate::rt_sched::set_cpus(cpus)
+    {
+        tracing::warn!(?cpus, "background thread: CPU placement refused ({e})");
     }
 }
 

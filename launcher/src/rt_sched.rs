@@ -291,23 +291,10 @@ pub fn plan_from_env() -> Plan {
 /// Applies `plan` to the calling thread (priority, CPUs) and process (mlockall). The launcher
 /// probed the permission before; a failure here is unexpected and is said once per loop.
 pub fn apply(node: &str, plan: &Plan) {
-    if let Some(cpus) = &plan.cpus {
-        // SAFETY: a zeroed cpu_set_t is valid; CPU_SET and sched_setaffinity get valid
-        // pointers and the set's true size.
-        unsafe {
-            let mut set: libc::cpu_set_t = std::mem::zeroed();
-            for &c in cpus {
-                libc::CPU_SET(c, &mut set);
-            }
-            if libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set) != 0 {
-                tracing::warn!(
-                    node,
-                    ?cpus,
-                    "CPU placement refused ({})",
-                    std::io::Error::last_os_error()
-                );
-            }
-        }
+    if let Some(cpus) = &plan.cpus
+        && let Err(e) = set_cpus(cpus)
+    {
+        tracing::warn!(node, ?cpus, "CPU placement refused ({e})");
     }
     if plan.mlock {
         // SAFETY: plain syscall; locks the pages mapped now and later.
@@ -336,23 +323,33 @@ pub fn apply(node: &str, plan: &Plan) {
 }
 
 /// Back to the default scheduler and the CPUs `cpus` (those the thread had before
-/// [`apply`]: a user's `taskset` stays in force), for the calling thread (memory stays
-/// locked).
+/// [`apply`]: a user's `taskset` stays in force; empty: the CPUs as they are), for the calling
+/// thread (memory stays locked).
 pub fn reset_to(cpus: &[usize]) {
     let p = libc::sched_param { sched_priority: 0 };
-    // SAFETY: sched_setscheduler and sched_setaffinity on the calling thread with valid
-    // arguments; lowering the policy needs no permission.
+    // SAFETY: sched_setscheduler on the calling thread with a valid param; lowering the
+    // policy needs no permission.
+    unsafe { libc::sched_setscheduler(0, libc::SCHED_OTHER, &p) };
+    if !cpus.is_empty() {
+        // Back to CPUs the thread had: nothing to say if the kernel refuses.
+        let _ = set_cpus(cpus);
+    }
+}
+
+/// The calling thread on `cpus`.
+pub fn set_cpus(cpus: &[usize]) -> std::io::Result<()> {
+    // SAFETY: a zeroed cpu_set_t is valid; CPU_SET and sched_setaffinity get valid pointers
+    // and the set's true size.
     unsafe {
-        libc::sched_setscheduler(0, libc::SCHED_OTHER, &p);
-        if cpus.is_empty() {
-            return;
-        }
         let mut set: libc::cpu_set_t = std::mem::zeroed();
         for &c in cpus {
             libc::CPU_SET(c, &mut set);
         }
-        libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set);
+        if libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set) != 0 {
+            return Err(std::io::Error::last_os_error());
+        }
     }
+    Ok(())
 }
 
 /// What the kernel says the calling thread got: policy, priority, CPUs, locked memory.
