@@ -194,17 +194,10 @@ fn period_of(t_ns: u64) -> u64 {
     (t_ns as f64 / 1e6).round() as u64
 }
 
-#[test]
-fn a_live_viewer_gets_every_channel_and_a_stalled_one_does_not_slow_the_run() {
-    let _machine = beside_others();
-    let (plain, live) = (temp_dir("live-none"), temp_dir("live-view"));
-    let r = launcher().args(sim_args(&plain)).output().unwrap();
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-    let a = summary(&plain);
-    assert!(a["live"].is_null(), "not live: null");
-
-    let mut child = launcher()
-        .args(sim_args(&live))
+/// `cmd` started with `--live` on a free port; the address it serves, read from its stderr
+/// (`launcher: live at ws://ADDR`), the rest of which is read to the end by a thread.
+fn spawn_live(mut cmd: std::process::Command) -> (std::process::Child, SocketAddr) {
+    let mut child = cmd
         .args(["--live", "127.0.0.1:0"])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
@@ -219,6 +212,21 @@ fn a_live_viewer_gets_every_channel_and_a_stalled_one_does_not_slow_the_run() {
         }
     };
     std::thread::spawn(move || std::io::copy(&mut stderr, &mut std::io::sink()));
+    (child, addr)
+}
+
+#[test]
+fn a_live_viewer_gets_every_channel_and_a_stalled_one_does_not_slow_the_run() {
+    let _machine = beside_others();
+    let (plain, live) = (temp_dir("live-none"), temp_dir("live-view"));
+    let r = launcher().args(sim_args(&plain)).output().unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let a = summary(&plain);
+    assert!(a["live"].is_null(), "not live: null");
+
+    let mut cmd = launcher();
+    cmd.args(sim_args(&live));
+    let (mut child, addr) = spawn_live(cmd);
     let mut ws = connect(addr);
     let channels = subscribe_all(&mut ws);
     let mut topics: Vec<&str> = channels.values().map(|c| c.topic.as_str()).collect();
@@ -394,21 +402,7 @@ fn a_real_time_run_is_served_live_and_a_stalled_viewer_does_not_slow_its_loops()
     let a = assert_ran_to_its_end(&r, &plain);
     assert!(a["live"].is_null(), "not live: null");
 
-    let mut child = run_cmd(&live, &p)
-        .args(["--live", "127.0.0.1:0"])
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut stderr = BufReader::new(child.stderr.take().unwrap());
-    let addr: SocketAddr = loop {
-        let mut line = String::new();
-        assert!(stderr.read_line(&mut line).unwrap() > 0, "no address line");
-        if let Some(rest) = line.split("live at ws://").nth(1) {
-            break rest.split_whitespace().next().unwrap().parse().unwrap();
-        }
-    };
-    std::thread::spawn(move || std::io::copy(&mut stderr, &mut std::io::sink()));
+    let (mut child, addr) = spawn_live(run_cmd(&live, &p));
     let mut ws = connect(addr);
     let channels = subscribe_all(&mut ws);
     let reader = std::thread::spawn(move || keep_up(addr));
@@ -548,21 +542,7 @@ fn a_bridge_run_is_served_live_by_the_bridge_node() {
     let out = temp_dir("bridge-live");
     let sc = support::bridge_kit::scenario(3.0, &out, support::bridge_kit::free_ports(), "");
     let p = prefix("lvbr");
-    let mut child = support::bridge_kit::launcher_in("lockstep", &sc, &out, &p)
-        .args(["--live", "127.0.0.1:0"])
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut stderr = BufReader::new(child.stderr.take().unwrap());
-    let addr: SocketAddr = loop {
-        let mut line = String::new();
-        assert!(stderr.read_line(&mut line).unwrap() > 0, "no address line");
-        if let Some(rest) = line.split("live at ws://").nth(1) {
-            break rest.split_whitespace().next().unwrap().parse().unwrap();
-        }
-    };
-    std::thread::spawn(move || std::io::copy(&mut stderr, &mut std::io::sink()));
+    let (mut child, addr) = spawn_live(support::bridge_kit::launcher_in("lockstep", &sc, &out, &p));
     let (got, first, every_channel) = keep_up(addr);
     let status = child.wait().unwrap();
     assert!(status.success(), "{status}");
