@@ -5,7 +5,7 @@
 //! it was computed from, and that state is the robot's own at that tick**. Checked for every
 //! command of a long run, with the predictor, the emulator's dynamics and the contract's echo
 //! stamps; no wall clock, so no host load can blur it (the real-time acceptance is
-//! `launcher/tests/bridge_phase.rs`).
+//! `tests/bridge_phase.rs`).
 
 #![allow(clippy::unwrap_used)]
 

@@ -108,7 +108,7 @@ mod tests {
     /// The bridge's lock-step loop, the emulated robot's over real UDP sockets on the loopback,
     /// and the three controllers, as threads of this process (the controllers and the bridge
     /// over the in-process transport): the bridge's recording is `launcher sim`'s, byte for
-    /// byte but for the true port work. The process test (`launcher/tests/bridge.rs`) shows the
+    /// byte but for the true port work. The process test (`tests/bridge.rs`) shows the
     /// same with iceoryx2 and five processes.
     #[test]
     fn bridge_emulator_and_controllers_as_threads_record_what_launcher_sim_records() {

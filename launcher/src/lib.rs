@@ -23,7 +23,10 @@ pub mod emulator_runner;
 pub mod endpoint;
 #[cfg(feature = "zenoh")]
 pub mod gateway;
+#[cfg(feature = "live")]
 pub mod live_proxy;
+#[cfg(feature = "live")]
+pub mod live_server;
 pub mod live_view;
 pub mod lockstep_runner;
 pub mod logging;

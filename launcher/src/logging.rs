@@ -4,7 +4,10 @@
 //! project's crates only (a dependency's TRACE lines, e.g. the XML parser's, stay out).
 
 use std::io::{IsTerminal, Write};
+use tracing_subscriber::filter::Targets;
 use tracing_subscriber::fmt::MakeWriter;
+use tracing_subscriber::layer::SubscriberExt;
+use tracing_subscriber::util::SubscriberInitExt;
 
 /// This project's crates and binaries (tracing targets).
 const OURS: [&str; 18] = [
@@ -86,16 +89,29 @@ impl<'a> MakeWriter<'a> for BarAwareStderr {
     }
 }
 
-/// Sets up logging for a process; `RUST_LOG` overrides the filter.
+/// Sets up logging for a process; `RUST_LOG` overrides the filter. The filter is a list of
+/// `target=level` and a bare `level` for the rest (`tracing_subscriber`'s `Targets`, not its
+/// `EnvFilter`: that one's span and field matching pulls a regex engine into the build, about
+/// 25 s of a clean one, and nothing here filters on spans).
 pub fn init(verbose: u8) {
-    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
-        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(filter_directives(verbose)));
+    let from_env = std::env::var("RUST_LOG").ok();
+    let parsed = from_env.as_deref().map(str::parse::<Targets>);
+    let filter = match &parsed {
+        Some(Ok(t)) => t.clone(),
+        _ => filter_directives(verbose)
+            .parse::<Targets>()
+            .unwrap_or_else(|_| Targets::new().with_default(tracing::Level::INFO)),
+    };
     tracing_subscriber::fmt()
-        .with_env_filter(filter)
         .with_writer(BarAwareStderr)
         .with_ansi(colour())
         .with_target(false)
+        .finish()
+        .with(filter)
         .init();
+    if let (Some(v), Some(Err(e))) = (from_env, parsed) {
+        tracing::warn!("RUST_LOG={v:?}: not a filter of `target=level` items ({e}); ignored");
+    }
 }
 
 #[cfg(test)]
@@ -107,7 +123,11 @@ mod tests {
         assert_eq!(filter_directives(0), QUIET_ZENOH);
         let v = filter_directives(2);
         assert!(v.starts_with("info,") && v.contains(",model=trace") && !v.contains("xml"));
-        // Parses as a filter.
-        tracing_subscriber::EnvFilter::try_new(&v).expect("valid directives");
+        // Parses as a filter, and raises our crates only.
+        let t: Targets = v.parse().expect("valid directives");
+        assert!(t.would_enable("model", &tracing::Level::TRACE));
+        assert!(!t.would_enable("zenoh", &tracing::Level::INFO));
+        assert!(t.would_enable("quick_xml", &tracing::Level::INFO));
+        assert!(!t.would_enable("quick_xml", &tracing::Level::DEBUG));
     }
 }

@@ -20,6 +20,9 @@ pub struct ViewArgs {
 /// A `--live` value: an address ADDR:PORT this host can listen on now (checked by binding it
 /// and letting it go, so that a taken port is refused before the run starts anything).
 pub fn parse_live(a: &str) -> Result<SocketAddr, UsageError> {
+    if !cfg!(feature = "live") {
+        return Err(UsageError(format!("--live {a}: {}", launcher::live_view::NOT_BUILT)));
+    }
     let addr = a.parse::<SocketAddr>().map_err(|e| {
         UsageError(format!(
             "--live {a}: not an address ADDR:PORT such as {DEFAULT_ADDR} ({e})"

@@ -9,11 +9,17 @@
 //! of advances, height = size / 1.24) so plotters' own layout stays consistent;
 //! capitals are centred vertically in that box. Wide polylines are drawn as
 //! parallel anti-aliased lines instead of plotters' jagged polygons.
+//!
+//! The pixels are drawn into a buffer of our own and written with the `png` crate on
+//! `present`: plotters' own encoder goes through the `image` crate, whose JPEG, BMP and colour
+//! conversions were about 18 s of a clean release build for three PNG files.
 
+use std::io::BufWriter;
 use std::path::Path;
 
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont, point};
 use plotters::prelude::{BitMapBackend, DrawingBackend};
+use plotters_bitmap::BitMapBackendError;
 use plotters_backend::text_anchor::{HPos, VPos};
 use plotters_backend::{
     BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind,
@@ -27,17 +33,53 @@ type DrawResult = Result<(), DrawingErrorKind<BitmapError>>;
 
 /// A PNG file target (written on `present`).
 pub(crate) struct PngBackend<'a> {
-    inner: BitMapBackend<'a>,
+    path: &'a Path,
+    size: (u32, u32),
+    /// RGB, 8 bits each, row by row: what plotters' bitmap backend draws into.
+    pixels: Vec<u8>,
     font: &'static FontRef<'static>,
+}
+
+/// The error of a file that cannot be written.
+fn io_error(e: impl Into<std::io::Error>) -> DrawingErrorKind<BitmapError> {
+    DrawingErrorKind::DrawingError(BitMapBackendError::IOError(e.into()))
 }
 
 impl<'a> PngBackend<'a> {
     /// A `size` pixel image to be saved at `path`.
     pub(crate) fn new(path: &'a Path, size: (u32, u32)) -> Result<Self, ReportError> {
+        let (w, h) = (size.0 as usize, size.1 as usize);
         Ok(Self {
-            inner: BitMapBackend::new(path, size),
+            path,
+            size,
+            pixels: vec![0; w * h * 3],
             font: font::embedded()?,
         })
+    }
+
+    /// plotters' bitmap backend on the pixels (a borrow: it allocates nothing).
+    fn bitmap(
+        pixels: &mut [u8],
+        size: (u32, u32),
+    ) -> Result<BitMapBackend<'_>, DrawingErrorKind<BitmapError>> {
+        BitMapBackend::with_buffer_and_format(pixels, size).map_err(DrawingErrorKind::DrawingError)
+    }
+
+    /// The pixels as a PNG file at the path.
+    fn write_png(&self) -> DrawResult {
+        let file = std::fs::File::create(self.path).map_err(io_error)?;
+        let mut encoder = png::Encoder::new(BufWriter::new(file), self.size.0, self.size.1);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder
+            .write_header()
+            .map_err(|e| io_error(std::io::Error::other(e)))?;
+        writer
+            .write_image_data(&self.pixels)
+            .map_err(|e| io_error(std::io::Error::other(e)))?;
+        writer
+            .finish()
+            .map_err(|e| io_error(std::io::Error::other(e)))
     }
 
     /// Width and height of the text box, as plotters' ab_glyph support measures it.
@@ -61,19 +103,19 @@ impl DrawingBackend for PngBackend<'_> {
     type ErrorType = BitmapError;
 
     fn get_size(&self) -> (u32, u32) {
-        self.inner.get_size()
+        self.size
     }
 
     fn ensure_prepared(&mut self) -> DrawResult {
-        self.inner.ensure_prepared()
+        Ok(())
     }
 
     fn present(&mut self) -> DrawResult {
-        self.inner.present()
+        self.write_png()
     }
 
     fn draw_pixel(&mut self, point: BackendCoord, color: BackendColor) -> DrawResult {
-        self.inner.draw_pixel(point, color)
+        Self::bitmap(&mut self.pixels, self.size)?.draw_pixel(point, color)
     }
 
     fn draw_line<S: BackendStyle>(
@@ -82,7 +124,7 @@ impl DrawingBackend for PngBackend<'_> {
         to: BackendCoord,
         style: &S,
     ) -> DrawResult {
-        self.inner.draw_line(from, to, style)
+        Self::bitmap(&mut self.pixels, self.size)?.draw_line(from, to, style)
     }
 
     fn draw_rect<S: BackendStyle>(
@@ -92,7 +134,7 @@ impl DrawingBackend for PngBackend<'_> {
         style: &S,
         fill: bool,
     ) -> DrawResult {
-        self.inner.draw_rect(upper_left, bottom_right, style, fill)
+        Self::bitmap(&mut self.pixels, self.size)?.draw_rect(upper_left, bottom_right, style, fill)
     }
 
     fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
@@ -102,12 +144,13 @@ impl DrawingBackend for PngBackend<'_> {
     ) -> DrawResult {
         let width = style.stroke_width();
         if width <= 1 {
-            return self.inner.draw_path(path, style);
+            return Self::bitmap(&mut self.pixels, self.size)?.draw_path(path, style);
         }
         // plotters fills wide polylines as un-antialiased polygons, which shows
         // as staircase teeth on slanted curves; parallel anti-aliased 1 px lines,
         // offset across each segment's dominant direction, look clean.
         let color = style.color();
+        let mut bitmap = Self::bitmap(&mut self.pixels, self.size)?;
         let mut prev: Option<BackendCoord> = None;
         for p in path {
             if let Some(a) = prev {
@@ -115,8 +158,7 @@ impl DrawingBackend for PngBackend<'_> {
                 for k in 0..width {
                     let off = i32::try_from(k).unwrap_or(0) - i32::try_from(width / 2).unwrap_or(0);
                     let (ox, oy) = if steep { (off, 0) } else { (0, off) };
-                    self.inner
-                        .draw_line((a.0 + ox, a.1 + oy), (p.0 + ox, p.1 + oy), &color)?;
+                    bitmap.draw_line((a.0 + ox, a.1 + oy), (p.0 + ox, p.1 + oy), &color)?;
                 }
             }
             prev = Some(p);
@@ -131,7 +173,7 @@ impl DrawingBackend for PngBackend<'_> {
         style: &S,
         fill: bool,
     ) -> DrawResult {
-        self.inner.draw_circle(center, radius, style, fill)
+        Self::bitmap(&mut self.pixels, self.size)?.draw_circle(center, radius, style, fill)
     }
 
     fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
@@ -139,11 +181,11 @@ impl DrawingBackend for PngBackend<'_> {
         vert: I,
         style: &S,
     ) -> DrawResult {
-        self.inner.fill_polygon(vert, style)
+        Self::bitmap(&mut self.pixels, self.size)?.fill_polygon(vert, style)
     }
 
     fn blit_bitmap(&mut self, pos: BackendCoord, size: (u32, u32), src: &[u8]) -> DrawResult {
-        self.inner.blit_bitmap(pos, size, src)
+        Self::bitmap(&mut self.pixels, self.size)?.blit_bitmap(pos, size, src)
     }
 
     fn estimate_text_size<T: BackendTextStyle>(
@@ -200,7 +242,7 @@ impl DrawingBackend for PngBackend<'_> {
                 continue;
             };
             let min = outline.px_bounds().min;
-            let inner = &mut self.inner;
+            let mut bitmap = Self::bitmap(&mut self.pixels, self.size)?;
             let mut result = Ok(());
             outline.draw(|gx, gy, coverage| {
                 if result.is_err() || coverage <= 0.0 {
@@ -212,7 +254,7 @@ impl DrawingBackend for PngBackend<'_> {
                     alpha: color.alpha * f64::from(coverage.min(1.0)),
                     rgb: color.rgb,
                 };
-                result = inner.draw_pixel((pos.0 + x, pos.1 + y), pixel);
+                result = bitmap.draw_pixel((pos.0 + x, pos.1 + y), pixel);
             });
             result?;
         }

@@ -66,22 +66,35 @@ struct Inspection {
     ink: f64,
     /// Pixels with clearly saturated colour (lines, cells), not grey text.
     coloured: usize,
-    pixels: image::RgbImage,
+    pixels: Vec<[u8; 3]>,
 }
 
 impl Inspection {
     fn has(&self, rgb: [u8; 3]) -> bool {
-        self.pixels.pixels().any(|p| p.0 == rgb)
+        self.pixels.contains(&rgb)
     }
 }
 
 fn inspect(path: &Path) -> Inspection {
-    let img = image::open(path).unwrap().to_rgb8();
-    let (w, h) = img.dimensions();
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let frame = reader.next_frame(&mut buf).unwrap();
+    assert_eq!(
+        (frame.color_type, frame.bit_depth),
+        (png::ColorType::Rgb, png::BitDepth::Eight),
+        "{}",
+        path.display()
+    );
+    let (w, h) = (frame.width, frame.height);
+    let img: Vec<[u8; 3]> = buf[..frame.buffer_size()]
+        .chunks_exact(3)
+        .map(|p| [p[0], p[1], p[2]])
+        .collect();
     let mut non_white = 0usize;
     let mut coloured = 0usize;
-    for p in img.pixels() {
-        let [r, g, b] = p.0;
+    for p in &img {
+        let [r, g, b] = *p;
         if (r, g, b) != (255, 255, 255) {
             non_white += 1;
         }

@@ -2,7 +2,7 @@
 //! delay on the arm's channels (`state_to_arm` plus `arm_to_plant`, split in half, on a 10 ms
 //! grid) at which `paper_continuous` (the base at `T_m`, so only the arm loop is at stake)
 //! still converges. In-process; lock-step runs record exactly what this simulation records
-//! (`launcher/tests/multiprocess.rs`). The linearised margin is printed by `cargo run --release -p scenario --example arm_loop -- FILE`.
+//! (`tests/multiprocess.rs`). The linearised margin is printed by `cargo run --release -p scenario --example arm_loop -- FILE`.
 
 use scenario::{ScenarioFile, Setup};
 use sim::{Summary, Verdict};

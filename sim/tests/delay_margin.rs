@@ -1,8 +1,8 @@
 //! The delay margin of the passivity controller: the smallest delay on the base controller's
 //! links (with 1 % losses) at which `paper_passivity` (the PC that converges) no longer converges, searched on a 10 ms
 //! grid. In-process: the lock-step processes record exactly what this simulation records, with
-//! impairments too (`launcher/tests/multiprocess.rs`), and the lock-step runs at 0, 10, 50 and
-//! 100 ms are in `launcher/tests/impairments.rs`.
+//! impairments too (`tests/multiprocess.rs`), and the lock-step runs at 0, 10, 50 and
+//! 100 ms are in `tests/impairments.rs`.
 
 use scenario::{BASE_LINKS, ScenarioFile, Setup};
 use sim::{Summary, Verdict};

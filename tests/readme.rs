@@ -105,6 +105,14 @@ fn every_readme_command_runs_and_writes_the_files_readme_names() {
         let o = launcher().args(&args).output().unwrap();
         let err = String::from_utf8_lossy(&o.stderr);
         let what = cmd.join(" ");
+        if args.iter().any(|a| a == "--live") && !cfg!(feature = "live") {
+            // This test's launcher is built without the live view: README's `--live` commands
+            // are refused at once, naming the flag and the build that has it.
+            assert_eq!(o.status.code(), Some(2), "{what}: {err}");
+            assert!(err.contains("--live") && err.contains("--features launcher/live"), "{err}");
+            eprintln!("{what}: refused without the live feature, as it should be");
+            continue;
+        }
         if o.status.code() == Some(1) {
             // A real-time run on a loaded host may latch a stale input (README, "Watchdogs"):
             // a failed run, said so, with its files written. Anything else is a fault.
