@@ -1,4 +1,4 @@
-//! Loading a [`Model`] from a URDF file (`urdf-rs`).
+//! Loading a [`Model`] from a URDF file (read by [`document`], our own reader).
 //!
 //! The URDF root link is the floating base. A root named anything may also be a massless
 //! `world` link joined to the real base by a `floating` joint, as some tools write it. Below the
@@ -8,6 +8,7 @@
 
 mod base_frame;
 mod bodies;
+mod document;
 mod end_effector;
 mod link_inertia;
 mod tree;
@@ -16,6 +17,7 @@ use crate::spatial::Se3;
 use crate::{Model, ModelError};
 use base_frame::move_base_to_com;
 use bodies::walk;
+use document::{Pose, Robot};
 use end_effector::end_effector_frame;
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
@@ -76,10 +78,7 @@ impl Model {
         path: &Path,
         options: &ModelOptions,
     ) -> Result<Model, ModelError> {
-        let robot = urdf_rs::read_from_string(text).map_err(|e| ModelError::Read {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+        let robot = Robot::read(text, path)?;
         build(&robot, path.to_path_buf(), options)
     }
 }
@@ -97,25 +96,16 @@ fn finite3(v: &[f64; 3]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-fn pose(
-    path: &Path,
-    element: &'static str,
-    name: &str,
-    p: &urdf_rs::Pose,
-) -> Result<Se3, ModelError> {
-    if !finite3(&p.xyz.0) || !finite3(&p.rpy.0) {
+fn pose(path: &Path, element: &'static str, name: &str, p: &Pose) -> Result<Se3, ModelError> {
+    if !finite3(&p.xyz) || !finite3(&p.rpy) {
         return Err(bad(path, element, name, "origin has a non-finite number"));
     }
-    Ok(Se3::from_xyz_rpy(p.xyz.0, p.rpy.0))
+    Ok(Se3::from_xyz_rpy(p.xyz, p.rpy))
 }
 
 /// The model of `robot`: its link tree, the moving bodies with fixed links merged, the base
 /// frame at the base's centre of mass, the end effector; errors name `path`.
-fn build(
-    robot: &urdf_rs::Robot,
-    path: PathBuf,
-    options: &ModelOptions,
-) -> Result<Model, ModelError> {
+fn build(robot: &Robot, path: PathBuf, options: &ModelOptions) -> Result<Model, ModelError> {
     let path = path.as_path();
     let tree = Tree::of(robot, path)?;
     let mut walked = walk(robot, &tree, path, options)?;

@@ -2,6 +2,7 @@
 //! body at each revolute or continuous joint and merges the links behind fixed joints into the
 //! body they hang from (their inertias summed, each link kept as a [`Frame`]).
 
+use super::document::{Joint, JointType, Robot};
 use super::link_inertia::link_inertia;
 use super::tree::Tree;
 use super::{bad, finite3, pose};
@@ -26,7 +27,7 @@ pub(super) struct Bodies {
 
 /// Walks `tree` from its base; errors name the file and the link or joint.
 pub(super) fn walk(
-    robot: &urdf_rs::Robot,
+    robot: &Robot,
     tree: &Tree,
     path: &Path,
     options: &ModelOptions,
@@ -69,19 +70,19 @@ pub(super) fn walk(
         // Reverse so that the first child in the file is expanded first.
         for &j in tree.children[li].iter().rev() {
             let joint = &robot.joints[j];
-            let child = tree.link_index[joint.child.link.as_str()];
+            let child = tree.link_index[joint.child.as_str()];
             let x_joint = x_link * pose(path, "joint", &joint.name, &joint.origin)?;
-            match joint.joint_type {
-                urdf_rs::JointType::Fixed => stack.push((child, bi, x_joint)),
-                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+            match joint.kind {
+                JointType::Fixed => stack.push((child, bi, x_joint)),
+                JointType::Revolute | JointType::Continuous => {
                     out.add_moving(path, joint, bi, x_joint)?;
                     stack.push((child, out.bodies.len() - 1, Se3::identity()));
                 }
-                ref other => {
+                other => {
                     return Err(ModelError::UnsupportedJoint {
                         path: path.to_path_buf(),
                         joint: joint.name.clone(),
-                        kind: format!("{other:?}").to_lowercase(),
+                        kind: other.as_str().to_string(),
                     });
                 }
             }
@@ -96,11 +97,11 @@ impl Bodies {
     fn add_moving(
         &mut self,
         path: &Path,
-        joint: &urdf_rs::Joint,
+        joint: &Joint,
         parent: usize,
         placement: Se3,
     ) -> Result<(), ModelError> {
-        let a = joint.axis.xyz.0;
+        let a = joint.axis;
         let axis = Vector3::from(a);
         let n = axis.norm();
         if !finite3(&a) || n < 1e-12 {
@@ -118,13 +119,13 @@ impl Bodies {
             "velocity",
             joint.limit.velocity,
         )?);
-        let limits = if joint.joint_type == urdf_rs::JointType::Continuous {
+        let limits = if joint.kind == JointType::Continuous {
             (f64::NEG_INFINITY, f64::INFINITY)
         } else {
             (joint.limit.lower, joint.limit.upper)
         };
         self.bodies.push(Body {
-            name: joint.child.link.clone(),
+            name: joint.child.clone(),
             parent: Some(parent),
             placement,
             axis: axis / n,

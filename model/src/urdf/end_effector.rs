@@ -1,5 +1,6 @@
 //! The end-effector frame `x_m` of eq. (2): the link the options name, or the tree's only leaf.
 
+use super::document::Robot;
 use super::tree::Tree;
 use crate::{Frame, ModelError};
 use std::path::Path;
@@ -7,7 +8,7 @@ use std::path::Path;
 /// Index into `frames` of the end effector: `ee_link` if given, else the only leaf link among
 /// those the walk `visited`.
 pub(super) fn end_effector_frame(
-    robot: &urdf_rs::Robot,
+    robot: &Robot,
     tree: &Tree,
     visited: &[bool],
     frames: &[Frame],

@@ -1,5 +1,6 @@
 //! A link's inertia from its `<inertial>`, checked against what a rigid body can have.
 
+use super::document::Link;
 use super::{bad, pose};
 use crate::ModelError;
 use crate::spatial::Inertia;
@@ -16,12 +17,12 @@ const INERTIA_TOL: f64 = 1e-9;
 /// in `accept` (then a warning). A massless link must have no inertia at all.
 pub(super) fn link_inertia(
     path: &Path,
-    link: &urdf_rs::Link,
+    link: &Link,
     accept: &[String],
     accepted: &mut Vec<String>,
 ) -> Result<Inertia, ModelError> {
     let inertial = &link.inertial;
-    let m = inertial.mass.value;
+    let m = inertial.mass;
     if !m.is_finite() || m < 0.0 {
         return Err(bad(
             path,

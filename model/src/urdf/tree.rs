@@ -1,6 +1,7 @@
 //! The link tree of a URDF: links by name, each link's child joints, the one root, and the
 //! floating base (the root, or the child of a `world` root's single floating joint).
 
+use super::document::{JointType, Robot};
 use crate::ModelError;
 use std::collections::HashMap;
 use std::path::Path;
@@ -19,14 +20,14 @@ pub(super) struct Tree<'a> {
 impl<'a> Tree<'a> {
     /// The tree of `robot` (read from `path`, for errors): every link named once, every joint
     /// between known links, each link the child of at most one joint, one root.
-    pub fn of(robot: &'a urdf_rs::Robot, path: &Path) -> Result<Self, ModelError> {
+    pub fn of(robot: &'a Robot, path: &Path) -> Result<Self, ModelError> {
         let link_index = index_links(robot, path)?;
         let (parent_joint, children) = connect(robot, &link_index, path)?;
         let root = single_root(robot, &parent_joint, path)?;
         // A `world` root with a single floating joint to the real base.
         let base_link = match children[root].as_slice() {
-            [j] if robot.joints[*j].joint_type == urdf_rs::JointType::Floating => {
-                link_index[robot.joints[*j].child.link.as_str()]
+            [j] if robot.joints[*j].kind == JointType::Floating => {
+                link_index[robot.joints[*j].child.as_str()]
             }
             _ => root,
         };
@@ -39,10 +40,7 @@ impl<'a> Tree<'a> {
     }
 }
 
-fn index_links<'a>(
-    robot: &'a urdf_rs::Robot,
-    path: &Path,
-) -> Result<HashMap<&'a str, usize>, ModelError> {
+fn index_links<'a>(robot: &'a Robot, path: &Path) -> Result<HashMap<&'a str, usize>, ModelError> {
     let mut link_index = HashMap::new();
     for (i, l) in robot.links.iter().enumerate() {
         if link_index.insert(l.name.as_str(), i).is_some() {
@@ -56,7 +54,7 @@ fn index_links<'a>(
 type Links = (Vec<Option<usize>>, Vec<Vec<usize>>);
 
 fn connect(
-    robot: &urdf_rs::Robot,
+    robot: &Robot,
     link_index: &HashMap<&str, usize>,
     path: &Path,
 ) -> Result<Links, ModelError> {
@@ -73,12 +71,12 @@ fn connect(
                     link: name.to_string(),
                 })
         };
-        let p = lookup(&joint.parent.link)?;
-        let c = lookup(&joint.child.link)?;
+        let p = lookup(&joint.parent)?;
+        let c = lookup(&joint.child)?;
         if parent_joint[c].replace(j).is_some() {
             return Err(ModelError::MultipleParents {
                 path: path.to_path_buf(),
-                link: joint.child.link.clone(),
+                link: joint.child.clone(),
             });
         }
         children[p].push(j);
@@ -87,7 +85,7 @@ fn connect(
 }
 
 fn single_root(
-    robot: &urdf_rs::Robot,
+    robot: &Robot,
     parent_joint: &[Option<usize>],
     path: &Path,
 ) -> Result<usize, ModelError> {
