@@ -70,6 +70,39 @@ fn malformed_xml() {
 }
 
 #[test]
+fn a_bad_value_names_the_joint_the_element_and_the_attribute() {
+    let msg = message(load(&format!(
+        "{}{}{}",
+        link("base"),
+        link("a"),
+        joint("j3", "revolute", "base", "a", "0 1")
+    )));
+    assert!(
+        msg.contains("<string>: joint `j3`: <axis xyz=\"0 1\">: needs 3 numbers, got 2"),
+        "{msg}"
+    );
+    let msg = message(load(&format!(
+        "{}{}{}",
+        link("base"),
+        link("a"),
+        joint("j", "hinge", "base", "a", "0 0 1")
+    )));
+    assert!(
+        msg.contains("joint `j`") && msg.contains("unknown joint type"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn a_link_defined_twice() {
+    let msg = message(load(&format!("{}{}", link("base"), link("base"))));
+    assert!(
+        msg.contains("`base`") && msg.contains("defined twice"),
+        "{msg}"
+    );
+}
+
+#[test]
 fn missing_file_names_the_path() {
     let msg = message(Model::from_urdf_file(
         "/nonexistent/robot.urdf",
