@@ -109,7 +109,10 @@ fn every_readme_command_runs_and_writes_the_files_readme_names() {
             // This test's launcher is built without the live view: README's `--live` commands
             // are refused at once, naming the flag and the build that has it.
             assert_eq!(o.status.code(), Some(2), "{what}: {err}");
-            assert!(err.contains("--live") && err.contains("--features launcher/live"), "{err}");
+            assert!(
+                err.contains("--live") && err.contains("--features launcher/live"),
+                "{err}"
+            );
             eprintln!("{what}: refused without the live feature, as it should be");
             continue;
         }

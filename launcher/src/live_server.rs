@@ -31,7 +31,6 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
-
 /// Message-data frames queued per viewer before the oldest are dropped (and counted): about
 /// 0.6 s of the 1 kHz recording (seven channels), more when paced slower.
 pub const OUTBOX_MESSAGES: usize = 4096;
@@ -40,7 +39,6 @@ pub const OUTBOX_MESSAGES: usize = 4096;
 /// stream, which the proxy's reader empties as it comes; it grows only while that thread is
 /// held up, and drops (uncounted) only if it were held up that long.
 pub const SERVER_BACKLOG: usize = 1 << 20;
-
 
 /// The threads whose scheduling `summary.json` reports: the server's, the proxy's, the writer's.
 const THREADS: [&str; 2] = ["live", "mcap-writer"];
@@ -201,4 +199,3 @@ impl LiveView {
         })
     }
 }
-

@@ -21,7 +21,10 @@ pub struct ViewArgs {
 /// and letting it go, so that a taken port is refused before the run starts anything).
 pub fn parse_live(a: &str) -> Result<SocketAddr, UsageError> {
     if !cfg!(feature = "live") {
-        return Err(UsageError(format!("--live {a}: {}", launcher::live_view::NOT_BUILT)));
+        return Err(UsageError(format!(
+            "--live {a}: {}",
+            launcher::live_view::NOT_BUILT
+        )));
     }
     let addr = a.parse::<SocketAddr>().map_err(|e| {
         UsageError(format!(

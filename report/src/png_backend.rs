@@ -19,11 +19,11 @@ use std::path::Path;
 
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont, point};
 use plotters::prelude::{BitMapBackend, DrawingBackend};
-use plotters_bitmap::BitMapBackendError;
 use plotters_backend::text_anchor::{HPos, VPos};
 use plotters_backend::{
     BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind,
 };
+use plotters_bitmap::BitMapBackendError;
 
 use crate::error::ReportError;
 use crate::font;
