@@ -45,6 +45,7 @@ pub mod realtime_runner;
 pub mod remote_node;
 pub mod rt_sched;
 pub mod signals;
+pub mod supervision_port;
 pub mod state_input;
 #[cfg(test)]
 mod test_nodes;

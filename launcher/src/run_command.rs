@@ -141,7 +141,6 @@ fn prepare(o: &RunOptions) -> Result<(Setup, PathBuf, impl FnOnce() + use<>)> {
 /// the run's shared memory removed. The nodes and their remaining stdout lines are returned.
 fn stop(
     w: Watch,
-    bus: transport::Bus,
     remove_resources: impl FnOnce(),
 ) -> (Vec<nodes::Running>, mpsc::Receiver<Lines>) {
     let Watch {
@@ -159,7 +158,6 @@ fn stop(
     }
     launcher::progress::clear(&bar);
     drop(supervision);
-    drop(bus);
     remove_resources();
     (nodes, rx)
 }
@@ -207,21 +205,21 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
     let perm = probe_realtime(o);
     let baseline = Baseline::start(o, &setup, perm.as_ref());
     let (tx, rx) = mpsc::channel();
-    let bus = transport::Bus::open("launcher", o.prefix)?;
+    let supervision = launcher::supervision_port::SupervisionPort::open(o.prefix)?;
     let mut w = Watch {
         nodes: Vec::new(),
         logs: Vec::new(),
         tx,
         rx,
         bar: launcher::progress::run_bar(setup.ticks(), setup.t_m_s()),
-        supervision: bus.publisher::<messages::Supervision>()?,
+        supervision,
         start: Instant::now(),
     };
     // The supervision runs at SCHED_FIFO on its CPUs; the closing work does not.
     let cpus = rt_sched::allowed_cpus();
     let result = supervise(o, out, &setup, &mut w, perm.as_ref());
     rt_sched::reset_to(&cpus);
-    let (nodes, rx) = stop(w, bus, remove_resources);
+    let (nodes, rx) = stop(w, remove_resources);
     let baseline = baseline.and_then(Baseline::stop);
     let timing = timing::collect(&rx, &nodes, baseline);
 

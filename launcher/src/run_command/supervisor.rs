@@ -47,7 +47,7 @@ pub(super) struct Watch {
     pub(super) tx: mpsc::Sender<Lines>,
     pub(super) rx: mpsc::Receiver<Lines>,
     pub(super) bar: indicatif::ProgressBar,
-    pub(super) supervision: transport::Publisher<messages::Supervision>,
+    pub(super) supervision: launcher::supervision_port::SupervisionPort,
     pub(super) start: Instant,
 }
 
