@@ -483,7 +483,10 @@ fn an_interrupted_sweep_writes_what_is_done_marked_partial_and_exits_130() {
 }
 
 #[test]
-fn verbose_logging_raises_this_project_only() {
+fn rust_log_overrides_the_filter_and_a_bad_one_is_said() {
+    // Which targets `-v`/`-vv` raise (ours, not a dependency's) is the unit test
+    // `logging::tests::verbosity_raises_only_our_crates`: no dependency of `sim` logs by the
+    // hundred any more (the URDF parser that did is gone), so a count of lines cannot show it.
     let dir = temp_dir("vv");
     let run = |env: Option<&str>, v: bool, out: &str| {
         let mut c = launcher();
@@ -507,14 +510,22 @@ fn verbose_logging_raises_this_project_only() {
             .output()
             .unwrap();
         assert!(o.status.success(), "{}", stderr(&o));
-        stderr(&o).lines().count()
+        stderr(&o)
     };
-    // Everything at trace: the URDF parser's lines by the hundred. `-vv`: ours only.
-    let all = run(Some("trace"), false, "a");
-    let ours = run(None, true, "b");
+    let running = |e: &str| e.lines().any(|l| l.contains("INFO") && l.contains("running"));
+    // The default and `-vv` show the info line; `RUST_LOG=warn` overrides both.
+    assert!(running(&run(None, false, "a")));
+    assert!(running(&run(None, true, "b")));
+    let quiet = run(Some("warn"), true, "c");
+    assert!(!running(&quiet), "{quiet}");
+    // Per target: ours at warn, the rest at info, is the same as warn here.
+    let per_target = run(Some("info,launcher=warn,sim=warn"), false, "d");
+    assert!(!running(&per_target), "{per_target}");
+    // A value the filter cannot read is said, and the default filter used.
+    let bad = run(Some("launcher=loud"), false, "e");
     assert!(
-        all > 100 && ours < 20,
-        "RUST_LOG=trace: {all} lines, -vv: {ours}"
+        bad.contains("RUST_LOG=\"launcher=loud\"") && bad.contains("ignored") && running(&bad),
+        "{bad}"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

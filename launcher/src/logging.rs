@@ -1,7 +1,7 @@
 //! Log lines on stderr as in cargo or uv: through the progress bar when one is shown (the bar is
 //! cleared, the line written, the bar drawn again, so no frame is left in the scrollback), no
 //! colour unless stderr is a terminal and `NO_COLOR` is unset, and `-v` / `-vv` raising this
-//! project's crates only (a dependency's TRACE lines, e.g. the XML parser's, stay out).
+//! project's crates only (a dependency's debug and trace lines stay out).
 
 use std::io::{IsTerminal, Write};
 use tracing_subscriber::filter::Targets;
