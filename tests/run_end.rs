@@ -512,7 +512,10 @@ fn rust_log_overrides_the_filter_and_a_bad_one_is_said() {
         assert!(o.status.success(), "{}", stderr(&o));
         stderr(&o)
     };
-    let running = |e: &str| e.lines().any(|l| l.contains("INFO") && l.contains("running"));
+    let running = |e: &str| {
+        e.lines()
+            .any(|l| l.contains("INFO") && l.contains("running"))
+    };
     // The default and `-vv` show the info line; `RUST_LOG=warn` overrides both.
     assert!(running(&run(None, false, "a")));
     assert!(running(&run(None, true, "b")));

@@ -45,8 +45,8 @@ pub mod realtime_runner;
 pub mod remote_node;
 pub mod rt_sched;
 pub mod signals;
-pub mod supervision_port;
 pub mod state_input;
+pub mod supervision_port;
 #[cfg(test)]
 mod test_nodes;
 pub mod usage;

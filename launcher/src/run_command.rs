@@ -139,10 +139,7 @@ fn prepare(o: &RunOptions) -> Result<(Setup, PathBuf, impl FnOnce() + use<>)> {
 /// Every node stopped (the plant first; it stops itself on an interrupt and finishes the
 /// recording, so it gets a moment), their last log lines copied, the progress bar cleared and
 /// the run's shared memory removed. The nodes and their remaining stdout lines are returned.
-fn stop(
-    w: Watch,
-    remove_resources: impl FnOnce(),
-) -> (Vec<nodes::Running>, mpsc::Receiver<Lines>) {
+fn stop(w: Watch, remove_resources: impl FnOnce()) -> (Vec<nodes::Running>, mpsc::Receiver<Lines>) {
     let Watch {
         mut nodes,
         logs,
