@@ -169,13 +169,26 @@ pub struct Record {
     /// Also write `recording.mcap` (Foxglove). It costs about 0.8 s of CPU (on a writer thread)
     /// per 60 s paper scenario; speed-critical runs can turn it off.
     pub mcap: bool,
+    /// Explicit mantissa bits every double of `recording.mcap` (and of the live view) keeps,
+    /// rounded to nearest: [`MCAP_EXACT_BITS`] keeps them all. The default drops the lowest
+    /// three bytes, which are the round-off noise of a smooth trajectory at 1 kHz and half of
+    /// the file's size, for a relative error of at most 2^-29 (1.9e-9: 2 nm in a metre);
+    /// `recording.csv` stays exact (README, "The MCAP file's size").
+    pub mcap_mantissa_bits: u32,
 }
+
+/// The mantissa bits of an f64 (IEEE 754 binary64, without the implicit leading one).
+pub const MCAP_EXACT_BITS: u32 = 52;
+
+/// `[record] mcap_mantissa_bits` when the file does not say.
+pub const DEFAULT_MCAP_MANTISSA_BITS: u32 = 28;
 
 impl Default for Record {
     fn default() -> Self {
         Self {
             every: 1,
             mcap: true,
+            mcap_mantissa_bits: DEFAULT_MCAP_MANTISSA_BITS,
         }
     }
 }

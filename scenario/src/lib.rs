@@ -26,7 +26,10 @@ pub use arm_loop::{ArmLoopReport, analyse as analyse_arm_loop};
 pub use bridge_config::{BridgeConfig, LINK_DELAY_ENV, Prediction, StartTolerance};
 pub use channels::{BASE_LINKS, CHANNEL_NAMES, Channel, Channels};
 pub use error::{FieldError, ScenarioError};
-pub use file::{Initial, Record, ScenarioFile, VerdictRule, Watchdog};
+pub use file::{
+    DEFAULT_MCAP_MANTISSA_BITS, Initial, MCAP_EXACT_BITS, Record, ScenarioFile, VerdictRule,
+    Watchdog,
+};
 pub use overrides::Overrides;
 pub use setup::Setup;
 pub use tracking::Tracking;

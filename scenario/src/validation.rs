@@ -2,6 +2,7 @@
 //! configuration, initial values, the verdict rule, channels, watchdogs, recording and the
 //! bridge. Each error names the key in the file; the first one found is reported.
 
+use crate::file::MCAP_EXACT_BITS;
 use crate::{FieldError, Initial, ScenarioFile, VerdictRule, Watchdog};
 use arm_ctrl::PdGains;
 use base_ctrl::rate_ratio;
@@ -42,6 +43,12 @@ pub(crate) fn validate(file: &ScenarioFile) -> Result<Checked, FieldError> {
     watchdog(&file.watchdog)?;
     if file.record.every == 0 {
         return Err(FieldError::new("record.every", "must be at least 1"));
+    }
+    if !(1..=MCAP_EXACT_BITS).contains(&file.record.mcap_mantissa_bits) {
+        return Err(FieldError::new(
+            "record.mcap_mantissa_bits",
+            format!("must be 1 to {MCAP_EXACT_BITS} ({MCAP_EXACT_BITS} keeps every bit)"),
+        ));
     }
     file.bridge
         .validate(file.t_m_s)

@@ -131,6 +131,21 @@ fn table_of_broken_scenarios() {
         ),
         ("every = 1", "every = 0", &["record.every"]),
         (
+            "mcap_mantissa_bits = 28",
+            "mcap_mantissa_bits = 53",
+            &["record.mcap_mantissa_bits", "1 to 52"],
+        ),
+        (
+            "mcap_mantissa_bits = 28",
+            "mcap_mantissa_bits = 0",
+            &["record.mcap_mantissa_bits"],
+        ),
+        (
+            "mcap_mantissa_bits = 28",
+            "mcap_mantissa_bits = -1",
+            &["mcap_mantissa_bits"],
+        ),
+        (
             "base_rot_error_rad = [0.1, -0.05, 0.05]",
             "base_rot_error_rad = [3.2, 0.0, 0.0]",
             &["initial.base_rot_error_rad", "pi"],

@@ -2,7 +2,9 @@
 //! what the channel costs compressed on its own; the file's parts (chunks, message indexes,
 //! summary); and the same messages rewritten with other writer settings, for all channels and
 //! for a subset of topics (`--variants`; `--topics a,b,...`: e.g. the five channels the JSON
-//! file had); `--fields`: what each field of our own messages costs.
+//! file had); `--fields`: what each field of our own messages costs; `--bits`: the doubles of
+//! our own messages rounded to fewer mantissa bits (`[record] mcap_mantissa_bits`; from a file
+//! recorded with all 52, since bits a file has dropped cannot come back).
 //!
 //! ```sh
 //! cargo run --release -p sim --example mcap_size -- out/paper_passivity/recording.mcap \
@@ -38,6 +40,9 @@ fn main() -> Result<()> {
     entropy(&messages)?;
     if args.iter().any(|a| a == "--fields") {
         fields(&messages)?;
+    }
+    if args.iter().any(|a| a == "--bits") {
+        mantissa_bits(&messages, subset.as_deref())?;
     }
     if !args.iter().any(|a| a == "--variants") {
         return Ok(());
@@ -154,6 +159,63 @@ fn fields(messages: &[Message]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The file rewritten at the recorder's settings with the doubles of our own messages rounded
+/// to each of a few mantissa bit counts (`/tf`'s doubles, in a well-known schema, stay as they
+/// are: a bound, slightly above what the recorder writes at those bits).
+fn mantissa_bits(messages: &[Message], subset: Option<&[String]>) -> Result<()> {
+    println!("\ndoubles rounded (our own messages; /tf as it is):");
+    println!(
+        "{:<6} {:>14} {:>12} {:>12}",
+        "bits", "max rel. err", "all", "subset"
+    );
+    for bits in [52u32, 44, 36, 32, 28, 24, 20] {
+        let changed: Vec<Message> = messages
+            .iter()
+            .map(|m| {
+                let mut m = m.clone();
+                let own = m
+                    .channel
+                    .schema
+                    .as_ref()
+                    .is_some_and(|s| s.name.starts_with("satbot."));
+                if own {
+                    m.data = std::borrow::Cow::Owned(rounded(&m.data, bits)?);
+                }
+                Ok(m)
+            })
+            .collect::<Result<_>>()?;
+        let all = rewrite(&changed, |_| true, recorder_options())?;
+        let sub = match subset {
+            Some(s) => rewrite(
+                &changed,
+                |m| s.iter().any(|t| *t == m.channel.topic),
+                recorder_options(),
+            )?
+            .to_string(),
+            None => "-".into(),
+        };
+        println!(
+            "{bits:<6} {:>14.3e} {all:>12} {sub:>12}",
+            sim::max_relative_error(bits)
+        );
+    }
+    Ok(())
+}
+
+/// A flat message with every double rounded to `bits` mantissa bits.
+fn rounded(data: &[u8], bits: u32) -> Result<Vec<u8>> {
+    let mut out = data.to_vec();
+    for f in walk(data)?.into_iter().filter(|f| matches!(f.wire, 1 | 2)) {
+        for c in out[f.value].chunks_exact_mut(8) {
+            let mut b = [0u8; 8];
+            b.copy_from_slice(c);
+            let v = sim::round_mantissa(f64::from_le_bytes(b), bits);
+            c.copy_from_slice(&v.to_le_bytes());
+        }
+    }
+    Ok(out)
 }
 
 /// The doubles of our own messages by byte (0: the lowest mantissa byte, 7: sign and top of

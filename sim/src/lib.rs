@@ -16,6 +16,7 @@
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 mod in_process;
+mod mantissa_rounding;
 mod mcap_recorder;
 mod mcap_thread;
 mod pose_errors;
@@ -32,7 +33,10 @@ mod summary;
 mod tracking_summary;
 
 pub use in_process::{run, run_until};
-pub use mcap_recorder::{CHUNK_BYTES, McapRecordError, McapRecorder, ZSTD_LEVEL};
+pub use mantissa_rounding::{max_relative_error, round_mantissa};
+pub use mcap_recorder::{
+    CHUNK_BYTES, McapRecordError, McapRecorder, PRECISION_METADATA, ZSTD_LEVEL,
+};
 pub use mcap_thread::McapThread;
 pub use pose_errors::{PoseErrors, pose_errors};
 pub use recorder::{CSV_HEADER, CsvRecorder};

@@ -7,9 +7,13 @@
 //! time `t_s` in nanoseconds, and the channels are created and first written in table order,
 //! so the file depends on the periods only: a lock-step run's file is the simulation's, byte
 //! for byte.
+//!
+//! The file says how its doubles were rounded in a metadata record, [`PRECISION_METADATA`]: a
+//! reader must not take them for the exact values, which `recording.csv` holds.
 
 use crate::Tick;
-use crate::recording_channels::{CHANNELS, Robot, foxglove_schema, sim_nanos};
+use crate::mantissa_rounding::max_relative_error;
+use crate::recording_channels::{CHANNELS, ChannelContext, foxglove_schema, sim_nanos};
 use foxglove::{ChannelBuilder, Context, McapWriterHandle, PartialMetadata, RawChannel};
 use std::io::{Seek, Write};
 use std::sync::Arc;
@@ -23,6 +27,10 @@ pub const ZSTD_LEVEL: u32 = 3;
 /// Uncompressed bytes of a chunk: 1 and 4 MiB chunks make the file only 0.3 % smaller, and a
 /// SIGKILL loses up to a chunk.
 pub const CHUNK_BYTES: u64 = 256 * 1024;
+
+/// Name of the metadata record that says how the doubles were rounded: `mantissa_bits`,
+/// `max_relative_error` (`2^-(bits + 1)`, 0 when exact), `exact_values` (where they are).
+pub const PRECISION_METADATA: &str = "satbot.precision";
 
 /// Why the MCAP recording failed.
 #[derive(Debug, thiserror::Error)]
@@ -39,7 +47,7 @@ pub struct McapRecorder<W: Write + Seek + Send + 'static> {
     context: Arc<Context>,
     file: Option<McapWriterHandle<W>>,
     channels: Vec<Arc<RawChannel>>,
-    robot: Robot,
+    channel_context: ChannelContext,
     every: u64,
     /// Periods recorded so far (a channel's own `every` counts these).
     recorded: u64,
@@ -49,8 +57,13 @@ pub struct McapRecorder<W: Write + Seek + Send + 'static> {
 impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
     /// Starts the file (header) when there is one, and the channels. zstd chunks of
     /// [`CHUNK_BYTES`] at [`ZSTD_LEVEL`], compressed on the writing thread (no zstd worker
-    /// threads beside the 1 kHz loops).
-    pub fn new(out: Option<W>, every: u32, robot: Robot) -> Result<Self, McapRecordError> {
+    /// threads beside the 1 kHz loops). The metadata record [`PRECISION_METADATA`] comes
+    /// before the first message.
+    pub fn new(
+        out: Option<W>,
+        every: u32,
+        channel_context: ChannelContext,
+    ) -> Result<Self, McapRecordError> {
         let context = Context::new();
         let options = foxglove::McapWriteOptions::new()
             .compression(Some(foxglove::McapCompression::Zstd))
@@ -58,7 +71,14 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
             .compression_threads(0)
             .chunk_size(Some(CHUNK_BYTES));
         let file = match out {
-            Some(w) => Some(context.mcap_writer_with_options(options).create(w)?),
+            Some(w) => {
+                let file = context.mcap_writer_with_options(options).create(w)?;
+                file.write_metadata(
+                    PRECISION_METADATA,
+                    precision_metadata(channel_context.mantissa_bits()),
+                )?;
+                Some(file)
+            }
             None => None,
         };
         let channels = CHANNELS
@@ -75,7 +95,7 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
             context,
             file,
             channels,
-            robot,
+            channel_context,
             every: u64::from(every.max(1)),
             recorded: 0,
             buf: Vec::with_capacity(4096),
@@ -98,7 +118,7 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
             if !n.is_multiple_of(c.every) {
                 continue;
             }
-            (c.write)(t, &self.robot, &mut self.buf);
+            (c.write)(t, &self.channel_context, &mut self.buf);
             raw.log_with_meta(&self.buf, PartialMetadata { log_time });
         }
     }
@@ -116,4 +136,22 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
         out.flush().map_err(foxglove::FoxgloveError::from)?;
         Ok(Some(out))
     }
+}
+
+/// The entries of [`PRECISION_METADATA`] for doubles kept at `bits` mantissa bits.
+fn precision_metadata(bits: u32) -> std::collections::BTreeMap<String, String> {
+    [
+        ("mantissa_bits", bits.to_string()),
+        (
+            "max_relative_error",
+            format!("{:e}", max_relative_error(bits)),
+        ),
+        (
+            "exact_values",
+            "recording.csv, its columns (shortest round-trip decimals)".to_string(),
+        ),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_string(), v))
+    .collect()
 }

@@ -39,9 +39,9 @@ impl McapThread {
     pub fn start<W: Write + Seek + Send + 'static>(
         out: Option<W>,
         every: u32,
-        robot: crate::recording_channels::Robot,
+        channels: crate::recording_channels::ChannelContext,
     ) -> Result<Self, McapRecordError> {
-        let mut recorder = McapRecorder::new(out, every, robot)?;
+        let mut recorder = McapRecorder::new(out, every, channels)?;
         let context = recorder.context().clone();
         let (full, full_rx) = sync_channel::<Vec<Tick>>(BATCHES);
         let (empty_tx, empty) = sync_channel::<Vec<Tick>>(BATCHES);

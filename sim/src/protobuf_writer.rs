@@ -5,11 +5,18 @@
 //! Fields are numbered by the order they are written: [`Pb`] numbers them 1, 2, 3... so that
 //! a message's writer and its schema's field list (`recording_channels`) cannot disagree on a
 //! number, only on the order, which the tests check by decoding every message.
+//!
+//! Every double is rounded to the recording's mantissa bits here (`[record]
+//! mcap_mantissa_bits`, `mantissa_rounding`), so that no channel can forget it.
+
+use crate::mantissa_rounding::round_mantissa;
 
 /// Writes one message's fields, numbered in call order from 1.
 pub struct Pb<'a> {
     out: &'a mut Vec<u8>,
     next: u32,
+    /// Mantissa bits each double keeps (52: all).
+    bits: u32,
 }
 
 /// Wire types (protobuf encoding spec).
@@ -18,10 +25,10 @@ const I64: u8 = 1;
 const LEN: u8 = 2;
 
 impl<'a> Pb<'a> {
-    /// Clears `out` and starts a message in it.
-    pub fn start(out: &'a mut Vec<u8>) -> Self {
+    /// Clears `out` and starts a message in it, its doubles rounded to `bits` mantissa bits.
+    pub fn start(out: &'a mut Vec<u8>, bits: u32) -> Self {
         out.clear();
-        Self { out, next: 1 }
+        Self { out, next: 1, bits }
     }
 
     /// Fields written (or skipped) so far.
@@ -51,15 +58,17 @@ impl<'a> Pb<'a> {
     /// `double`; NaN and infinities pass through (protobuf has them, JSON had not).
     pub fn num(&mut self, v: f64) {
         self.tag(I64);
-        self.out.extend_from_slice(&v.to_le_bytes());
+        self.out
+            .extend_from_slice(&round_mantissa(v, self.bits).to_le_bytes());
     }
 
     /// `repeated double`, packed.
     pub fn arr(&mut self, v: &[f64]) {
         self.tag(LEN);
         varint(self.out, 8 * v.len() as u64);
-        for x in v {
-            self.out.extend_from_slice(&x.to_le_bytes());
+        for &x in v {
+            self.out
+                .extend_from_slice(&round_mantissa(x, self.bits).to_le_bytes());
         }
     }
 
@@ -90,7 +99,7 @@ mod tests {
         prost::encoding::double::encode(3, &1.5, &mut want);
         prost::encoding::double::encode_packed(5, &[1.0, f64::NAN, -0.0], &mut want);
         let mut buf = Vec::new();
-        let mut p = Pb::start(&mut buf);
+        let mut p = Pb::start(&mut buf, 52);
         p.uint(300);
         p.int(-1);
         p.num(1.5);
@@ -98,5 +107,21 @@ mod tests {
         p.arr(&[1.0, f64::NAN, -0.0]);
         assert_eq!(p.fields(), 5);
         assert_eq!(buf, want);
+    }
+
+    #[test]
+    fn every_double_is_rounded_and_nothing_else() {
+        let x = 1.0 + (-40f64).exp2() + (-3f64).exp2();
+        let mut want = Vec::new();
+        prost::encoding::uint64::encode(1, &(u64::MAX - 1), &mut want);
+        prost::encoding::double::encode(2, &round_mantissa(x, 28), &mut want);
+        prost::encoding::double::encode_packed(3, &[1.125, round_mantissa(-x, 28)], &mut want);
+        let mut buf = Vec::new();
+        let mut p = Pb::start(&mut buf, 28);
+        p.uint(u64::MAX - 1);
+        p.num(x);
+        p.arr(&[1.125, -x]);
+        assert_eq!(buf, want);
+        assert_eq!(round_mantissa(x, 28), 1.125);
     }
 }

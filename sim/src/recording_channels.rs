@@ -10,6 +10,7 @@
 //! repeats it as a field (a double at 1 kHz on two channels was 1.3 MB of the 60 s file).
 
 use crate::Tick;
+use crate::mantissa_rounding::round_mantissa;
 use crate::protobuf_writer::Pb;
 use foxglove::Encode;
 use foxglove::schemas::{FrameTransform, FrameTransforms, Quaternion, Timestamp, Vector3};
@@ -49,21 +50,23 @@ pub struct Channel {
     /// Written every this many recorded periods (1: each one).
     pub every: u64,
     /// Writes the message into the (cleared) buffer.
-    pub write: fn(&Tick, &Robot, &mut Vec<u8>),
+    pub write: fn(&Tick, &ChannelContext, &mut Vec<u8>),
 }
 
 /// What the channels need of the scenario beyond a period's [`Tick`]: for the 3D panel, each
 /// moving link with its parent's name and its joint (the model's bodies after the base; body
 /// `i` moves with `q[i - 1]`); for `/references`, the end effector's and the base's reference
-/// (constant ones when the scenario tracks nothing, "Tracking" in README).
-pub struct Robot {
+/// (constant ones when the scenario tracks nothing, "Tracking" in README); and the mantissa
+/// bits every double keeps (`[record] mcap_mantissa_bits`).
+pub struct ChannelContext {
     links: Vec<(String, model::Body)>,
     /// `[end effector, base]`.
     references: [Reference; 2],
+    mantissa_bits: u32,
 }
 
-impl Robot {
-    pub fn of(m: &model::Model, ee: Reference, base: Reference) -> Self {
+impl ChannelContext {
+    pub fn of(m: &model::Model, ee: Reference, base: Reference, mantissa_bits: u32) -> Self {
         let links = m
             .bodies
             .iter()
@@ -73,7 +76,13 @@ impl Robot {
         Self {
             links,
             references: [ee, base],
+            mantissa_bits,
         }
+    }
+
+    /// Mantissa bits every double of the channels keeps (52: all).
+    pub fn mantissa_bits(&self) -> u32 {
+        self.mantissa_bits
     }
 }
 
@@ -119,9 +128,9 @@ pub const CHANNELS: &[Channel] = &[
                 ),
             ],
         },
-        write: |t, _, buf| {
+        write: |t, c, buf| {
             let s = &t.state;
-            let mut p = Pb::start(buf);
+            let mut p = Pb::start(buf, c.mantissa_bits);
             p.uint(s.tick);
             p.arr(&s.base_pos);
             p.arr(&s.base_quat);
@@ -150,8 +159,8 @@ pub const CHANNELS: &[Channel] = &[
                 ("ee_pos", Arr(3), "end-effector position in world (m)"),
             ],
         },
-        write: |t, _, buf| {
-            let mut p = Pb::start(buf);
+        write: |t, c, buf| {
+            let mut p = Pb::start(buf, c.mantissa_bits);
             p.uint(t.arm.tick);
             p.uint(t.arm.state_tick);
             p.arr(&t.arm.tau);
@@ -175,8 +184,8 @@ pub const CHANNELS: &[Channel] = &[
                 ("f_pc", Arr(6), "PC wrench added at the slow rate (N, N m)"),
             ],
         },
-        write: |t, _, buf| {
-            let mut p = Pb::start(buf);
+        write: |t, c, buf| {
+            let mut p = Pb::start(buf, c.mantissa_bits);
             p.uint(t.base.tick);
             p.uint(t.base.state_tick);
             p.arr(&t.base.f_b);
@@ -200,8 +209,8 @@ pub const CHANNELS: &[Channel] = &[
                 ),
             ],
         },
-        write: |t, _, buf| {
-            let mut p = Pb::start(buf);
+        write: |t, c, buf| {
+            let mut p = Pb::start(buf, c.mantissa_bits);
             p.uint(t.pc.tick);
             p.uint(t.pc.state_tick);
             p.arr(&t.pc.f_pc);
@@ -248,8 +257,8 @@ pub const CHANNELS: &[Channel] = &[
                 ),
             ],
         },
-        write: |t, _, buf| {
-            let mut p = Pb::start(buf);
+        write: |t, c, buf| {
+            let mut p = Pb::start(buf, c.mantissa_bits);
             p.arr(t.base_err.pos.as_slice());
             p.arr(&t.base_err.ypr);
             p.num(t.base_err.pos.norm());
@@ -299,10 +308,10 @@ pub const CHANNELS: &[Channel] = &[
                 ),
             ],
         },
-        write: |t, robot, buf| {
+        write: |t, c, buf| {
             let t_s = t.state.t_s;
-            let mut p = Pb::start(buf);
-            for r in &robot.references {
+            let mut p = Pb::start(buf, c.mantissa_bits);
+            for r in &c.references {
                 let r = r.sample(t_s);
                 let q = r.orientation.quaternion();
                 p.arr(r.position.as_slice());
@@ -317,10 +326,10 @@ pub const CHANNELS: &[Channel] = &[
         // The 3D panel draws at the screen's rate: 100 Hz of poses is plenty, and the pose is
         // in `/plant/state` at every period (a 1 kHz `/tf` added 3 MB to the 60 s file).
         every: TF_EVERY,
-        write: |t, robot, buf| {
+        write: |t, c, buf| {
             buf.clear();
             // An encoder into a Vec cannot fail (it grows).
-            let _ = Encode::encode(&transforms(t, robot), buf);
+            let _ = Encode::encode(&transforms(t, c), buf);
         },
     },
 ];
@@ -328,24 +337,26 @@ pub const CHANNELS: &[Channel] = &[
 /// The poses for the 3D panel, stamped with the simulated time of the state `x(k)`: world to
 /// base frame (`base_pos`, `base_quat` [w, x, y, z], base to world), then each moving link in
 /// its parent link (`model::kinematics::joint_transform` at `q`), so that the URDF's links move.
-fn transforms(t: &Tick, robot: &Robot) -> FrameTransforms {
+/// Their doubles are rounded as those of our own messages are.
+fn transforms(t: &Tick, c: &ChannelContext) -> FrameTransforms {
     let s = &t.state;
     let stamp = Some(sim_timestamp(s.t_s));
-    let [w, x, y, z] = s.base_quat;
+    let r = |v: f64| round_mantissa(v, c.mantissa_bits);
+    let [w, x, y, z] = s.base_quat.map(r);
     let base = FrameTransform {
         timestamp: stamp,
         parent_frame_id: WORLD_FRAME.into(),
         child_frame_id: BASE_FRAME.into(),
         translation: Some(Vector3 {
-            x: s.base_pos[0],
-            y: s.base_pos[1],
-            z: s.base_pos[2],
+            x: r(s.base_pos[0]),
+            y: r(s.base_pos[1]),
+            z: r(s.base_pos[2]),
         }),
         rotation: Some(Quaternion { x, y, z, w }),
     };
-    let links = robot.links.iter().zip(s.q).map(|((parent, body), qi)| {
+    let links = c.links.iter().zip(s.q).map(|((parent, body), qi)| {
         let m = model::kinematics::joint_transform(body, qi);
-        let r = nalgebra::UnitQuaternion::from_rotation_matrix(
+        let q = nalgebra::UnitQuaternion::from_rotation_matrix(
             &nalgebra::Rotation3::from_matrix_unchecked(m.rotation),
         );
         FrameTransform {
@@ -353,15 +364,15 @@ fn transforms(t: &Tick, robot: &Robot) -> FrameTransforms {
             parent_frame_id: parent.clone(),
             child_frame_id: body.name.clone(),
             translation: Some(Vector3 {
-                x: m.translation.x,
-                y: m.translation.y,
-                z: m.translation.z,
+                x: r(m.translation.x),
+                y: r(m.translation.y),
+                z: r(m.translation.z),
             }),
             rotation: Some(Quaternion {
-                x: r.i,
-                y: r.j,
-                z: r.k,
-                w: r.w,
+                x: r(q.i),
+                y: r(q.j),
+                z: r(q.k),
+                w: r(q.w),
             }),
         }
     });

@@ -51,12 +51,13 @@ impl RunFiles {
             None
         };
         let mcap = if file.is_some() || stream {
-            let robot = crate::recording_channels::Robot::of(
+            let channels = crate::recording_channels::ChannelContext::of(
                 setup.model(),
                 setup.ee_reference().clone(),
                 setup.base_reference().clone(),
+                setup.record().mcap_mantissa_bits,
             );
-            Some(McapThread::start(file, setup.record().every, robot).map_err(mcap_io(&path))?)
+            Some(McapThread::start(file, setup.record().every, channels).map_err(mcap_io(&path))?)
         } else {
             None
         };

@@ -1,9 +1,10 @@
 //! The MCAP file does not grow back: bytes per simulated second of a short run of the paper
 //! scenario, against the figure measured when the recording was last made smaller (README,
-//! "Speed"), with a margin small enough that either cut undone would show on this run (zstd
-//! level 1 again: +2.0 %; the simulated time again as a field of `/plant/state`, `/errors` and
-//! `/references`: +1.7 %; both measured on this 2 s run, where they weigh less than over 60 s:
-//! 6.0 % and 3.2 %). The file
+//! "Speed"), with a margin small enough that any cut undone would show on this run (every
+//! mantissa bit kept again, `mcap_mantissa_bits = 52`: +79 %; zstd level 1 again: +2.0 %; the
+//! simulated time again as a field of `/plant/state`, `/errors` and `/references`: +1.7 %;
+//! the last two measured on this 2 s run before the rounding, where they weigh less than over
+//! 60 s: 6.0 % and 3.2 %). The file
 //! depends on the periods only (no wall clock), so the figure is the same on every run of the
 //! same code; a change of the scenario or the control laws changes it too: measure it again
 //! (`cargo run --release -p sim --example mcap_size`) and say why in the commit.
@@ -16,7 +17,7 @@ use std::path::PathBuf;
 /// Simulated seconds of the run.
 const DURATION_S: f64 = 2.0;
 /// Bytes per simulated second measured for this run (`paper_passivity`, 2 s, every period).
-const MEASURED_BYTES_PER_S: f64 = 690_053.0;
+const MEASURED_BYTES_PER_S: f64 = 385_194.0;
 /// Allowed growth over [`MEASURED_BYTES_PER_S`].
 const MARGIN: f64 = 0.01;
 

@@ -3,21 +3,29 @@
 //! message decoded by the wire format and checked against its channel's descriptor.
 #![allow(clippy::unwrap_used)]
 
-use scenario::{ScenarioFile, Setup};
+use scenario::{DEFAULT_MCAP_MANTISSA_BITS, MCAP_EXACT_BITS, ScenarioFile, Setup};
 use sim::recording_channels::{TF_EVERY, messages_for};
-use sim::{RunFiles, mcap_topics};
+use sim::{PRECISION_METADATA, RunFiles, max_relative_error, mcap_topics, round_mantissa};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 fn short_setup(duration_s: f64, every: u32, mcap: bool) -> Setup {
+    setup_with_bits(duration_s, every, mcap, DEFAULT_MCAP_MANTISSA_BITS)
+}
+
+/// The printed paper scenario, shortened, with `[record]` set as given.
+fn setup_with_bits(duration_s: f64, every: u32, mcap: bool, bits: u32) -> Setup {
     let path =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper_passivity_printed.toml");
     let text = std::fs::read_to_string(&path).unwrap();
+    let default_bits = format!("\nmcap_mantissa_bits = {DEFAULT_MCAP_MANTISSA_BITS}\n");
     assert!(text.contains("\nevery = 1\n") && text.contains("\nmcap = true\n"));
+    assert!(text.contains(&default_bits));
     let text = text
         .replace("duration_s = 60.0", &format!("duration_s = {duration_s:?}"))
         .replace("\nevery = 1\n", &format!("\nevery = {every}\n"))
-        .replace("\nmcap = true\n", &format!("\nmcap = {mcap}\n"));
+        .replace("\nmcap = true\n", &format!("\nmcap = {mcap}\n"))
+        .replace(&default_bits, &format!("\nmcap_mantissa_bits = {bits}\n"));
     Setup::new(ScenarioFile::parse(&text, &path).unwrap(), &path).unwrap()
 }
 
@@ -214,8 +222,14 @@ fn the_mcap_file_has_every_channel_schema_and_period() {
             assert_eq!(tf.transforms[7].child_frame_id, "lwr_link_7");
             for t in &tf.transforms {
                 let r = t.rotation.as_ref().unwrap();
+                // Unit, up to the rounding of each component (relative error e: |n - 1| <= 2e + e^2).
                 let n = r.w * r.w + r.x * r.x + r.y * r.y + r.z * r.z;
-                assert!((n - 1.0).abs() < 1e-12, "{}: {n}", t.child_frame_id);
+                let e = max_relative_error(DEFAULT_MCAP_MANTISSA_BITS);
+                assert!(
+                    (n - 1.0).abs() <= 2.0 * e + e * e + 1e-15,
+                    "{}: {n}",
+                    t.child_frame_id
+                );
             }
         } else {
             let v = check_against_schema(&schemas[&m.channel.id], &m.data);
@@ -231,15 +245,24 @@ fn the_mcap_file_has_every_channel_schema_and_period() {
                 assert!(!v.contains_key("t_s"));
                 let t_s = m.log_time as f64 * 1e-9;
                 let (p, q) = setup.ee_reference().pose(t_s);
-                assert_eq!(doubles(&v["ee_pos"]), p.as_slice());
+                let r = |v: &[f64]| -> Vec<f64> {
+                    v.iter()
+                        .map(|&x| round_mantissa(x, DEFAULT_MCAP_MANTISSA_BITS))
+                        .collect()
+                };
+                assert_eq!(doubles(&v["ee_pos"]), r(p.as_slice()));
                 let q = q.quaternion();
-                assert_eq!(doubles(&v["ee_quat"]), [q.w, q.i, q.j, q.k]);
+                assert_eq!(doubles(&v["ee_quat"]), r(&[q.w, q.i, q.j, q.k]));
                 assert_eq!(doubles(&v["base_twist"]), [0.0; 6]);
                 assert_eq!(doubles(&v["base_pos"]).len(), 3);
             }
             if m.channel.topic == "/errors" && m.log_time == 0 {
+                // The initial error's norm, |(0.1, 0.05, -0.05)| m, kept to 28 mantissa bits.
                 let e = doubles(&v["base_pos_norm"])[0];
-                assert!((e - 0.1224744871391589).abs() < 1e-12, "{e}");
+                let want = 0.015f64.sqrt();
+                let bound = max_relative_error(DEFAULT_MCAP_MANTISSA_BITS) * want;
+                assert!((e - want).abs() <= bound, "{e}");
+                assert_ne!(e, want, "not rounded");
             }
         }
         n += 1;
@@ -287,4 +310,120 @@ fn a_dropped_recorder_still_leaves_an_indexed_file() {
     let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
     assert_eq!(summary.stats.unwrap().message_count, messages_for(50));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Every double of a message, in order, and its other fields' raw values: our own messages by
+/// the wire format, `/tf` through its schema.
+fn values(topic: &str, data: &[u8]) -> (Vec<f64>, Vec<String>) {
+    use prost::Message as _;
+    let (mut nums, mut other) = (Vec::new(), Vec::new());
+    if topic == "/tf" {
+        let tf = foxglove::schemas::FrameTransforms::decode(data).unwrap();
+        for t in tf.transforms {
+            let (p, r) = (t.translation.unwrap(), t.rotation.unwrap());
+            nums.extend([p.x, p.y, p.z, r.x, r.y, r.z, r.w]);
+            other.push(format!(
+                "{:?} {} {}",
+                t.timestamp, t.parent_frame_id, t.child_frame_id
+            ));
+        }
+    } else {
+        for (number, w) in decode(data) {
+            match w {
+                Wire::Varint(v) => other.push(format!("{number}: {v}")),
+                w => nums.extend(doubles(&w)),
+            }
+        }
+    }
+    (nums, other)
+}
+
+/// The default recording keeps 28 mantissa bits: every double of every channel, `/tf`
+/// included, is the exact run's value rounded to nearest, within 2^-29 of it, and nothing
+/// else in the file differs; the file says so in its metadata. The exact file (52 bits) has
+/// the reference poses as the scenario gives them.
+#[test]
+fn the_doubles_are_the_exact_ones_rounded_and_the_file_says_so() {
+    let bits = DEFAULT_MCAP_MANTISSA_BITS;
+    let mut files = Vec::new();
+    for (tag, b) in [("exact", MCAP_EXACT_BITS), ("rounded", bits)] {
+        let setup = setup_with_bits(0.2, 1, true, b);
+        let dir = temp_dir(tag);
+        record(&setup, &dir);
+        files.push(std::fs::read(dir.join("recording.mcap")).unwrap());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    let setup = setup_with_bits(0.2, 1, true, MCAP_EXACT_BITS);
+    let exact: Vec<_> = mcap::MessageStream::new(&files[0])
+        .unwrap()
+        .map(Result::unwrap)
+        .collect();
+    let rounded: Vec<_> = mcap::MessageStream::new(&files[1])
+        .unwrap()
+        .map(Result::unwrap)
+        .collect();
+    assert_eq!(exact.len(), rounded.len());
+    let (mut checked, mut changed, mut worst) = (0u64, 0u64, 0f64);
+    let mut topics = std::collections::BTreeSet::new();
+    for (e, r) in exact.iter().zip(&rounded) {
+        assert_eq!(
+            (&e.channel.topic, e.log_time, e.sequence),
+            (&r.channel.topic, r.log_time, r.sequence)
+        );
+        let (en, eo) = values(&e.channel.topic, &e.data);
+        let (rn, ro) = values(&r.channel.topic, &r.data);
+        assert_eq!(eo, ro, "{}", e.channel.topic);
+        assert_eq!(en.len(), rn.len(), "{}", e.channel.topic);
+        for (&x, &y) in en.iter().zip(&rn) {
+            assert_eq!(
+                y.to_bits(),
+                round_mantissa(x, bits).to_bits(),
+                "{}: {x}",
+                e.channel.topic
+            );
+            if x.is_normal() {
+                worst = worst.max((y - x).abs() / x.abs());
+            }
+            if x.to_bits() != y.to_bits() {
+                changed += 1;
+                topics.insert(e.channel.topic.clone());
+            }
+            checked += 1;
+        }
+        if e.channel.topic == "/references" {
+            let v = check_against_schema_of(&e.channel, &e.data);
+            let (p, _) = setup.ee_reference().pose(e.log_time as f64 * 1e-9);
+            assert_eq!(doubles(&v["ee_pos"]), p.as_slice());
+        }
+    }
+    // Most values have bits below the 28th: the rounding did something on every channel that
+    // moves (the held base command and a constant reference may not).
+    assert!(changed > checked / 2, "{changed} of {checked}");
+    for t in [
+        "/plant/state",
+        "/arm_ctrl/command",
+        "/passivity/command",
+        "/errors",
+        "/tf",
+    ] {
+        assert!(topics.contains(t), "{t} unchanged");
+    }
+    assert!(worst > 0.0 && worst <= max_relative_error(bits), "{worst}");
+    for (file, b) in [(&files[0], MCAP_EXACT_BITS), (&files[1], bits)] {
+        let summary = mcap::read::Summary::read(file).unwrap().unwrap();
+        assert_eq!(summary.metadata_indexes.len(), 1);
+        let m = mcap::read::metadata(file, &summary.metadata_indexes[0]).unwrap();
+        assert_eq!(m.name, PRECISION_METADATA);
+        assert_eq!(m.metadata["mantissa_bits"], b.to_string());
+        let bound: f64 = m.metadata["max_relative_error"].parse().unwrap();
+        assert_eq!(bound, max_relative_error(b));
+        assert!(m.metadata["exact_values"].contains("recording.csv"));
+    }
+}
+
+fn check_against_schema_of(c: &mcap::Channel, data: &[u8]) -> BTreeMap<String, Wire> {
+    use prost::Message as _;
+    let schema = c.schema.as_ref().unwrap();
+    let set = prost_types::FileDescriptorSet::decode(&schema.data[..]).unwrap();
+    check_against_schema(&set.file[0].message_type[0], data)
 }
