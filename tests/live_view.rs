@@ -340,24 +340,73 @@ fn run_cmd(out: &std::path::Path, prefix: &str) -> std::process::Command {
 /// messages it got, the period of its first, and whether every channel came.
 fn keep_up(addr: SocketAddr) -> (u64, u64, bool) {
     let mut ws = connect(addr);
+    let info = loop {
+        if let Message::Text(t) = ws.read().unwrap() {
+            let v: serde_json::Value = serde_json::from_str(&t).unwrap();
+            if v["op"] == "serverInfo" {
+                break v;
+            }
+        }
+    };
+    // The server's clock is the simulated time: the viewer stamps what it gets with it.
+    let caps = info["capabilities"].as_array().unwrap();
+    assert!(caps.iter().any(|c| c == "time"), "{info}");
     let channels = subscribe_all(&mut ws);
+    // Time frames (binary opcode 2): how many, the latest, and the latest /plant/state time.
+    let (mut times, mut clock, mut last_state) = (0u64, 0u64, 0u64);
     let (mut n, mut first, mut seen) = (0, None, std::collections::BTreeSet::new());
+    // Channels the server has unadvertised: a message on one of them after that is on a
+    // subscription the viewer no longer has (Foxglove and Lichtblick report each as "unknown
+    // subscription id"; the recorder once closed its channels before the last data went out).
+    let mut gone = std::collections::BTreeSet::new();
     loop {
         match ws.read() {
             Ok(Message::Binary(b)) => {
                 if let Some((sub, t, payload)) = message_data(&b) {
+                    assert!(
+                        !gone.contains(&sub),
+                        "a message on channel {sub} after its unadvertise"
+                    );
                     decode(&channels[&sub], payload);
                     seen.insert(sub);
                     if channels[&sub].topic == "/plant/state" {
                         n += 1;
                         first.get_or_insert(period_of(t));
+                        last_state = t;
                     }
+                } else if b.first() == Some(&2) && b.len() == 9 {
+                    let t = u64::from_le_bytes(b[1..9].try_into().unwrap());
+                    assert!(t >= clock, "the clock went back: {clock} ns, then {t} ns");
+                    (clock, times) = (t, times + 1);
+                }
+            }
+            Ok(Message::Text(t)) => {
+                let v: serde_json::Value = serde_json::from_str(&t).unwrap();
+                if v["op"] == "unadvertise" {
+                    gone.extend(
+                        v["channelIds"]
+                            .as_array()
+                            .unwrap()
+                            .iter()
+                            .map(|c| c.as_u64().unwrap()),
+                    );
                 }
             }
             Ok(_) => {}
-            Err(_) => return (n, first.unwrap(), seen.len() == channels.len()),
+            Err(_) => break,
         }
     }
+    // One time frame per period, from when the viewer connected (before it subscribed), up to
+    // the last period's (the SDK's control queue may pass the data queue by a few).
+    assert!(
+        times + 5 >= n,
+        "{times} time frames for {n} /plant/state messages"
+    );
+    assert!(
+        clock + 10_000_000 >= last_state,
+        "clock {clock} ns, last state {last_state} ns"
+    );
+    (n, first.unwrap(), seen.len() == channels.len())
 }
 
 /// A kernel CPU list (`0`, `0-1`, `0,2-3`).

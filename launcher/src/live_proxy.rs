@@ -10,8 +10,9 @@
 //! [`crate::live_view`]); one writes the queue to the viewer at the viewer's pace; one passes
 //! the viewer's requests to the server. When the queue is full, the oldest message-data frame
 //! is dropped and counted against its channel (the viewer's subscription, read from its
-//! `subscribe` request, names the channel the server advertised). Other frames (advertise,
-//! status, the URDF) are never dropped. At the end, what a stalled viewer has still not taken
+//! `subscribe` request, names the channel the server advertised). Time frames (the server's
+//! clock, which is the simulated time) take room in the queue too and go oldest first,
+//! uncounted. Other frames (advertise, status, the URDF) are never dropped. At the end, what a stalled viewer has still not taken
 //! after [`DRAIN`] is counted as dropped too.
 //!
 //! The bytes pass unchanged (the handshake, the frames): the viewer speaks to the SDK's server.
@@ -92,12 +93,25 @@ fn next_frame(b: &[u8]) -> Option<(usize, u8, bool, Vec<u8>)> {
 /// only kind that may be dropped).
 struct Frame {
     bytes: Vec<u8>,
+    /// A message-data frame's subscription.
     sub: Option<u32>,
+    /// A time frame (the server's clock, the simulated time; binary opcode 2).
+    time: bool,
+}
+
+impl Frame {
+    /// Whether a full queue may drop it: message data (counted) and time (not counted: it is
+    /// no channel's message, and the next one supersedes it; a thousand a second would
+    /// otherwise pile up without bound behind a stalled viewer).
+    fn droppable(&self) -> bool {
+        self.sub.is_some() || self.time
+    }
 }
 
 #[derive(Default)]
 struct Queue {
     frames: VecDeque<Frame>,
+    /// Droppable frames queued (message data and time).
     data: usize,
     /// The server's side has ended: nothing more comes.
     closed: bool,
@@ -374,13 +388,14 @@ fn from_server(mut server: TcpStream, c: &Client, s: &Shared) {
             let Some(end) = buf.windows(4).position(|w| w == b"\r\n\r\n") else {
                 continue;
             };
-            push(c, buf[..end + 4].to_vec(), None, capacity);
+            push(c, buf[..end + 4].to_vec(), None, false, capacity);
             used = end + 4;
             handshake = false;
         }
         while let Some((len, opcode, fin, payload)) = next_frame(&buf[used..]) {
             let sub = (opcode == 2 && fin && payload.first() == Some(&1) && payload.len() >= 5)
                 .then(|| u32::from_le_bytes([payload[1], payload[2], payload[3], payload[4]]));
+            let time = opcode == 2 && fin && payload.first() == Some(&2) && payload.len() == 9;
             if opcode == 1 && fin {
                 note_advertise(c, &payload);
             }
@@ -390,7 +405,7 @@ fn from_server(mut server: TcpStream, c: &Client, s: &Shared) {
                 let t = u64::from_le_bytes(payload[5..13].try_into().unwrap_or_default());
                 c.note_seen(sub, t);
             }
-            push(c, buf[used..used + len].to_vec(), sub, capacity);
+            push(c, buf[used..used + len].to_vec(), sub, time, capacity);
             used += len;
         }
         buf.drain(..used);
@@ -400,21 +415,24 @@ fn from_server(mut server: TcpStream, c: &Client, s: &Shared) {
     c.ready.notify_all();
 }
 
-/// Queues a frame; a full queue loses its oldest message-data frame, counted.
-fn push(c: &Client, bytes: Vec<u8>, sub: Option<u32>, capacity: usize) {
+/// Queues a frame; a full queue loses its oldest droppable frame (a message-data frame is
+/// counted against its subscription).
+fn push(c: &Client, bytes: Vec<u8>, sub: Option<u32>, time: bool, capacity: usize) {
+    let frame = Frame { bytes, sub, time };
     let mut q = lock(&c.queue);
-    if sub.is_some() {
+    if frame.droppable() {
         if q.data >= capacity
-            && let Some(i) = q.frames.iter().position(|f| f.sub.is_some())
+            && let Some(i) = q.frames.iter().position(Frame::droppable)
             && let Some(old) = q.frames.remove(i)
-            && let Some(s) = old.sub
         {
-            *q.dropped.entry(s).or_insert(0) += 1;
+            if let Some(s) = old.sub {
+                *q.dropped.entry(s).or_insert(0) += 1;
+            }
             q.data -= 1;
         }
         q.data += 1;
     }
-    q.frames.push_back(Frame { bytes, sub });
+    q.frames.push_back(frame);
     c.ready.notify_one();
 }
 
@@ -501,7 +519,7 @@ fn to_viewer(mut viewer: TcpStream, c: &Client, s: &Shared, index: usize) {
             let mut q = lock(&c.queue);
             loop {
                 if let Some(f) = q.frames.pop_front() {
-                    q.data -= usize::from(f.sub.is_some());
+                    q.data -= usize::from(f.droppable());
                     break Some(f);
                 }
                 if q.closed {
@@ -630,14 +648,28 @@ mod tests {
     #[test]
     fn a_full_queue_drops_its_oldest_message_data_and_counts_it() {
         let c = Client::default();
-        push(&c, b"advertise".to_vec(), None, 2);
+        push(&c, b"advertise".to_vec(), None, false, 2);
         for sub in [1, 2, 1] {
-            push(&c, vec![sub as u8], Some(sub), 2);
+            push(&c, vec![sub as u8], Some(sub), false, 2);
         }
         let q = lock(&c.queue);
         assert_eq!(q.data, 2);
         assert_eq!(q.dropped.get(&1), Some(&1), "the first frame of sub 1 went");
         let kept: Vec<_> = q.frames.iter().map(|f| f.sub).collect();
         assert_eq!(kept, vec![None, Some(2), Some(1)], "the advertise stays");
+    }
+
+    #[test]
+    fn time_frames_take_room_and_go_oldest_first_uncounted() {
+        let c = Client::default();
+        push(&c, b"time 0".to_vec(), None, true, 2);
+        push(&c, vec![1], Some(1), false, 2);
+        // Full: the oldest droppable frame is the time frame; it goes, and is no channel's.
+        push(&c, b"time 1".to_vec(), None, true, 2);
+        let q = lock(&c.queue);
+        assert_eq!(q.data, 2);
+        assert!(q.dropped.is_empty(), "{:?}", q.dropped);
+        let kept: Vec<_> = q.frames.iter().map(|f| f.bytes.clone()).collect();
+        assert_eq!(kept, vec![vec![1], b"time 1".to_vec()]);
     }
 }

@@ -20,6 +20,7 @@
 
 use crate::live_proxy::Proxy;
 use anyhow::{Context as _, Result};
+use foxglove::websocket::Capability;
 use foxglove::{
     Context, FoxgloveError, Metadata, RawChannel, Sink, SinkId, WebSocketServer,
     WebSocketServerHandle,
@@ -28,6 +29,7 @@ use serde_json::{Value, json};
 use std::collections::HashMap;
 use std::net::{Ipv4Addr, SocketAddr, TcpListener};
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
@@ -44,10 +46,19 @@ pub const SERVER_BACKLOG: usize = 1 << 20;
 const THREADS: [&str; 2] = ["live", "mcap-writer"];
 
 /// A sink of the context that notes the log time of each channel's latest message, so that
-/// the end can wait for the viewers' connections to have had it.
+/// the end can wait for the viewers' connections to have had it; and gives the viewers the
+/// server's clock (the `time` capability): the simulated time, broadcast as each period's
+/// first message is logged. A viewer stamps a message with the latest time it has had (Lichtblick
+/// and Foxglove do; without the capability they stamp it with the browser's wall clock), so
+/// the live plots run on the file's time axis. The SDK sends time on its control queue and data
+/// on another, so a message may be stamped with the period before its own.
 struct LastLogged {
     id: SinkId,
     last: Mutex<HashMap<u64, u64>>,
+    /// The server, once started (its time broadcast); taken by [`LiveView::stop`].
+    server: Mutex<Option<WebSocketServerHandle>>,
+    /// The last time broadcast, plus one (0: none yet).
+    clock: AtomicU64,
 }
 
 impl Sink for LastLogged {
@@ -61,8 +72,20 @@ impl Sink for LastLogged {
         _msg: &[u8],
         metadata: &Metadata,
     ) -> Result<(), FoxgloveError> {
-        let mut last = self.last.lock().unwrap_or_else(|e| e.into_inner());
-        last.insert(u64::from(channel.id()), metadata.log_time);
+        let t = metadata.log_time;
+        {
+            let mut last = self.last.lock().unwrap_or_else(|e| e.into_inner());
+            last.insert(u64::from(channel.id()), t);
+        }
+        if self.clock.fetch_max(t.saturating_add(1), Ordering::Relaxed) <= t
+            && let Some(server) = self
+                .server
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .as_ref()
+        {
+            server.broadcast_time(t);
+        }
         Ok(())
     }
 }
@@ -73,8 +96,8 @@ const FLUSH_LIMIT: Duration = Duration::from_secs(2);
 /// A running server; [`LiveView::stop`] ends it.
 pub struct LiveView {
     context: Arc<Context>,
+    /// Holds the server too (its clock).
     last: Arc<LastLogged>,
-    server: WebSocketServerHandle,
     runtime: Option<tokio::runtime::Runtime>,
     proxy: Proxy,
     addr: SocketAddr,
@@ -106,6 +129,7 @@ impl LiveView {
             .context("--live: starting the server's thread")?;
         let server = WebSocketServer::new()
             .name("satbot")
+            .capabilities([Capability::Time])
             .context(context)
             .bind(Ipv4Addr::LOCALHOST.to_string(), 0)
             .message_backlog_size(SERVER_BACKLOG)
@@ -122,12 +146,13 @@ impl LiveView {
         let last = Arc::new(LastLogged {
             id: SinkId::next(),
             last: Mutex::new(HashMap::new()),
+            server: Mutex::new(Some(server)),
+            clock: AtomicU64::new(0),
         });
         context.add_sink(last.clone());
         Ok(Self {
             context: context.clone(),
             last,
-            server,
             runtime: Some(runtime),
             proxy,
             addr,
@@ -169,7 +194,15 @@ impl LiveView {
             .clone();
         let complete = self.proxy.wait_delivered(&last, FLUSH_LIMIT);
         self.context.remove_sink(self.last.id);
-        let _ = self.server.stop();
+        let server = self
+            .last
+            .server
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .take();
+        if let Some(server) = server {
+            let _ = server.stop();
+        }
         if let Some(rt) = self.runtime.take() {
             rt.shutdown_timeout(Duration::from_secs(1));
         }

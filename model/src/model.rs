@@ -24,6 +24,10 @@ pub struct Body {
     pub inertia: Inertia,
     /// Name of the URDF joint that moves this body (empty for the base).
     pub joint_name: String,
+    /// Name of the URDF link that joint hangs from (empty for the base): a link of the parent
+    /// body, which may be merged into it behind fixed joints (a [`Frame`] of the parent). The
+    /// recording's `/tf` draws the URDF's own tree with it.
+    pub parent_link: String,
 }
 
 /// A joint axis that is `sign * e_index` (the common URDF case), or any other unit vector.

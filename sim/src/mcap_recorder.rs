@@ -125,10 +125,13 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
 
     /// Writes the last chunk, the summary (schemas, channels, statistics) and the chunk and
     /// message indexes, then the footer: the file is complete and seekable.
+    ///
+    /// The channels are not closed here: they stay in the context until it is dropped, after
+    /// the live view's server has stopped. Closing them unadvertises them to the server's
+    /// viewers at once, ahead of the last messages still queued for them, which a viewer then
+    /// gets on a subscription it no longer has (Lichtblick showed one "unknown subscription
+    /// id" alert per message); a viewer now sees the server stop instead.
     pub fn finish(mut self) -> Result<Option<W>, McapRecordError> {
-        for c in &self.channels {
-            c.close();
-        }
         let Some(file) = self.file.take() else {
             return Ok(None);
         };

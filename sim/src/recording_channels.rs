@@ -54,12 +54,12 @@ pub struct Channel {
 }
 
 /// What the channels need of the scenario beyond a period's [`Tick`]: for the 3D panel, each
-/// moving link with its parent's name and its joint (the model's bodies after the base; body
-/// `i` moves with `q[i - 1]`); for `/references`, the end effector's and the base's reference
-/// (constant ones when the scenario tracks nothing, "Tracking" in README); and the mantissa
-/// bits every double keeps (`[record] mcap_mantissa_bits`).
+/// moving link (the model's bodies after the base; body `i` moves with `q[i - 1]`); for
+/// `/references`, the end effector's and the base's reference (constant ones when the scenario
+/// tracks nothing, "Tracking" in README); and the mantissa bits every double keeps (`[record]
+/// mcap_mantissa_bits`).
 pub struct ChannelContext {
-    links: Vec<(String, model::Body)>,
+    links: Vec<MovingLink>,
     /// `[end effector, base]`.
     references: [Reference; 2],
     mantissa_bits: u32,
@@ -71,7 +71,7 @@ impl ChannelContext {
             .bodies
             .iter()
             .skip(1)
-            .filter_map(|b| Some((m.bodies.get(b.parent?)?.name.clone(), b.clone())))
+            .filter_map(|b| MovingLink::of(m, b))
             .collect();
         Self {
             links,
@@ -83,6 +83,43 @@ impl ChannelContext {
     /// Mantissa bits every double of the channels keeps (52: all).
     pub fn mantissa_bits(&self) -> u32 {
         self.mantissa_bits
+    }
+}
+
+/// A moving link for `/tf`: posed in the URDF link its joint hangs from, not in the model's
+/// parent body, so that the viewer's frame tree is the URDF's (`satellite` -> `lwr_base`
+/// (fixed, the mount) -> `lwr_link_1` -> ...) and `/tf` never re-parents a link the URDF has
+/// elsewhere.
+struct MovingLink {
+    /// The URDF parent link's name.
+    parent: String,
+    /// The parent link's frame in the parent body's frame, inverted: the body's joint pose
+    /// is in the parent body's frame.
+    parent_from_body: model::spatial::Se3,
+    body: model::Body,
+}
+
+impl MovingLink {
+    fn of(m: &model::Model, b: &model::Body) -> Option<Self> {
+        let parent = b.parent?;
+        // The parent link is one of the parent body's frames (itself, or a link merged into
+        // it behind fixed joints); a model without the name falls back to the body's frame.
+        let frame = m
+            .frames
+            .iter()
+            .find(|f| f.body == parent && f.name == b.parent_link);
+        let (name, placement) = match frame {
+            Some(f) => (f.name.clone(), f.placement),
+            None => (
+                m.bodies.get(parent)?.name.clone(),
+                model::spatial::Se3::identity(),
+            ),
+        };
+        Some(Self {
+            parent: name,
+            parent_from_body: placement.inverse(),
+            body: b.clone(),
+        })
     }
 }
 
@@ -336,7 +373,9 @@ pub const CHANNELS: &[Channel] = &[
 
 /// The poses for the 3D panel, stamped with the simulated time of the state `x(k)`: world to
 /// base frame (`base_pos`, `base_quat` [w, x, y, z], base to world), then each moving link in
-/// its parent link (`model::kinematics::joint_transform` at `q`), so that the URDF's links move.
+/// its URDF parent link (`model::kinematics::joint_transform` at `q`, in the parent link's
+/// frame), so that the URDF's links move; the fixed links (`lwr_base`, `lwr_ee`) come from
+/// the URDF itself.
 /// Their doubles are rounded as those of our own messages are.
 fn transforms(t: &Tick, c: &ChannelContext) -> FrameTransforms {
     let s = &t.state;
@@ -354,15 +393,15 @@ fn transforms(t: &Tick, c: &ChannelContext) -> FrameTransforms {
         }),
         rotation: Some(Quaternion { x, y, z, w }),
     };
-    let links = c.links.iter().zip(s.q).map(|((parent, body), qi)| {
-        let m = model::kinematics::joint_transform(body, qi);
+    let links = c.links.iter().zip(s.q).map(|(link, qi)| {
+        let m = link.parent_from_body * model::kinematics::joint_transform(&link.body, qi);
         let q = nalgebra::UnitQuaternion::from_rotation_matrix(
             &nalgebra::Rotation3::from_matrix_unchecked(m.rotation),
         );
         FrameTransform {
             timestamp: stamp,
-            parent_frame_id: parent.clone(),
-            child_frame_id: body.name.clone(),
+            parent_frame_id: link.parent.clone(),
+            child_frame_id: link.body.name.clone(),
             translation: Some(Vector3 {
                 x: r(m.translation.x),
                 y: r(m.translation.y),

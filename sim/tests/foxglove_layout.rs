@@ -1,6 +1,8 @@
 //! `foxglove/satbot_layout.json` names only what the recording has: every plot path is
 //! `/topic.field` or `/topic.field[i]` of a channel of the table, `i` within the field's length,
-//! and the 3D panel's URDF is the one the live view serves.
+//! and the 3D panel's URDF is the one the live view serves. Panel titles are under the keys
+//! the viewers read (`foxglovePanelTitle`, and Lichtblick's `lichtblickPanelTitle`): a plain
+//! `title`, which the layout first had, is read by neither, and every panel showed "Plot".
 #![allow(clippy::unwrap_used)]
 
 use sim::recording_channels::{CHANNELS, Kind, Schema};
@@ -17,6 +19,13 @@ fn every_path_of_the_layout_is_a_field_of_the_recording() {
             continue;
         };
         plots += 1;
+        assert!(
+            panel.get("title").is_none(),
+            "{id}: `title` is read by no viewer"
+        );
+        let title = panel["foxglovePanelTitle"].as_str().unwrap_or_default();
+        assert!(title.starts_with("fig_"), "{id}: title `{title}`");
+        assert_eq!(panel["lichtblickPanelTitle"].as_str(), Some(title), "{id}");
         for p in paths {
             let value = p["value"].as_str().unwrap();
             let (topic, field) = value.split_once('.').unwrap();

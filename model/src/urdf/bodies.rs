@@ -42,6 +42,7 @@ pub(super) fn walk(
             placement_is_translation: true,
             inertia: Inertia::zero(),
             joint_name: String::new(),
+            parent_link: String::new(),
         }],
         frames: Vec::new(),
         joint_limits: Vec::new(),
@@ -133,6 +134,7 @@ impl Bodies {
             placement_is_translation: false,
             inertia: Inertia::zero(),
             joint_name: joint.name.clone(),
+            parent_link: joint.parent.clone(),
         });
         self.joint_limits.push(limits);
         Ok(())
