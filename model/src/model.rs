@@ -59,6 +59,9 @@ pub struct Frame {
     pub body: usize,
     /// Pose of the frame in the body frame.
     pub placement: Se3,
+    /// The URDF link this one hangs from (empty for the root link): for a link merged into
+    /// its body behind a fixed joint, another frame of the same body.
+    pub parent_link: String,
 }
 
 /// The robot: a floating base carrying a tree of revolute joints.

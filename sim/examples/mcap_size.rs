@@ -175,12 +175,7 @@ fn mantissa_bits(messages: &[Message], subset: Option<&[String]>) -> Result<()> 
             .iter()
             .map(|m| {
                 let mut m = m.clone();
-                let own = m
-                    .channel
-                    .schema
-                    .as_ref()
-                    .is_some_and(|s| s.name.starts_with("satbot."));
-                if own {
+                if is_own(&m) {
                     m.data = std::borrow::Cow::Owned(rounded(&m.data, bits)?);
                 }
                 Ok(m)
@@ -202,6 +197,14 @@ fn mantissa_bits(messages: &[Message], subset: Option<&[String]>) -> Result<()> 
         );
     }
     Ok(())
+}
+
+/// Whether a message is one of ours (schema `satbot.*`, flat), not a well-known one.
+fn is_own(m: &Message) -> bool {
+    m.channel
+        .schema
+        .as_ref()
+        .is_some_and(|s| s.name.starts_with("satbot."))
 }
 
 /// A flat message with every double rounded to `bits` mantissa bits.
@@ -226,12 +229,7 @@ fn entropy(messages: &[Message]) -> Result<()> {
     println!("\nentropy of the doubles' bytes (bits; byte 0 lowest mantissa ... 7 sign/exponent):");
     let mut by_topic: BTreeMap<&str, Vec<Vec<u64>>> = BTreeMap::new();
     for m in messages {
-        let own = m
-            .channel
-            .schema
-            .as_ref()
-            .is_some_and(|s| s.name.starts_with("satbot."));
-        if own {
+        if is_own(m) {
             by_topic
                 .entry(&m.channel.topic)
                 .or_default()

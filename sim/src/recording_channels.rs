@@ -60,6 +60,10 @@ pub struct Channel {
 /// mcap_mantissa_bits`).
 pub struct ChannelContext {
     links: Vec<MovingLink>,
+    /// The links fixed to a moving one (`lwr_base` on the satellite, `lwr_ee` on link 7), in
+    /// their URDF parent link: `(parent, child, pose)`. In `/tf` too, so that the tree reaches
+    /// the arm without the URDF (a file opened without the layout).
+    fixed: Vec<(String, String, model::spatial::Se3)>,
     /// `[end effector, base]`.
     references: [Reference; 2],
     mantissa_bits: u32,
@@ -73,8 +77,10 @@ impl ChannelContext {
             .skip(1)
             .filter_map(|b| MovingLink::of(m, b))
             .collect();
+        let fixed = fixed_links(m);
         Self {
             links,
+            fixed,
             references: [ee, base],
             mantissa_bits,
         }
@@ -121,6 +127,26 @@ impl MovingLink {
             body: b.clone(),
         })
     }
+}
+
+/// The links merged into a body behind fixed joints, each in its URDF parent link (a frame of
+/// the same body): `X_parent^-1 X_link`, both in the body's frame.
+fn fixed_links(m: &model::Model) -> Vec<(String, String, model::spatial::Se3)> {
+    m.frames
+        .iter()
+        .filter(|f| m.bodies.get(f.body).is_some_and(|b| b.name != f.name))
+        .filter_map(|f| {
+            let parent = m
+                .frames
+                .iter()
+                .find(|p| p.body == f.body && p.name == f.parent_link)?;
+            Some((
+                parent.name.clone(),
+                f.name.clone(),
+                parent.placement.inverse() * f.placement,
+            ))
+        })
+        .collect()
 }
 
 use Kind::{Arr, Int, Num, Uint};
@@ -374,8 +400,8 @@ pub const CHANNELS: &[Channel] = &[
 /// The poses for the 3D panel, stamped with the simulated time of the state `x(k)`: world to
 /// base frame (`base_pos`, `base_quat` [w, x, y, z], base to world), then each moving link in
 /// its URDF parent link (`model::kinematics::joint_transform` at `q`, in the parent link's
-/// frame), so that the URDF's links move; the fixed links (`lwr_base`, `lwr_ee`) come from
-/// the URDF itself.
+/// frame), so that the URDF's links move; then the fixed links (`lwr_base`, `lwr_ee`) in
+/// theirs, as the URDF places them.
 /// Their doubles are rounded as those of our own messages are.
 fn transforms(t: &Tick, c: &ChannelContext) -> FrameTransforms {
     let s = &t.state;
@@ -395,9 +421,6 @@ fn transforms(t: &Tick, c: &ChannelContext) -> FrameTransforms {
     };
     let links = c.links.iter().zip(s.q).map(|(link, qi)| {
         let m = link.parent_from_body * model::kinematics::joint_transform(&link.body, qi);
-        let q = nalgebra::UnitQuaternion::from_rotation_matrix(
-            &nalgebra::Rotation3::from_matrix_unchecked(m.rotation),
-        );
         FrameTransform {
             timestamp: stamp,
             parent_frame_id: link.parent.clone(),
@@ -407,16 +430,35 @@ fn transforms(t: &Tick, c: &ChannelContext) -> FrameTransforms {
                 y: r(m.translation.y),
                 z: r(m.translation.z),
             }),
-            rotation: Some(Quaternion {
-                x: r(q.i),
-                y: r(q.j),
-                z: r(q.k),
-                w: r(q.w),
-            }),
+            rotation: Some(quaternion(&m.rotation, r)),
         }
     });
+    let fixed = c.fixed.iter().map(|(parent, child, x)| FrameTransform {
+        timestamp: stamp,
+        parent_frame_id: parent.clone(),
+        child_frame_id: child.clone(),
+        translation: Some(Vector3 {
+            x: r(x.translation.x),
+            y: r(x.translation.y),
+            z: r(x.translation.z),
+        }),
+        rotation: Some(quaternion(&x.rotation, r)),
+    });
     FrameTransforms {
-        transforms: std::iter::once(base).chain(links).collect(),
+        transforms: std::iter::once(base).chain(links).chain(fixed).collect(),
+    }
+}
+
+/// A rotation matrix as Foxglove's quaternion, each component through `r` (the rounding).
+fn quaternion(m: &nalgebra::Matrix3<f64>, r: impl Fn(f64) -> f64) -> Quaternion {
+    let q = nalgebra::UnitQuaternion::from_rotation_matrix(
+        &nalgebra::Rotation3::from_matrix_unchecked(*m),
+    );
+    Quaternion {
+        x: r(q.i),
+        y: r(q.j),
+        z: r(q.k),
+        w: r(q.w),
     }
 }
 

@@ -17,7 +17,7 @@ use std::path::PathBuf;
 /// Simulated seconds of the run.
 const DURATION_S: f64 = 2.0;
 /// Bytes per simulated second measured for this run (`paper_passivity`, 2 s, every period).
-const MEASURED_BYTES_PER_S: f64 = 384_913.0;
+const MEASURED_BYTES_PER_S: f64 = 385_776.0;
 /// Allowed growth over [`MEASURED_BYTES_PER_S`].
 const MARGIN: f64 = 0.01;
 

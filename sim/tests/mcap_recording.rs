@@ -214,8 +214,13 @@ fn the_mcap_file_has_every_channel_schema_and_period() {
                 ("world", "satellite")
             );
             assert!(t.rotation.as_ref().unwrap().w.abs() > 0.9);
-            // Then the seven moving links, each in its parent link.
-            assert_eq!(tf.transforms.len(), 8);
+            // Then the seven moving links, each in its parent link, then the two fixed links.
+            assert_eq!(tf.transforms.len(), 10);
+            let fixed: Vec<_> = tf.transforms[8..]
+                .iter()
+                .map(|t| (t.parent_frame_id.as_str(), t.child_frame_id.as_str()))
+                .collect();
+            assert_eq!(fixed, [("satellite", "lwr_base"), ("lwr_link_7", "lwr_ee")]);
             // The URDF's tree: link 1 hangs from `lwr_base`, fixed to the satellite (the mount).
             assert_eq!(tf.transforms[1].parent_frame_id, "lwr_base");
             assert_eq!(tf.transforms[1].child_frame_id, "lwr_link_1");
@@ -224,7 +229,8 @@ fn the_mcap_file_has_every_channel_schema_and_period() {
                 assert_eq!(tf.transforms[k].parent_frame_id, parent);
             }
             if m.log_time == 0 {
-                link_1_is_where_the_model_has_it(&setup, &tf.transforms[1]);
+                assert_eq!(tf.transforms[8].child_frame_id, "lwr_base");
+                link_1_is_where_the_model_has_it(&setup, &tf.transforms[1], &tf.transforms[8]);
             }
             assert_eq!(tf.transforms[7].parent_frame_id, "lwr_link_6");
             assert_eq!(tf.transforms[7].child_frame_id, "lwr_link_7");
@@ -436,28 +442,31 @@ fn check_against_schema_of(c: &mcap::Channel, data: &[u8]) -> BTreeMap<String, W
     check_against_schema(&set.file[0].message_type[0], data)
 }
 
-/// `/tf`'s pose of link 1 in `lwr_base`, composed with the mount (the URDF frame `lwr_base` in
-/// the satellite body), is the model's pose of body 1 in the base at the initial `q`.
-fn link_1_is_where_the_model_has_it(setup: &Setup, t: &foxglove::schemas::FrameTransform) {
+/// `/tf`'s pose of link 1 in `lwr_base`, composed with `/tf`'s `lwr_base` in `satellite` (the
+/// mount), is the model's pose of body 1 in the base at the initial `q`.
+fn link_1_is_where_the_model_has_it(
+    setup: &Setup,
+    t: &foxglove::schemas::FrameTransform,
+    mount: &foxglove::schemas::FrameTransform,
+) {
     let model = setup.model();
-    let mount = model
-        .frames
-        .iter()
-        .find(|f| f.name == "lwr_base")
-        .unwrap()
-        .placement;
+    let iso = |t: &foxglove::schemas::FrameTransform| {
+        let (p, r) = (
+            t.translation.as_ref().unwrap(),
+            t.rotation.as_ref().unwrap(),
+        );
+        nalgebra::Isometry3::from_parts(
+            nalgebra::Translation3::new(p.x, p.y, p.z),
+            nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                r.w, r.x, r.y, r.z,
+            )),
+        )
+    };
+    let got = iso(mount) * iso(t);
     let q1 = setup.initial().cfg.q[0];
     let want = model::kinematics::joint_transform(&model.bodies[1], q1);
-    let (p, r) = (
-        t.translation.as_ref().unwrap(),
-        t.rotation.as_ref().unwrap(),
-    );
-    let local = nalgebra::Isometry3::from_parts(
-        nalgebra::Translation3::new(p.x, p.y, p.z),
-        nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(r.w, r.x, r.y, r.z)),
-    );
-    let got_r = mount.rotation * local.rotation.to_rotation_matrix().into_inner();
-    let got_p = mount.rotation * local.translation.vector + mount.translation;
+    let got_r = got.rotation.to_rotation_matrix().into_inner();
+    let got_p = got.translation.vector;
     let e = max_relative_error(DEFAULT_MCAP_MANTISSA_BITS);
     assert!(
         (got_p - want.translation).norm() < 10.0 * e,

@@ -51,9 +51,10 @@ pub(super) fn walk(
         nonphysical_inertia: Vec::new(),
         visited: vec![false; robot.links.len()],
     };
-    // Depth-first, so bodies come parents first. Entries: (link, body, link pose in body).
-    let mut stack = vec![(tree.base_link, 0usize, Se3::identity())];
-    while let Some((li, bi, x_link)) = stack.pop() {
+    // Depth-first, so bodies come parents first. Entries: (link, body, link pose in body,
+    // the URDF parent link's name).
+    let mut stack = vec![(tree.base_link, 0usize, Se3::identity(), String::new())];
+    while let Some((li, bi, x_link, parent_link)) = stack.pop() {
         out.visited[li] = true;
         let link = &robot.links[li];
         let inertia = link_inertia(
@@ -67,6 +68,7 @@ pub(super) fn walk(
             name: link.name.clone(),
             body: bi,
             placement: x_link,
+            parent_link,
         });
         // Reverse so that the first child in the file is expanded first.
         for &j in tree.children[li].iter().rev() {
@@ -74,10 +76,11 @@ pub(super) fn walk(
             let child = tree.link_index[joint.child.as_str()];
             let x_joint = x_link * pose(path, "joint", &joint.name, &joint.origin)?;
             match joint.kind {
-                JointType::Fixed => stack.push((child, bi, x_joint)),
+                JointType::Fixed => stack.push((child, bi, x_joint, joint.parent.clone())),
                 JointType::Revolute | JointType::Continuous => {
                     out.add_moving(path, joint, bi, x_joint)?;
-                    stack.push((child, out.bodies.len() - 1, Se3::identity()));
+                    let body = out.bodies.len() - 1;
+                    stack.push((child, body, Se3::identity(), joint.parent.clone()));
                 }
                 other => {
                     return Err(ModelError::UnsupportedJoint {
