@@ -34,7 +34,8 @@ const MAX_REQUEST: usize = 1 << 20;
 /// How often a blocked socket operation looks at the stop flag.
 const TICK: Duration = Duration::from_millis(100);
 
-fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+/// A mutex's guard, also after a thread panicked holding it (the data are counts and queues).
+pub(crate) fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|e| e.into_inner())
 }
 

@@ -18,7 +18,7 @@
 //! The robot's URDF is served as an asset (the server's `fetchAsset` capability): the 3D
 //! panel's URDF layer loads it from [`crate::live_view::URDF_URL`].
 
-use crate::live_proxy::Proxy;
+use crate::live_proxy::{Proxy, lock};
 use anyhow::{Context as _, Result};
 use foxglove::websocket::Capability;
 use foxglove::{
@@ -74,15 +74,11 @@ impl Sink for LastLogged {
     ) -> Result<(), FoxgloveError> {
         let t = metadata.log_time;
         {
-            let mut last = self.last.lock().unwrap_or_else(|e| e.into_inner());
+            let mut last = lock(&self.last);
             last.insert(u64::from(channel.id()), t);
         }
         if self.clock.fetch_max(t.saturating_add(1), Ordering::Relaxed) <= t
-            && let Some(server) = self
-                .server
-                .lock()
-                .unwrap_or_else(|e| e.into_inner())
-                .as_ref()
+            && let Some(server) = lock(&self.server).as_ref()
         {
             server.broadcast_time(t);
         }
@@ -186,20 +182,10 @@ impl LiveView {
             .threads
             .take()
             .unwrap_or_else(|| crate::background_threads::report(&THREADS));
-        let last = self
-            .last
-            .last
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .clone();
+        let last = lock(&self.last.last).clone();
         let complete = self.proxy.wait_delivered(&last, FLUSH_LIMIT);
         self.context.remove_sink(self.last.id);
-        let server = self
-            .last
-            .server
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .take();
+        let server = lock(&self.last.server).take();
         if let Some(server) = server {
             let _ = server.stop();
         }
