@@ -5,17 +5,18 @@
 //! * `launcher report DIR`: redraws the figures of a recording.
 //! * `launcher sweep SCENARIO`: a stability map over `T_b` and the base damping or a delay.
 
-mod remote_hosts;
-mod run_args;
+mod out_dir;
+mod provenance;
+mod report_command;
 mod run_command;
 mod scenario_args;
 mod sim_command;
 mod sweep_command;
+mod verdict_text;
 mod view_args;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
-use launcher::usage::UsageError;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -35,7 +36,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run a scenario as four processes (plant, arm, base, passivity) over iceoryx2.
-    Run(run_args::RunArgs),
+    Run(run_command::RunArgs),
     /// Run a scenario in one process on virtual time (same schedule as the nodes).
     #[command(
         mut_arg("out", |a| a.help(
@@ -60,43 +61,30 @@ enum Command {
     /// Run one node on this computer, over the Zenoh link to the plant's host (README,
     /// "Several hosts"): `launcher node base_ctrl SCENARIO --connect tcp/ADDR:PORT`.
     #[cfg(feature = "zenoh")]
-    Node(launcher::remote_node::RemoteNodeArgs),
+    Node(nodes::remote_node::RemoteNodeArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     if cli.verbose > 0 && std::env::var_os("RUST_LOG").is_none() {
         // SAFETY: before any thread is started; the node processes inherit it.
-        unsafe {
-            std::env::set_var(
-                "RUST_LOG",
-                launcher::logging::filter_directives(cli.verbose),
-            )
-        };
+        unsafe { std::env::set_var("RUST_LOG", runtime::logging::filter_directives(cli.verbose)) };
     }
     // SAFETY: as above; the nodes log through the launcher's stderr, coloured as its own.
     unsafe {
         std::env::set_var(
-            launcher::logging::COLOUR_ENV,
-            if launcher::logging::colour() {
-                "1"
-            } else {
-                "0"
-            },
+            runtime::logging::COLOUR_ENV,
+            if runtime::logging::colour() { "1" } else { "0" },
         )
     };
-    launcher::logging::init(cli.verbose);
+    runtime::logging::init(cli.verbose);
     match run(cli.command) {
         Ok(code) => code,
         Err(e) => {
-            launcher::progress::eprint_line(&format!("launcher: error: {e:#}"));
-            ExitCode::from(launcher::usage::error_status(&e))
+            runtime::progress::eprint_line(&format!("launcher: error: {e:#}"));
+            ExitCode::from(runtime::usage::error_status(&e))
         }
     }
-}
-
-fn usage(message: String) -> anyhow::Error {
-    UsageError(message).into()
 }
 
 fn run(command: Command) -> Result<ExitCode> {
@@ -114,40 +102,8 @@ fn run(command: Command) -> Result<ExitCode> {
             run_command::run(&args.options())
         }
         Command::Sweep(args) => sweep_command::sweep(&args),
-        Command::Report { dir } => report_command(&dir),
+        Command::Report { dir } => report_command::run(&dir),
         #[cfg(feature = "zenoh")]
-        Command::Node(args) => {
-            launcher::remote_node::remote_node(&args).map(|()| ExitCode::SUCCESS)
-        }
+        Command::Node(args) => nodes::remote_node::remote_node(&args).map(|()| ExitCode::SUCCESS),
     }
-}
-
-/// `launcher report DIR`: the figures again, titled from the run's `summary.json` when there
-/// is one.
-fn report_command(dir: &std::path::Path) -> Result<ExitCode> {
-    let csv = dir.join(report::RECORDING_FILE);
-    if !dir.is_dir() {
-        return Err(usage(format!(
-            "{}: no such folder; `launcher sim` or `launcher run` write one (--out DIR)",
-            dir.display()
-        )));
-    }
-    if !csv.is_file() {
-        return Err(usage(format!(
-            "{}: no {} in this folder; `launcher sim` or `launcher run` write one (--out DIR)",
-            dir.display(),
-            report::RECORDING_FILE
-        )));
-    }
-    let title = std::fs::read_to_string(dir.join("summary.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .map(|v| launcher::verdict_text::figure_title(&v))
-        .unwrap_or_default();
-    let mut written = report::render_run_titled(dir, &title)?;
-    written.extend(report::render_tracking_titled(dir, &title)?);
-    for p in written {
-        println!("{}", p.display());
-    }
-    Ok(ExitCode::SUCCESS)
 }

@@ -5,19 +5,22 @@
 //! stopped and cleaned up ([`stop`]), then the summary completed ([`summary`]) and the results
 //! shown ([`finish`], [`timing`]).
 
+mod args;
 mod baseline;
 mod link_summary;
 mod link_table;
-mod nodes;
+mod processes;
+pub mod remote_hosts;
 mod summary;
 mod supervisor;
 mod timing;
 
 use anyhow::{Context, Result};
+pub use args::RunArgs;
 use baseline::Baseline;
-use launcher::node::Mode;
-use launcher::rt_sched::{self, Permission, Placement, Policy};
-use launcher::signals;
+use runtime::node::Mode;
+use runtime::rt_sched::{self, Permission, Placement, Policy};
+use runtime::signals;
 use scenario::{Overrides, Setup};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -45,7 +48,7 @@ pub struct RunOptions<'a> {
     pub prefix: &'a str,
     pub figures: bool,
     pub overrides: Overrides,
-    pub trigger: launcher::node::Trigger,
+    pub trigger: runtime::node::Trigger,
     pub plant: PlantSide,
     pub link_delay_ms: Option<f64>,
     /// Lock-step: the CPU every node runs on.
@@ -60,7 +63,7 @@ pub struct RunOptions<'a> {
     /// `--live`: the plant serves the run to Foxglove on this address.
     pub live: Option<std::net::SocketAddr>,
     /// The base controller on another host (`--host`), if placed there.
-    pub remote_base: Option<crate::remote_hosts::RemoteBase<'a>>,
+    pub remote_base: Option<remote_hosts::RemoteBase<'a>>,
 }
 
 /// `sim::Verdict` of a summary's `verdict` string.
@@ -105,8 +108,7 @@ fn prepare(o: &RunOptions) -> Result<(Setup, PathBuf, impl FnOnce() + use<>)> {
         );
     }
     let prefix = o.prefix;
-    let out =
-        launcher::out_dir::prepare(o.out, setup.name(), o.force, &launcher::out_dir::RUN_FILES)?;
+    let out = crate::out_dir::prepare(o.out, setup.name(), o.force, &crate::out_dir::RUN_FILES)?;
     let config = transport::run_config(prefix)?;
     let removed = transport::cleanup_stale(&config)?;
     if removed > 0 {
@@ -118,7 +120,7 @@ fn prepare(o: &RunOptions) -> Result<(Setup, PathBuf, impl FnOnce() + use<>)> {
     }
     let alive = transport::alive_nodes(&config)?;
     if alive > 0 {
-        return Err(launcher::usage::UsageError(format!(
+        return Err(runtime::usage::UsageError(format!(
             "--prefix {prefix}: another run is active on this iceoryx2 prefix ({alive} live nodes); stop it or pass another --prefix"
         ))
         .into());
@@ -139,7 +141,10 @@ fn prepare(o: &RunOptions) -> Result<(Setup, PathBuf, impl FnOnce() + use<>)> {
 /// Every node stopped (the plant first; it stops itself on an interrupt and finishes the
 /// recording, so it gets a moment), their last log lines copied, the progress bar cleared and
 /// the run's shared memory removed. The nodes and their remaining stdout lines are returned.
-fn stop(w: Watch, remove_resources: impl FnOnce()) -> (Vec<nodes::Running>, mpsc::Receiver<Lines>) {
+fn stop(
+    w: Watch,
+    remove_resources: impl FnOnce(),
+) -> (Vec<processes::Running>, mpsc::Receiver<Lines>) {
     let Watch {
         mut nodes,
         logs,
@@ -148,12 +153,12 @@ fn stop(w: Watch, remove_resources: impl FnOnce()) -> (Vec<nodes::Running>, mpsc
         supervision,
         ..
     } = w;
-    nodes::stop_all(&mut nodes, Duration::from_millis(900));
+    processes::stop_all(&mut nodes, Duration::from_millis(900));
     // Every node has exited: their last log lines are in the pipes.
     for h in logs {
         let _ = h.join();
     }
-    launcher::progress::clear(&bar);
+    runtime::progress::clear(&bar);
     drop(supervision);
     remove_resources();
     (nodes, rx)
@@ -177,18 +182,18 @@ fn finish(
         .into_iter()
         .chain(link_table::rows(timing))
     {
-        launcher::progress::eprint_line(&line);
+        runtime::progress::eprint_line(&line);
     }
     if o.figures && summary["ticks"].as_u64().is_some_and(|t| t > 0) && plant_wrote {
-        let title = launcher::verdict_text::figure_title(summary);
+        let title = crate::verdict_text::figure_title(summary);
         report::render_run_titled(out, &title)
             .with_context(|| format!("{}: drawing the figures", out.display()))?;
         report::render_tracking_titled(out, &title)
             .with_context(|| format!("{}: drawing the tracking figure", out.display()))?;
     }
     println!("{json}");
-    let text = launcher::verdict_text::verdict_text(summary);
-    launcher::progress::eprint_line(&format!(
+    let text = crate::verdict_text::verdict_text(summary);
+    runtime::progress::eprint_line(&format!(
         "launcher: {}: {text}; files in {}",
         setup.name(),
         out.display()
@@ -202,13 +207,13 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
     let perm = probe_realtime(o);
     let baseline = Baseline::start(o, &setup, perm.as_ref());
     let (tx, rx) = mpsc::channel();
-    let supervision = launcher::supervision_port::SupervisionPort::open(o.prefix)?;
+    let supervision = runtime::supervision_port::SupervisionPort::open(o.prefix)?;
     let mut w = Watch {
         nodes: Vec::new(),
         logs: Vec::new(),
         tx,
         rx,
-        bar: launcher::progress::run_bar(setup.ticks(), setup.t_m_s()),
+        bar: runtime::progress::run_bar(setup.ticks(), setup.t_m_s()),
         supervision,
         start: Instant::now(),
     };

@@ -1,8 +1,8 @@
 //! `launcher sim`: one scenario in one process, recorded.
 
+use crate::out_dir;
 use anyhow::{Context, Result};
-use launcher::live_view::LiveView;
-use launcher::out_dir;
+use runtime::live::view::LiveView;
 use scenario::{Overrides, Setup};
 use serde_json::Value;
 use sim::{Failure, RunEnd, RunFiles};
@@ -44,15 +44,15 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
             )
         })?;
     let mut live = start_live(&o.view, &files, &setup)?;
-    let mut pacer = o.view.pace.map(launcher::pace::Pacer::new);
+    let mut pacer = o.view.pace.map(runtime::pace::Pacer::new);
     let span = tracing::info_span!("sim", node = "launcher", scenario = %setup.name());
     let _guard = span.enter();
     tracing::info!(ticks = setup.ticks(), ratio = setup.ratio(), out = %out.display(), "running");
     // SIGINT or SIGTERM ends the run before the next period with its files finished (CSV
     // flushed, MCAP indexed, summary of the periods run), as `launcher run` does.
-    launcher::signals::install().context("installing the SIGINT/SIGTERM handler")?;
+    runtime::signals::install().context("installing the SIGINT/SIGTERM handler")?;
     let start = Instant::now();
-    let outcome = sim::run_until(&setup, launcher::signals::stopped, |tick| {
+    let outcome = sim::run_until(&setup, runtime::signals::stopped, |tick| {
         files.add(tick)?;
         if let Some(p) = &mut pacer {
             p.wait_until(tick.state.t_s);
@@ -82,7 +82,7 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
     )?;
     let value: serde_json::Value = serde_json::from_str(&json)?;
     if o.figures {
-        let title = launcher::verdict_text::figure_title(&value);
+        let title = crate::verdict_text::figure_title(&value);
         report::render_run_titled(out, &title)
             .with_context(|| format!("{}: drawing the figures", out.display()))?;
         report::render_tracking_titled(out, &title)
@@ -92,12 +92,12 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
     eprintln!(
         "launcher: {}: {}; files in {}",
         setup.name(),
-        launcher::verdict_text::verdict_text(&value),
+        crate::verdict_text::verdict_text(&value),
         out.display()
     );
     Ok(ExitCode::from(sim::exit_status(
         summary.verdict,
-        launcher::signals::received(),
+        runtime::signals::received(),
     )))
 }
 
@@ -107,7 +107,7 @@ fn run_end(outcome: &sim::Outcome, files: &RunFiles) -> RunEnd {
         trip: outcome.trip.clone(),
         interrupted: outcome
             .interrupted
-            .then(|| files.interruption(launcher::signals::received().unwrap_or(libc::SIGINT))),
+            .then(|| files.interruption(runtime::signals::received().unwrap_or(libc::SIGINT))),
         failure: Failure::from_safe_events(&outcome.safe_events),
     };
     if let Some(trip) = &end.trip {
@@ -125,7 +125,7 @@ fn run_end(outcome: &sim::Outcome, files: &RunFiles) -> RunEnd {
 
 /// The command line as run, for `summary.json`.
 fn invocation(o: &SimOptions) -> Value {
-    launcher::provenance::invocation(
+    crate::provenance::invocation(
         o.scenario,
         serde_json::json!({
             "impair": o.overrides.impair,
@@ -148,11 +148,11 @@ fn start_live(
     let (Some(addr), Some(context)) = (view.live, files.stream_context()) else {
         return Ok(None);
     };
-    let live = LiveView::start(&context, addr, launcher::live_view::urdf_of(setup), None)?;
+    let live = LiveView::start(&context, addr, runtime::live::view::urdf_of(setup), None)?;
     eprintln!(
         "launcher: live at ws://{} (Foxglove: Open connection; the 3D panel's URDF: {})",
         live.addr(),
-        launcher::live_view::URDF_URL
+        runtime::live::view::URDF_URL
     );
     Ok(Some(live))
 }

@@ -9,8 +9,8 @@ use anyhow::{Context, Result};
 use cell::PcVariant;
 use grid::Grid;
 use indicatif::{ProgressBar, ProgressStyle};
-use launcher::signals;
 use report::{SweepCell, SweepGrid};
+use runtime::signals;
 use scenario::{Overrides, Setup};
 use serde::Serialize;
 use std::io::IsTerminal;
@@ -121,7 +121,7 @@ fn progress_bar(runs: usize, terminal: bool) -> ProgressBar {
         )
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    launcher::progress::show(&bar);
+    runtime::progress::show(&bar);
     bar
 }
 
@@ -184,11 +184,11 @@ pub fn sweep(a: &SweepArgs) -> Result<ExitCode> {
     let file = setup.file();
     let grid = grid::grid(a, &setup)?;
     let n = grid.len();
-    launcher::out_dir::prepare(
+    crate::out_dir::prepare(
         Some(&a.out),
         &file.name,
         a.force,
-        &launcher::out_dir::SWEEP_FILES,
+        &crate::out_dir::SWEEP_FILES,
     )?;
     signals::install().context("installing the SIGINT/SIGTERM handler")?;
     let jobs = a.jobs.unwrap_or_else(all_cores).max(1);
@@ -205,7 +205,7 @@ pub fn sweep(a: &SweepArgs) -> Result<ExitCode> {
         let (i, pc) = tasks[t];
         cell::cell(file, setup.path(), a.y, grid.at(i), pc)
     });
-    launcher::progress::clear(&bar);
+    runtime::progress::clear(&bar);
     let cells = gather(results?, &tasks, &grid)?;
     let runs_done = cells.iter().filter(|c| c.verdict.is_some()).count();
     let partial = runs_done < tasks.len();

@@ -1,8 +1,8 @@
 //! The flags for watching a run: `--live [ADDR:PORT]` (the Foxglove WebSocket server) and
 //! `--pace FACTOR` (simulated time paced to wall time).
 
-use launcher::live_view::DEFAULT_ADDR;
-use launcher::usage::UsageError;
+use runtime::live::view::DEFAULT_ADDR;
+use runtime::usage::UsageError;
 use std::net::SocketAddr;
 
 #[derive(Clone, Debug, clap::Args)]
@@ -23,7 +23,7 @@ pub fn parse_live(a: &str) -> Result<SocketAddr, UsageError> {
     if !cfg!(feature = "live") {
         return Err(UsageError(format!(
             "--live {a}: {}",
-            launcher::live_view::NOT_BUILT
+            runtime::live::view::NOT_BUILT
         )));
     }
     let addr = a.parse::<SocketAddr>().map_err(|e| {

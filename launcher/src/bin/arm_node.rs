@@ -1,5 +1,5 @@
 //! The arm controller node: plant state in, joint torques out, every `T_m` (eqs. 2, 7, 15).
 
 fn main() -> anyhow::Result<()> {
-    launcher::controller_main::arm_main()
+    nodes::arm_main()
 }

@@ -1,5 +1,5 @@
 //! The base controller node: every `T_b`, the base wrench of eq. (16), held by its receivers.
 
 fn main() -> anyhow::Result<()> {
-    launcher::controller_main::base_main()
+    nodes::base_main()
 }

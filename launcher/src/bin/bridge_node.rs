@@ -1,6 +1,6 @@
 //! The bridge node: takes the plant's place on the bus and talks to the robot over UDP. The
-//! loops are the launcher library's ([`launcher::bridge_runner`]).
+//! loops are the `bridge_runner` crate's.
 
 fn main() -> anyhow::Result<()> {
-    launcher::bridge_runner::bridge_main()
+    bridge_runner::bridge_main()
 }

@@ -1,8 +1,8 @@
 //! The gateway node: on the plant's host, the base controller's stand-in for a base controller
-//! on another computer, over Zenoh (`launcher::gateway`).
+//! on another computer, over Zenoh (`nodes::gateway`).
 
 use clap::Parser;
 
 fn main() -> anyhow::Result<()> {
-    launcher::gateway::gateway_main(launcher::gateway::GatewayArgs::parse())
+    nodes::gateway::gateway_main(nodes::gateway::GatewayArgs::parse())
 }

@@ -1,5 +1,5 @@
 //! The passivity observer and controller node, every `T_m` (eqs. 19-21).
 
 fn main() -> anyhow::Result<()> {
-    launcher::controller_main::passivity_main()
+    nodes::passivity_main()
 }

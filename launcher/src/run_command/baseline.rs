@@ -3,8 +3,8 @@
 //! gives, to compare the stack's timing figures with (the `baseline` row of the timing table).
 
 use super::RunOptions;
-use launcher::node::Mode;
-use launcher::rt_sched::{self, Permission, Plan, plan};
+use runtime::node::Mode;
+use runtime::rt_sched::{self, Permission, Plan, plan};
 use scenario::Setup;
 use serde_json::Value;
 use std::sync::Arc;

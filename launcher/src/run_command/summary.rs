@@ -4,10 +4,10 @@
 //! from what is known, with its unknown figures `null`.
 
 use super::RunOptions;
-use super::nodes;
+use super::processes;
 use super::supervisor::Supervised;
-use launcher::node::Mode;
-use launcher::rt_sched::{self, Permission, Placement, Policy};
+use runtime::node::Mode;
+use runtime::rt_sched::{self, Permission, Placement, Policy};
 use scenario::Setup;
 use serde_json::{Value, json};
 use std::path::Path;
@@ -52,7 +52,7 @@ pub(super) fn record_outcome(
     plant_wrote: bool,
     signal: Option<i32>,
     setup: &Setup,
-    nodes: &[nodes::Running],
+    nodes: &[processes::Running],
 ) {
     match supervised {
         Supervised::Died {
@@ -76,7 +76,7 @@ pub(super) fn record_outcome(
         Supervised::Finished => {
             if !plant_wrote {
                 summary["failure"] = json!({
-                    "node": nodes::label_of(nodes, "plant"), "reason": "wrote no summary", "t_s": null, "status": null,
+                    "node": processes::label_of(nodes, "plant"), "reason": "wrote no summary", "t_s": null, "status": null,
                     "plant_stall_ms": null,
                 });
             }
@@ -120,7 +120,7 @@ fn record_death(
             "wall_s": wall_s,
             // Where the plant had got to by its last progress report (every 1000
             // periods): a lower bound of the simulated time when no input records it.
-            "last_reported_t_s": nodes::last_reported_period() as f64 * t_m_s,
+            "last_reported_t_s": processes::last_reported_period() as f64 * t_m_s,
         });
     }
     summary["verdict"] = json!("failed");
@@ -152,7 +152,7 @@ pub(super) fn complete(
         obj.entry("live").or_insert(Value::Null);
         obj.insert(
             "invocation".into(),
-            launcher::provenance::invocation(o.scenario, invocation_flags(o)),
+            crate::provenance::invocation(o.scenario, invocation_flags(o)),
         );
     }
 }

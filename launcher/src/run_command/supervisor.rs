@@ -4,10 +4,10 @@
 //! input by the safe state.
 
 use super::RunOptions;
-use super::nodes::{self, Running};
+use super::processes::{self, Running};
 use anyhow::{Result, bail};
-use launcher::rt_sched::{self, Permission, plan};
-use launcher::signals;
+use runtime::rt_sched::{self, Permission, plan};
+use runtime::signals;
 use scenario::Setup;
 use std::path::Path;
 use std::process::ExitStatus;
@@ -47,7 +47,7 @@ pub(super) struct Watch {
     pub(super) tx: mpsc::Sender<Lines>,
     pub(super) rx: mpsc::Receiver<Lines>,
     pub(super) bar: indicatif::ProgressBar,
-    pub(super) supervision: launcher::supervision_port::SupervisionPort,
+    pub(super) supervision: runtime::supervision_port::SupervisionPort,
     pub(super) start: Instant,
 }
 
@@ -88,11 +88,11 @@ fn start_nodes(
     perm: Option<&Permission>,
 ) -> Result<Option<Supervised>> {
     let remote = o.remote_base.as_ref();
-    for (name, bin) in nodes::node_list(o.plant, o.robot.is_some(), remote.is_some()) {
-        let (running, stdout, stderr) = nodes::spawn(name, bin, o, out, perm)?;
+    for (name, bin) in processes::node_list(o.plant, o.robot.is_some(), remote.is_some()) {
+        let (running, stdout, stderr) = processes::spawn(name, bin, o, out, perm)?;
         w.nodes.push(running);
-        nodes::forward(name, stdout, w.tx.clone(), (w.bar.clone(), setup.t_m_s()));
-        w.logs.push(nodes::forward_stderr(stderr));
+        processes::forward(name, stdout, w.tx.clone(), (w.bar.clone(), setup.t_m_s()));
+        w.logs.push(processes::forward_stderr(stderr));
         // The gateway is ready once the remote node connected.
         let within = match (bin, remote) {
             ("gateway_node", Some(r)) => READY_WITHIN + Duration::from_secs_f64(r.peer_wait_s),
@@ -147,7 +147,7 @@ fn watch(w: &mut Watch) -> Result<Supervised> {
                 return exited(&w.nodes[i], status, w);
             }
         }
-        nodes::wait_any(&w.nodes, Duration::from_millis(50));
+        processes::wait_any(&w.nodes, Duration::from_millis(50));
     }
 }
 

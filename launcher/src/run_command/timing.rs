@@ -1,7 +1,7 @@
 //! The nodes' timing: the `timing {json}` line each node prints as it exits, gathered into the
 //! summary's `"timing"` entry, and the table of it printed on stderr.
 
-use super::nodes::{self, Running};
+use super::processes::{self, Running};
 use super::supervisor::Lines;
 use serde_json::Value;
 use std::sync::mpsc;
@@ -18,7 +18,7 @@ pub(super) fn collect(
         if let Some(j) = line.strip_prefix("timing ")
             && let Ok(v) = serde_json::from_str::<Value>(j)
         {
-            timing.insert(nodes::label_of(nodes, name), v);
+            timing.insert(processes::label_of(nodes, name), v);
         }
     }
     if let Some(b) = baseline {

@@ -4,7 +4,7 @@
 use super::cell::{PcVariant, cell_file};
 use super::{MAX_CELLS, SweepArgs, YAxis};
 use anyhow::{Result, bail};
-use launcher::usage::UsageError;
+use runtime::usage::UsageError;
 use scenario::Setup;
 
 /// The x (`T_b`) and y values of a map, and what y is.

@@ -4,7 +4,7 @@
 
 use anyhow::Result;
 use indicatif::ProgressBar;
-use launcher::signals;
+use runtime::signals;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
