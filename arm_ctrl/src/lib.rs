@@ -15,6 +15,9 @@
 //!   (N/m, N s/m; N m/rad, N m s/rad). Scenario files hold their diagonals ([`PdGainsConfig`]).
 //! - `F_m = K_P Δx − K_D ẋ` (eq. 8) is the wrench the controller wants to apply at the
 //!   end-effector; `τ = J_mᵀ F_m` (eq. 7).
+//!
+//! It must not know processes, transport or the clock: it is called once a period with a state and
+//! returns a command; the node (`nodes::arm_ports`) and `sim` call it the same way.
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 #[cfg(test)]

@@ -17,6 +17,9 @@
 //!   `[x, y, z, rx, ry, rz]`, N/m, N s/m, N m/rad, N m s/rad.
 //! - Fast tick `k` counts `T_m` periods since start (k = 0 is the first tick); the slow
 //!   controller updates when `k % n == 0`.
+//!
+//! It must not know processes, transport or the clock, nor the passivity controller: the PC's
+//! force is added outside it (eq. 22), where the base wrench is applied.
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 #[cfg(test)]

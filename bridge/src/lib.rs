@@ -6,6 +6,9 @@
 //! [`LinkWatchdog`] the robot side's reaction to silence; [`Emulator`] the robot itself (the
 //! plant's dynamics behind the wire), so that the bridge can be tested end to end without
 //! hardware. The contract a real robot implements is `docs/hardware_contract.md`.
+//!
+//! It must not know processes, the bus or the runners: the wire, the link and the robot's logic
+//! only; the bridge node's loops are `bridge_runner`, the emulator's `robot_emulator`.
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 

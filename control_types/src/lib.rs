@@ -5,6 +5,8 @@
 //! Conventions (those of `arm_ctrl`): world frame; orientations are `UnitQuaternion<f64>`
 //! mapping body to world coordinates; 6-vectors `[translation; rotation]`; `Δφ = sin θ · axis`,
 //! positive when the controller must turn positively about that axis to reach the goal.
+//!
+//! It must not know either controller's loop, nor processes or transport.
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 /// `assert_close!` for the tests of this crate and of the controllers above it (one copy).

@@ -9,6 +9,8 @@
 //! Every message carries `tick`, the fast period (`T_m`) in which it was published, and
 //! `state_tick`, the tick of the plant state it was computed from, so a receiver can measure
 //! its age and the state-to-command latency ([`Stamped`]).
+//!
+//! It must not know transport or the control laws: plain data, with the `ZeroCopySend` trait only.
 
 mod arm_command;
 mod base_actuation;

@@ -6,6 +6,9 @@
 //! [`forward_kinematics`], [`jacobians`] (eq. 2), [`crba`] (`H` of eq. 1), [`rnea`] and
 //! [`nonlinear_effects`] (`c` of eq. 1), [`aba`] (forward dynamics), [`kinetic_energy`],
 //! [`momentum`]. Frames, units and signs are fixed in [`conventions`].
+//!
+//! It must not know time, controllers or messages beyond the state conversion: the algorithms are
+//! pure functions of the model, a configuration and a workspace.
 
 pub mod aba;
 pub mod conventions;

@@ -3,6 +3,9 @@
 //! [`RobotState`] holds configuration and generalized velocity in the conventions of
 //! [`model::conventions`]; [`Rk4`] advances it by one fixed step with the generalized force held
 //! constant over the step (the zero-order hold of every command the plant receives).
+//!
+//! It must not know controllers, processes or transport: it integrates under the generalized force
+//! it is handed.
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 

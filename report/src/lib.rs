@@ -9,6 +9,9 @@
 //! * [`render_sweep`] draws a [`SweepGrid`] as a verdict / final-error heat map.
 //!
 //! Text uses an embedded font (Noto Sans), so no system font library is needed.
+//!
+//! It must not know how a run was made: it reads a run's files (CSV, `summary.json`) and draws
+//! them.
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 

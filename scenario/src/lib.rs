@@ -5,6 +5,9 @@
 //! [`ScenarioFile`] is the file as written (every key documented there); [`Setup`] is the
 //! validated scenario with what follows from it: the robot model, the initial state, the
 //! desired poses and the units (the per-tick node logic) ready to run.
+//!
+//! It must not know processes, transport or clocks: it reads and validates a file and builds the
+//! units; who runs them is the runners' business.
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 

@@ -12,6 +12,9 @@
 //! * `schedule`: what a period produces ([`Tick`], [`TickMaker`]), the divergence [`guard`],
 //!   the summary's `"inputs"` entry ([`inputs_report`]).
 //! * `robot_side`: the robot's intake, watchdog and period record ([`RobotSide`]).
+//!
+//! It must not know processes or shared memory: the node processes reuse its robot side and
+//! recorder (`runtime::plant_runner`), never the other way round.
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 

@@ -16,6 +16,9 @@
 //!   it jump refuse those parameters ([`TrajectoryError`]).
 //!
 //! Evaluation ([`Reference::sample`]) is allocation-free; only construction allocates.
+//!
+//! It must not know controllers or transport: a reference is sampled at a time and returns a pose,
+//! twist and acceleration.
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 mod circle;

@@ -11,6 +11,9 @@
 //! Channel impairments (delay, jitter, losses, outages) are the `impairment` crate's: pure
 //! logic, which a node applies to what its [`Subscriber`]s receive.
 //! * [`cleanup_stale`]: removes what crashed runs left behind.
+//!
+//! It must not know the control laws or the schedule's order: it moves messages and wake-ups; the
+//! runners (`runtime`) decide when.
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 

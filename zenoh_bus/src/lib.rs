@@ -6,6 +6,9 @@
 //!
 //! Zenoh runs its own tokio runtime threads; the ports here only lock a mutex and hand a
 //! buffer over, and are meant for the 2 Hz base link and its gateway, not a 1 kHz loop.
+//!
+//! It must not know the control laws or the runners: it is a `Transport`, plugged into the
+//! runtime's runners like the shared-memory bus.
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
