@@ -23,6 +23,7 @@ use serde::{Deserialize, Serialize};
 /// application = "fast_rate" # or "slow_rate", eq. (22)
 /// sampling = "paper"        # or "exact": observer correlation (EnergySampling)
 /// budget = "none"           # or "spring": E(0) and its bound from the base spring (Budget)
+/// beta_limit = 0.5          # β ≤ 0.5 · 2 M / T_m (damping_limit), inf = eq. (20) as printed
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -51,6 +52,11 @@ pub struct PassivityConfig {
     /// What the PC compares `E_obs` with. Default `none` (eq. 20 with `e0`); `spring` needs
     /// `e0` all zero (it sets `E(0)` itself) and `deficit = "threshold"`.
     pub budget: Budget,
+    /// The sampled damper's limit (`crate::damping_limit`): the fraction `c` of the stability
+    /// edge `2 M_i / T_m` that `β` may reach, per dof and jointly over the coupled dofs;
+    /// `0 < c < 1`, or `inf` for eq. (20) as printed (no limit). Default 0.5: the PC at most
+    /// stops the base's motion in one period, never reverses it.
+    pub beta_limit: f64,
 }
 
 impl Default for PassivityConfig {
@@ -66,6 +72,7 @@ impl Default for PassivityConfig {
             application: PcApplication::FastRate,
             sampling: EnergySampling::Paper,
             budget: Budget::None,
+            beta_limit: 0.5,
         }
     }
 }
@@ -80,6 +87,18 @@ impl PassivityConfig {
         require_positive("v_min_angular", self.v_min_angular)?;
         require_cap("f_max_linear", self.f_max_linear)?;
         require_cap("f_max_angular", self.f_max_angular)?;
+        if !(self.beta_limit == f64::INFINITY || (self.beta_limit > 0.0 && self.beta_limit < 1.0)) {
+            return Err(PassivityError::config(
+                "beta_limit",
+                ConfigProblem::Conflict {
+                    message: format!(
+                        "must be a fraction of the stability edge 2 M / T_m above 0 and below 1, \
+                         or inf for no limit (eq. 20 as printed), got {}",
+                        self.beta_limit
+                    ),
+                },
+            ));
+        }
         if self.budget == Budget::Spring {
             if let Some(i) = self.e0.iter().position(|&e| e != 0.0) {
                 return Err(PassivityError::config(
@@ -112,6 +131,11 @@ impl PassivityConfig {
         } else {
             self.v_min_angular
         }
+    }
+
+    /// The damping limit's fraction, `None` for no limit (`inf`).
+    pub fn limit_fraction(&self) -> Option<f64> {
+        self.beta_limit.is_finite().then_some(self.beta_limit)
     }
 
     /// Force cap of dof `i` (0-2 linear, 3-5 angular).
@@ -165,6 +189,19 @@ mod tests {
         assert!(bad(PassivityConfig { e0, ..spring }).contains("`e0[2]`"));
         let deficit = Deficit::Paper;
         assert!(bad(PassivityConfig { deficit, ..spring }).contains("`deficit` must be"));
+        for beta_limit in [0.0, -0.5, 1.0, 2.0, f64::NAN, f64::NEG_INFINITY] {
+            let e = bad(PassivityConfig { beta_limit, ..d });
+            assert!(e.starts_with("`beta_limit` must be a fraction"), "{e}");
+        }
+        for beta_limit in [1e-3, 0.5, 0.999, f64::INFINITY] {
+            PassivityConfig { beta_limit, ..d }.validate().unwrap();
+        }
+        assert_eq!(PassivityConfig::default().limit_fraction(), Some(0.5));
+        let none = PassivityConfig {
+            beta_limit: f64::INFINITY,
+            ..d
+        };
+        assert_eq!(none.limit_fraction(), None);
     }
 
     #[test]

@@ -19,6 +19,13 @@ pub enum PassivityError {
         dof: usize,
         value: f64,
     },
+    /// The damping limit is configured (`beta_limit`) but the sample carries no base mobility
+    /// to derive it from (`PortSample::mobility`), or the mass matrix at this state is not
+    /// positive definite. State left unchanged.
+    #[error(
+        "`beta_limit` needs the base's mobility (H⁻¹)_bb, {reason}; passivity state left unchanged"
+    )]
+    NoMobility { reason: &'static str },
     /// Finite inputs so large that the observed energy would overflow. State left unchanged.
     #[error("observed energy of dof {dof} would become {value}; passivity state left unchanged")]
     EnergyOverflow { dof: usize, value: f64 },

@@ -36,7 +36,9 @@
 //! for finite inputs `f_pc` and `β` are always finite.
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+mod base_mobility;
 mod config;
+pub mod damping_limit;
 mod energy_budget;
 mod error;
 mod passivity_controller;
@@ -47,6 +49,7 @@ mod port_passivity;
 mod reference_flow;
 mod spring_energy;
 
+pub use base_mobility::BaseMobility;
 pub use config::PassivityConfig;
 pub use energy_budget::{Budget, spring_budget};
 pub use error::{ConfigProblem, PassivityError};

@@ -26,7 +26,8 @@ pub struct PcDof {
     pub f_pc: f64,
     /// The PC produces a non-zero force this sample.
     pub active: bool,
-    /// The force cap reduced `β`; the rest of the deficit is carried to later samples.
+    /// The force cap or the damping limit reduced `β`; the rest of the deficit is carried to
+    /// later samples.
     pub saturated: bool,
 }
 
@@ -88,6 +89,13 @@ impl PassivityController {
     /// Uncapped, `|F_pc| = deficit / (|ẋ| T_m)` so that `−F_pc ẋ T_m` (the energy the next
     /// observer update credits) equals the deficit.
     pub fn compute(&self, e_obs: f64, v: f64) -> PcDof {
+        self.compute_limited(e_obs, v, f64::INFINITY)
+    }
+
+    /// [`Self::compute`] with `β ≤ beta_max` (the sampled damper's limit,
+    /// [`crate::damping_limit`]); `+∞` is eq. (20) as printed. Like the force cap, the limit
+    /// leaves the rest of the deficit in the observer.
+    pub fn compute_limited(&self, e_obs: f64, v: f64, beta_max: f64) -> PcDof {
         let deficit = self.deficit(e_obs);
         let speed = v.abs();
         // Dead zone; a NaN speed falls in it too.
@@ -98,8 +106,10 @@ impl PassivityController {
         if !needed.is_finite() {
             return PcDof::default();
         }
-        let (force, saturated) = if needed > self.f_max {
-            (self.f_max, true)
+        // `beta_max * speed` is finite or +inf (speed ≥ v_min > 0, beta_max ≥ 0 or NaN-free).
+        let cap = self.f_max.min(beta_max * speed);
+        let (force, saturated) = if needed > cap {
+            (cap, true)
         } else {
             (needed, false)
         };
@@ -188,6 +198,23 @@ mod tests {
         assert!(r.active && r.saturated);
         let r = pc(0.0, Deficit::Paper, 0.0).compute(-0.2, 1.0);
         assert!(!r.active && r.f_pc == 0.0);
+    }
+
+    #[test]
+    fn damping_limit_caps_beta_and_keeps_the_sign() {
+        // Needs β = 0.2 / (1 * 0.1) = 2; limit 0.5: F = -0.5 at v = 1, +0.5 at v = -1.
+        let c = pc(0.0, Deficit::Paper, f64::INFINITY);
+        let r = c.compute_limited(-0.2, 1.0, 0.5);
+        assert_relative_eq!(r.beta, 0.5);
+        assert_relative_eq!(r.f_pc, -0.5);
+        assert!(r.active && r.saturated);
+        let r = c.compute_limited(-0.2, -1.0, 0.5);
+        assert_relative_eq!(r.f_pc, 0.5);
+        // Below the limit: eq. (20) unchanged.
+        assert_eq!(c.compute_limited(-0.2, 1.0, 3.0), c.compute(-0.2, 1.0));
+        // The tighter of the force cap and the limit wins.
+        let capped = pc(0.0, Deficit::Paper, 0.3);
+        assert_relative_eq!(capped.compute_limited(-0.2, 1.0, 0.5).f_pc, -0.3);
     }
 
     #[test]

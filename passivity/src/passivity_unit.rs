@@ -1,7 +1,9 @@
 //! The passivity observer and controller as their node runs them, every `T_m`.
 
 use crate::reference_flow::ReferencePoint;
-use crate::{BaseSpring, Budget, EnergySampling, PassivityError, PortPassivity, PortSample};
+use crate::{
+    BaseMobility, BaseSpring, Budget, EnergySampling, PassivityError, PortPassivity, PortSample,
+};
 use messages::{BaseCommand, PcCommand, PlantState};
 use nalgebra::{UnitQuaternion, Vector3, Vector6};
 
@@ -24,6 +26,8 @@ pub struct PassivityUnit {
     /// The base's moving reference (tracking case, `crate::reference_flow`) and its point at
     /// the previous state.
     reference: Option<(trajectory::Reference, Option<ReferencePoint>)>,
+    /// The robot's mass matrix for the damping limit (`beta_limit`), `None` without one.
+    mobility: Option<BaseMobility>,
 }
 
 impl PassivityUnit {
@@ -34,7 +38,15 @@ impl PassivityUnit {
             spring,
             previous: None,
             reference: None,
+            mobility: None,
         }
+    }
+
+    /// The robot whose mass matrix gives the damping limit (`beta_limit`,
+    /// [`crate::damping_limit`]): without it a limited port's `step` is an error.
+    pub fn with_model(mut self, model: model::Model) -> Self {
+        self.mobility = Some(BaseMobility::new(model));
+        self
     }
 
     /// Observes the port relative to the base's moving `reference` (module
@@ -92,6 +104,14 @@ impl PassivityUnit {
         }
         if self.port.budget_kind() == Budget::Spring {
             sample.stored = self.spring.stored(&position, &orientation);
+        }
+        if self.port.enabled() && self.port.beta_limit().is_some() {
+            let mobility = self.mobility.as_mut().ok_or(PassivityError::NoMobility {
+                reason: "and the unit has no robot model",
+            })?;
+            sample.mobility = Some(mobility.at(state).ok_or(PassivityError::NoMobility {
+                reason: "and H is not positive definite at this state",
+            })?);
         }
         let out = self.port.step(&sample)?;
         if let (Some((_, prev)), Some(now)) = (&mut self.reference, point) {

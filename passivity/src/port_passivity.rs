@@ -1,12 +1,13 @@
 //! PO + PC on the 6-dof base port `(F_b, ẋ_b)`, each dof separately (eq. 18), every `T_m`.
 
 use crate::config::PassivityConfig;
+use crate::damping_limit::{beta_max, joint_scale};
 use crate::energy_budget::{Budget, spring_budget};
 use crate::error::PassivityError;
 use crate::passivity_controller::{Deficit, PassivityController};
 use crate::passivity_observer::{EnergySampling, PassivityObserver};
 use crate::pc_application::PcApplication;
-use nalgebra::Vector6;
+use nalgebra::{Matrix6, Vector6};
 
 /// What the port shows in one period `k`. Dof order `[x, y, z, rx, ry, rz]`, world.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -23,6 +24,9 @@ pub struct PortSample {
     /// Energy the base controller's spring holds now, `½ K_P Δx_b(k)²` per dof (J), read by
     /// `budget = "spring"` only.
     pub stored: Vector6<f64>,
+    /// The base's mobility with the arm's joints free, `A = (H⁻¹)_bb` now
+    /// ([`crate::BaseMobility`]), read by the damping limit (`beta_limit`) only; required then.
+    pub mobility: Option<Matrix6<f64>>,
 }
 
 /// Result of one [`PortPassivity::step`]. Dof order `[x, y, z, rx, ry, rz]`, world.
@@ -39,8 +43,12 @@ pub struct PcOutput {
     pub f_pc: Vector6<f64>,
     /// The PC requests a non-zero force on this dof.
     pub active: [bool; 6],
-    /// The force cap limited this dof; the remaining deficit is carried over.
+    /// The force cap or the damping limit limited this dof; the remaining deficit is carried
+    /// over.
     pub saturated: [bool; 6],
+    /// The damping limit `β_max` per dof this period (`c · 2 M_i / T_m`,
+    /// [`crate::damping_limit`]); `+∞` without a limit.
+    pub beta_max: Vector6<f64>,
 }
 
 /// Passivity observer and controller on the base-controller port.
@@ -63,6 +71,10 @@ pub struct PortPassivity {
     controllers: [PassivityController; 6],
     /// `B(k−1)` per dof (spring budget), `None` before the first period (then `B(−1) = H(0)`).
     budget: Option<[f64; 6]>,
+    /// `T_m` (s), for the damping limit.
+    t_m: f64,
+    /// The damping limit's fraction `c`, `None` for eq. (20) as printed.
+    limit: Option<f64>,
 }
 
 impl PortPassivity {
@@ -87,11 +99,30 @@ impl PortPassivity {
             observers: [observer; 6],
             controllers,
             budget: None,
+            t_m,
+            limit: config.limit_fraction(),
         })
     }
 
-    /// One fast tick: PO (eq. 19), the budget, then, if enabled, PC (eqs. 20-21).
+    /// One fast tick: PO (eq. 19), the budget, then, if enabled, PC (eqs. 20-21) within the
+    /// sampled damper's limit when one is configured ([`crate::damping_limit`]).
     pub fn step(&mut self, s: &PortSample) -> Result<PcOutput, PassivityError> {
+        // The limit is the PC's: an observer alone needs no mobility.
+        let limit = self.limit.filter(|_| self.enabled);
+        let max = match (limit, &s.mobility) {
+            (None, _) => Vector6::repeat(f64::INFINITY),
+            (Some(c), Some(a)) if a.iter().all(|x| x.is_finite()) => beta_max(a, self.t_m, c),
+            (Some(_), Some(_)) => {
+                return Err(PassivityError::NoMobility {
+                    reason: "which is not finite",
+                });
+            }
+            (Some(_), None) => {
+                return Err(PassivityError::NoMobility {
+                    reason: "which the sample does not carry",
+                });
+            }
+        };
         for (input, v) in [
             ("f_b", &s.f_b),
             ("xdot_b", &s.xdot_b),
@@ -128,13 +159,24 @@ impl PortPassivity {
                     Budget::None => out.e_obs[i],
                     Budget::Spring => out.budget[i],
                 };
-                let r = c.compute(level, s.xdot_b[i]);
+                let r = c.compute_limited(level, s.xdot_b[i], max[i]);
                 out.beta[i] = r.beta;
                 out.f_pc[i] = r.f_pc;
                 out.active[i] = r.active;
                 out.saturated[i] = r.saturated;
             }
+            if let (Some(c), Some(a)) = (limit, &s.mobility) {
+                let scale = joint_scale(&out.beta, a, self.t_m, c);
+                if scale < 1.0 {
+                    out.beta *= scale;
+                    out.f_pc *= scale;
+                    for (sat, active) in out.saturated.iter_mut().zip(out.active) {
+                        *sat |= active;
+                    }
+                }
+            }
         }
+        out.beta_max = max;
         Ok(out)
     }
 
@@ -163,6 +205,11 @@ impl PortPassivity {
         self.application
     }
 
+    /// The damping limit's fraction `c` ([`crate::damping_limit`]), `None` without a limit.
+    pub fn beta_limit(&self) -> Option<f64> {
+        self.limit
+    }
+
     /// The configured budget.
     pub fn budget_kind(&self) -> Budget {
         self.budget_kind
@@ -187,9 +234,11 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
+    /// Eq. (20) as printed (no limit), so that the hand sequences are the paper's.
     fn cfg() -> PassivityConfig {
         PassivityConfig {
             application: PcApplication::FastRate,
+            beta_limit: f64::INFINITY,
             ..PassivityConfig::default()
         }
     }
@@ -427,6 +476,79 @@ mod tests {
             Err(PassivityError::EnergyOverflow { dof: 5, .. })
         ));
         assert_eq!(p, before);
+    }
+
+    /// A 1 kg body on x, T = 0.1: eq. (20) asks β = 2 for a deficit of 0.2 J at 1 m/s; the limit
+    /// c 2 M / T = 0.5 * 20 = 10 does not bind. A 20x deficit asks β = 40: limited to 10, and
+    /// the rest (what the PC could not dissipate) stays in the observer's account.
+    #[test]
+    fn damping_limit_carries_the_rest_of_the_deficit_over() {
+        let limited = PassivityConfig {
+            beta_limit: 0.5,
+            ..cfg()
+        };
+        let a = Matrix6::identity(); // 1 kg (1 kg m²) on every dof, uncoupled
+        let sample = |f: f64, v: f64, prev: &Vector6<f64>| PortSample {
+            f_b: x_only(f),
+            xdot_b: x_only(v),
+            f_pc_applied_prev: *prev,
+            mobility: Some(a),
+            ..PortSample::default()
+        };
+        let mut p = PortPassivity::new(&limited, 0.1).unwrap();
+        let out = p.step(&sample(2.0, 1.0, &Vector6::zeros())).unwrap();
+        assert_relative_eq!(out.beta[0], 2.0, epsilon = 1e-12);
+        assert!(!out.saturated[0]);
+        assert_relative_eq!(out.beta_max[0], 10.0, epsilon = 1e-12);
+        let mut p = PortPassivity::new(&limited, 0.1).unwrap();
+        let out = p.step(&sample(40.0, 1.0, &Vector6::zeros())).unwrap();
+        assert_relative_eq!(out.e_obs[0], -4.0, epsilon = 1e-12);
+        assert_relative_eq!(out.beta[0], 10.0, epsilon = 1e-12);
+        assert!(out.saturated[0]);
+        // The PC dissipated 10 N at 1 m/s over 0.1 s = 1 J of the 4 J deficit.
+        let out = p.step(&sample(0.0, 1.0, &out.f_pc)).unwrap();
+        assert_relative_eq!(out.e_obs[0], -3.0, epsilon = 1e-12);
+        assert!(out.saturated[0] && out.active[0]);
+        // Without the mobility the limited port refuses to guess, and changes nothing.
+        let mut p = PortPassivity::new(&limited, 0.1).unwrap();
+        let e = step3(&mut p, &x_only(2.0), &x_only(1.0), &Vector6::zeros()).unwrap_err();
+        assert!(matches!(e, PassivityError::NoMobility { .. }));
+        assert_eq!(p.energy(), Vector6::zeros());
+    }
+
+    /// Two coupled dofs asked beyond their own limits at once are scaled together, to the edge
+    /// `T λ_max(A B) = 2c` (no mode reversed at c = 0.5).
+    #[test]
+    fn coupled_dofs_are_scaled_jointly() {
+        let limited = PassivityConfig {
+            beta_limit: 0.5,
+            ..cfg()
+        };
+        let mut h = Matrix6::identity();
+        h[(0, 3)] = 0.5;
+        h[(3, 0)] = 0.5;
+        let a = h.try_inverse().unwrap();
+        let mut p = PortPassivity::new(&limited, 0.1).unwrap();
+        let f = Vector6::new(400.0, 0.0, 0.0, 400.0, 0.0, 0.0);
+        let v = Vector6::new(1.0, 0.0, 0.0, 1.0, 0.0, 0.0);
+        let out = p
+            .step(&PortSample {
+                f_b: f,
+                xdot_b: v,
+                mobility: Some(a),
+                ..PortSample::default()
+            })
+            .unwrap();
+        assert!(out.saturated[0] && out.saturated[3]);
+        assert!(out.beta[0] < out.beta_max[0] && out.beta[3] < out.beta_max[3]);
+        let b = Matrix6::from_diagonal(&out.beta);
+        let step = Matrix6::identity() - a * b * 0.1;
+        let lowest = step
+            .complex_eigenvalues()
+            .iter()
+            .map(|e| e.re)
+            .fold(f64::MAX, f64::min);
+        assert_relative_eq!(lowest, 0.0, epsilon = 1e-9);
     }
 
     #[test]

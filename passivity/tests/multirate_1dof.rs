@@ -4,7 +4,7 @@
 //! spring energy, threshold deficit, PC applied at the fast rate.
 #![allow(clippy::unwrap_used)]
 
-use nalgebra::Vector6;
+use nalgebra::{Matrix6, Vector6};
 use passivity::{
     Deficit, EnergySampling, PassivityConfig, PcApplication, PortPassivity, PortSample,
     spring_energy_per_dof,
@@ -49,6 +49,8 @@ fn run(config: PassivityConfig, seconds: f64) -> Run {
                 xdot_b: xd,
                 dx_b: Vector6::new(x - x_prev, 0.0, 0.0, 0.0, 0.0, 0.0),
                 f_pc_applied_prev: applied_prev,
+                // The mass alone: A = 1/M on every dof (read by the damping limit).
+                mobility: Some(Matrix6::identity() / M),
                 ..PortSample::default()
             })
             .unwrap();

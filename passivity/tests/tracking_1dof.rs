@@ -37,6 +37,8 @@ fn run(tracking: bool, pc: bool, sampling: EnergySampling, kd: f64, t_m: f64) ->
     let config = PassivityConfig {
         enabled: pc,
         sampling,
+        // The reference flow is the subject here; the unit has no robot for the limit.
+        beta_limit: f64::INFINITY,
         ..PassivityConfig::default()
     };
     let spring = BaseSpring {

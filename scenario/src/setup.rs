@@ -271,7 +271,7 @@ impl Setup {
     }
 
     /// The observer and PC, with the base controller's spring (stiffness and set-point) for
-    /// `budget = "spring"`.
+    /// `budget = "spring"` and the robot model for the damping limit (`beta_limit`).
     pub fn passivity_unit(&self) -> PassivityUnit {
         let kp = self.base.gains().kp();
         let spring = BaseSpring {
@@ -279,7 +279,7 @@ impl Setup {
             position: self.base_desired.0,
             orientation: self.base_desired.1,
         };
-        let unit = PassivityUnit::new(self.port, spring);
+        let unit = PassivityUnit::new(self.port, spring).with_model(self.model.clone());
         if self.base_reference.is_moving() {
             unit.with_reference(self.base_reference.clone())
         } else {
