@@ -30,8 +30,9 @@ use serde::{Deserialize, Serialize};
 /// "SBRG" read as a little-endian `u32`: the first four bytes of every packet are `S B R G`.
 pub const MAGIC: u32 = u32::from_le_bytes(*b"SBRG");
 /// Bumped on any change of layout or meaning; a peer of another version is rejected. Version 2
-/// added the stop packet ([`StopMsg`]) and the [`STATUS_STOPPED`] bit.
-pub const VERSION: u16 = 2;
+/// added the stop packet ([`StopMsg`]) and the [`STATUS_STOPPED`] bit; version 3 the state's
+/// [`StateMsg::base_applied`].
+pub const VERSION: u16 = 3;
 /// Header plus payload kind: where the payload starts.
 pub const HEADER_LEN: usize = 42;
 const CRC_LEN: usize = 4;
@@ -84,11 +85,14 @@ pub struct StateMsg {
     pub dq: [f64; 7],
     /// Passivity-controller wrench that acted on the base over the last period (N, N m).
     pub pc_applied: [f64; 6],
+    /// Base-controller wrench (without the PC's) that acted on the base over the last period
+    /// (N, N m), as the actuators held it.
+    pub base_applied: [f64; 6],
 }
 
 impl StateMsg {
-    /// Encoded size: `tick`, `t_s`, `status`, 33 `f64`.
-    pub const LEN: usize = 8 + 8 + 4 + 33 * 8;
+    /// Encoded size: `tick`, `t_s`, `status`, 39 `f64`.
+    pub const LEN: usize = 8 + 8 + 4 + 39 * 8;
 
     pub fn from_plant(s: &messages::PlantState, status: u32) -> Self {
         Self {
@@ -102,6 +106,7 @@ impl StateMsg {
             base_omega: s.base_omega,
             dq: s.dq,
             pc_applied: s.pc_applied,
+            base_applied: s.base_applied,
         }
     }
 
@@ -118,6 +123,7 @@ impl StateMsg {
             base_omega: self.base_omega,
             dq: self.dq,
             pc_applied: self.pc_applied,
+            base_applied: self.base_applied,
         }
     }
 
@@ -490,7 +496,7 @@ mod tests {
             assert_eq!(u32::from_le_bytes(b[38..42].try_into().unwrap()), kind);
             assert_eq!(decode(&b).unwrap(), p);
         }
-        assert_eq!(STATE_LEN, 330);
+        assert_eq!(STATE_LEN, 378);
         assert_eq!(COMMAND_LEN, 214);
         assert_eq!(STOP_LEN, 58);
         for r in [1, 2, 3, 4, 5] {

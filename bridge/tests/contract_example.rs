@@ -32,6 +32,7 @@ fn packets() -> [(&'static str, Packet); 3] {
             base_omega: [0.0, 0.0, 0.002],
             dq: [0.01, -0.02, 0.0, 0.03, 0.0, -0.01, 0.0],
             pc_applied: [0.0; 6],
+            base_applied: [-60.0, 30.0, -30.0, -12.0, 5.0, -4.0],
         }),
     };
     let command = Packet {

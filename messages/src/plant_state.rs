@@ -22,6 +22,11 @@ pub struct PlantState {
     /// applied it (zero when no PC acted). The passivity observer accounts this, not what it
     /// asked for, so held, delayed or lost PC commands are honestly counted (eq. 19).
     pub pc_applied: [f64; 6],
+    /// The base controller's wrench (`F_b` of eq. 16, without the PC's) that acted on the base
+    /// over the last period, as the plant held it. The observer's exact sampling books this,
+    /// not the command it received itself, so a base command lost or late on its way to the
+    /// plant is booked as what the base felt (README, "The damping limit").
+    pub base_applied: [f64; 6],
 }
 
 crate::zero_copy_send!(PlantState {
@@ -34,7 +39,8 @@ crate::zero_copy_send!(PlantState {
     base_vel,
     base_omega,
     dq,
-    pc_applied
+    pc_applied,
+    base_applied
 });
 
 impl PlantState {
@@ -70,6 +76,7 @@ impl PlantState {
                 &self.base_omega,
                 &self.dq,
                 &self.pc_applied,
+                &self.base_applied,
             ]
             .iter()
             .all(|s| s.iter().all(|x| x.is_finite()))

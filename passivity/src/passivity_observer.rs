@@ -81,6 +81,29 @@ impl PassivityObserver {
         dx: f64,
         f_pc_applied_prev: f64,
     ) -> Result<f64, PassivityError> {
+        self.update_applied(f, v, dx, None, f_pc_applied_prev)
+    }
+
+    /// [`Self::update`] where the exact sampling books `f_b_applied_prev`, the base wrench the
+    /// plant reports it held over the last period, instead of the `f` this observer was given
+    /// one period ago (`None`: that one). The two differ when a base command was lost or late
+    /// on one of its two ways (to the plant, to the observer): the observer then books the
+    /// work the base actually received. The paper's sampling books `f` (eq. 19 as printed).
+    pub fn update_applied(
+        &mut self,
+        f: f64,
+        v: f64,
+        dx: f64,
+        f_b_applied_prev: Option<f64>,
+        f_pc_applied_prev: f64,
+    ) -> Result<f64, PassivityError> {
+        if let Some(value) = f_b_applied_prev.filter(|x| !x.is_finite()) {
+            return Err(PassivityError::NonFiniteInput {
+                input: "f_b_applied_prev",
+                dof: 0,
+                value,
+            });
+        }
         for (input, value) in [
             ("f_b", f),
             ("xdot_b", v),
@@ -100,7 +123,10 @@ impl PassivityObserver {
                 -f * v * self.t_m,
                 -f_pc_applied_prev * self.v_prev * self.t_m,
             ),
-            EnergySampling::Exact => (-self.f_prev * dx, -f_pc_applied_prev * dx),
+            EnergySampling::Exact => (
+                -f_b_applied_prev.unwrap_or(self.f_prev) * dx,
+                -f_pc_applied_prev * dx,
+            ),
         };
         let energy = self.energy + port + pc;
         let pc_energy = self.pc_energy + pc;

@@ -59,7 +59,10 @@ impl PassivityUnit {
 
     /// One period. The PC work of the previous period is taken from what the plant reports
     /// it applied (`state.pc_applied`), not from what was asked, so losses, delays and holds
-    /// on the PC channel are accounted honestly. The base displacement of the exact sampling
+    /// on the PC channel are accounted honestly; with `sampling = "exact"` so is the base
+    /// controller's (`state.base_applied`), so that a base command lost or late on its way to
+    /// the plant is not booked as if it had acted (which made a phantom deficit for the PC).
+    /// The paper's sampling books `base.f_b`, the command received (eq. 19 as printed). The base displacement of the exact sampling
     /// is taken between consecutive states received (one period apart unless the state
     /// channel lost or delayed some). A non-finite input is an error (the divergence guard's
     /// business); the state is then left as it was.
@@ -76,6 +79,9 @@ impl PassivityUnit {
             f_pc_applied_prev: Vector6::from(state.pc_applied),
             ..PortSample::default()
         };
+        if self.port.sampling() == EnergySampling::Exact {
+            sample.f_b_applied_prev = Some(Vector6::from(state.base_applied));
+        }
         let omega = Vector3::from(state.base_omega);
         if self.port.sampling() == EnergySampling::Exact
             && let Some(p) = &self.previous
@@ -199,10 +205,57 @@ mod tests {
         assert_eq!(out.e_obs, [0.0; 6]);
         // 0.01 s later: 1 mm along x, 5 mrad about z.
         let q1 = UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.0, 0.005));
-        let out = unit
-            .step(&state(1, 0.01, [1e-3, 0.0, 0.0], q1, w), &base)
-            .unwrap();
+        // The plant held the base command over that period and says so.
+        let s1 = PlantState {
+            base_applied: base.f_b,
+            ..state(1, 0.01, [1e-3, 0.0, 0.0], q1, w)
+        };
+        let out = unit.step(&s1, &base).unwrap();
         assert!((out.e_obs[0] + 3e-3).abs() < 1e-15, "{:?}", out.e_obs);
         assert!((out.e_obs[5] + 1e-2).abs() < 1e-15, "{:?}", out.e_obs);
+    }
+
+    /// A new base command reached the observer but not the plant (lost on `base_to_plant`): the
+    /// plant held the old one, 1 N, over the next millimetre; the observer books that, not the
+    /// 3 N it received (which would be a phantom 2 mJ of energy delivered).
+    #[test]
+    fn exact_sampling_books_the_base_wrench_the_plant_held() {
+        let config = PassivityConfig {
+            enabled: false,
+            sampling: EnergySampling::Exact,
+            ..PassivityConfig::default()
+        };
+        let spring = BaseSpring {
+            kp: [0.0; 6],
+            position: Vector3::zeros(),
+            orientation: UnitQuaternion::identity(),
+        };
+        let mut unit = PassivityUnit::new(PortPassivity::new(&config, 0.01).unwrap(), spring);
+        let q = UnitQuaternion::identity();
+        let new = BaseCommand {
+            f_b: [3.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            ..BaseCommand::default()
+        };
+        unit.step(&state(0, 0.0, [0.0; 3], q, [0.0; 3]), &new)
+            .unwrap();
+        let s1 = PlantState {
+            base_applied: [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            ..state(1, 0.01, [1e-3, 0.0, 0.0], q, [0.0; 3])
+        };
+        let out = unit.step(&s1, &new).unwrap();
+        assert!((out.e_obs[0] + 1e-3).abs() < 1e-15, "{:?}", out.e_obs);
+        // The paper's sampling books the command it received, as eq. (19) is printed.
+        let paper = PassivityConfig {
+            sampling: EnergySampling::Paper,
+            ..config
+        };
+        let mut unit = PassivityUnit::new(PortPassivity::new(&paper, 0.01).unwrap(), spring);
+        let moving = |tick, t| PlantState {
+            base_vel: [0.1, 0.0, 0.0],
+            base_applied: [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            ..state(tick, t, [0.0; 3], q, [0.0; 3])
+        };
+        let out = unit.step(&moving(0, 0.0), &new).unwrap();
+        assert!((out.e_obs[0] + 3e-3).abs() < 1e-15, "{:?}", out.e_obs);
     }
 }

@@ -21,6 +21,10 @@ pub struct PortSample {
     pub dx_b: Vector6<f64>,
     /// PC wrench that actually acted on the base during the previous period.
     pub f_pc_applied_prev: Vector6<f64>,
+    /// Base-controller wrench that actually acted on the base during the previous period, as
+    /// the plant reports it (`PlantState::base_applied`); read by `sampling = "exact"` in
+    /// place of the `f_b` of the previous sample. `None`: that one.
+    pub f_b_applied_prev: Option<Vector6<f64>>,
     /// Energy the base controller's spring holds now, `½ K_P Δx_b(k)²` per dof (J), read by
     /// `budget = "spring"` only.
     pub stored: Vector6<f64>,
@@ -134,6 +138,15 @@ impl PortPassivity {
                 return Err(PassivityError::NonFiniteInput { input, dof, value });
             }
         }
+        if let Some(f) = &s.f_b_applied_prev
+            && let Some((dof, &value)) = f.iter().enumerate().find(|(_, x)| !x.is_finite())
+        {
+            return Err(PassivityError::NonFiniteInput {
+                input: "f_b_applied_prev",
+                dof,
+                value,
+            });
+        }
         // Update a copy so that an overflow on one dof leaves every dof untouched.
         let mut observers = self.observers;
         // B(-1) = H(0): the spring's charge at the start is E(0).
@@ -142,7 +155,13 @@ impl PortPassivity {
         for (i, o) in observers.iter_mut().enumerate() {
             let before = o.energy();
             let e = o
-                .update(s.f_b[i], s.xdot_b[i], s.dx_b[i], s.f_pc_applied_prev[i])
+                .update_applied(
+                    s.f_b[i],
+                    s.xdot_b[i],
+                    s.dx_b[i],
+                    s.f_b_applied_prev.map(|f| f[i]),
+                    s.f_pc_applied_prev[i],
+                )
                 .map_err(|e| e.at_dof(i))?;
             out.e_obs[i] = e;
             out.budget[i] = match self.budget_kind {

@@ -51,7 +51,7 @@ fn run(tracking: bool, pc: bool, sampling: EnergySampling, kd: f64, t_m: f64) ->
         unit = unit.with_reference(reference());
     }
     let r = reference();
-    let (mut x, mut v, mut pc_prev) = (0.0, 0.0, [0.0; 6]);
+    let (mut x, mut v, mut pc_prev, mut f_prev) = (0.0, 0.0, [0.0; 6], [0.0; 6]);
     let (mut min_e, mut active) = (f64::MAX, 0);
     for k in 0..(SECONDS / t_m) as u64 {
         let t = k as f64 * t_m;
@@ -64,6 +64,7 @@ fn run(tracking: bool, pc: bool, sampling: EnergySampling, kd: f64, t_m: f64) ->
             base_quat: [1.0, 0.0, 0.0, 0.0],
             base_vel: [v, 0.0, 0.0],
             pc_applied: pc_prev,
+            base_applied: f_prev,
             ..PlantState::default()
         };
         let base = BaseCommand {
@@ -80,6 +81,7 @@ fn run(tracking: bool, pc: bool, sampling: EnergySampling, kd: f64, t_m: f64) ->
         x += v * t_m + 0.5 * total / M * t_m * t_m;
         v += total / M * t_m;
         pc_prev = out.f_pc;
+        f_prev = base.f_b;
     }
     (min_e, active)
 }

@@ -23,6 +23,8 @@ pub struct PlantUnit {
     pc: PcCommand,
     /// The PC wrench that acted over the last period (reported in the state message).
     pc_applied: [f64; 6],
+    /// The base controller's wrench (without the PC's) that acted over the last period.
+    base_applied: [f64; 6],
     /// Energy absorbed through the base port since the start, per dof (J), see
     /// [`PlantUnit::e_true`].
     e_true: [f64; 6],
@@ -46,6 +48,7 @@ impl PlantUnit {
             base: BaseCommand::default(),
             pc: PcCommand::default(),
             pc_applied: [0.0; 6],
+            base_applied: [0.0; 6],
             e_true: [0.0; 6],
         }
     }
@@ -69,6 +72,7 @@ impl PlantUnit {
         self.state.set_from_message(m);
         self.tick = m.tick;
         self.pc_applied = m.pc_applied;
+        self.base_applied = m.base_applied;
     }
 
     /// The true energy absorbed by the controller side of the base port since the start, per
@@ -106,6 +110,7 @@ impl PlantUnit {
             base_omega: [s.nu[3], s.nu[4], s.nu[5]],
             dq: std::array::from_fn(|j| s.nu[6 + j]),
             pc_applied: self.pc_applied,
+            base_applied: self.base_applied,
         }
     }
 
@@ -132,6 +137,7 @@ impl PlantUnit {
             .rows_mut(6, ARM_DOF)
             .copy_from_slice(&self.arm.tau);
         self.pc_applied = a.pc;
+        self.base_applied = self.base.f_b;
         self.rk4.step(
             &self.model,
             &mut self.data,
