@@ -35,6 +35,16 @@
 //! 2. jointly: if `ρ = T_m λ_max(B^{1/2} A B^{1/2}) > 2c`, every `β_i` is scaled by `2c / ρ`
 //!    (same direction of the PC wrench, smaller), so that `T_m μ_max ≤ 2c` exactly.
 //!
+//! # Delay in the PC's loop
+//! If the PC's force reaches the base `d` periods after the state it was computed from (the
+//! delays of `state_to_passivity` and `pc_to_plant`, in whole periods), the one-dof update is
+//! `ẋ(k+1) = ẋ(k) − g ẋ(k−d)`, `g = β T_m / M`, whose roots of `z^{d+1} − z^d + g = 0` stay
+//! inside the unit circle iff `0 < g < 2 sin(π / (2 (2d + 1)))` ([`edge_gain`]: 2 for `d = 0`,
+//! 0.618 for 2, 0.347 for 4 periods). The edge `2` above becomes that gain: the limit is
+//! `β_i ≤ c · edge_gain(d) · M_i / T_m`, jointly `T_m μ_max ≤ c · edge_gain(d)`. The delay is
+//! the configured one (`scenario::Setup` passes it); an unknown extra delay is what the
+//! fraction `c` is there for.
+//!
 //! # The fraction
 //! `c = 0.5` by default (`[passivity] beta_limit = 0.5`): `T_m μ_max ≤ 1`, the damper at most
 //! stops a mode in one period and never reverses it, with a factor 2 to the stability edge for
@@ -49,13 +59,20 @@
 
 use nalgebra::{Matrix6, Vector6};
 
-/// `β_max,i = c · 2 / (T_m A_ii)` (N s/m, N m s/rad): the per-dof limit (step 1 above).
-/// Infinite where `A_ii` is not positive (no limit can be derived there).
-pub fn beta_max(mobility: &Matrix6<f64>, t_m: f64, fraction: f64) -> Vector6<f64> {
+/// The stability edge of the sampled damper's gain `g = β T_m / M` with `d` periods of delay
+/// in its loop: `2 sin(π / (2 (2d + 1)))` (2 without delay).
+pub fn edge_gain(delay_periods: u32) -> f64 {
+    let d = f64::from(delay_periods);
+    2.0 * (std::f64::consts::PI / (2.0 * (2.0 * d + 1.0))).sin()
+}
+
+/// `β_max,i = c · edge / (T_m A_ii)` (N s/m, N m s/rad), `edge` = [`edge_gain`] (2 without
+/// delay): the per-dof limit (step 1 above). Infinite where `A_ii` is not positive.
+pub fn beta_max(mobility: &Matrix6<f64>, t_m: f64, fraction: f64, edge: f64) -> Vector6<f64> {
     Vector6::from_fn(|i, _| {
         let a = mobility[(i, i)];
         if a > 0.0 {
-            fraction * 2.0 / (t_m * a)
+            fraction * edge / (t_m * a)
         } else {
             f64::INFINITY
         }
@@ -63,8 +80,14 @@ pub fn beta_max(mobility: &Matrix6<f64>, t_m: f64, fraction: f64) -> Vector6<f64
 }
 
 /// The joint scaling (step 2 above): the factor `s ≤ 1` that makes
-/// `T_m λ_max(S B^{1/2} A B^{1/2}) ≤ 2c` with `S = s`, 1 when it already holds.
-pub fn joint_scale(beta: &Vector6<f64>, mobility: &Matrix6<f64>, t_m: f64, fraction: f64) -> f64 {
+/// `T_m λ_max(s B^{1/2} A B^{1/2}) ≤ c · edge`, 1 when it already holds.
+pub fn joint_scale(
+    beta: &Vector6<f64>,
+    mobility: &Matrix6<f64>,
+    t_m: f64,
+    fraction: f64,
+    edge: f64,
+) -> f64 {
     if beta.iter().filter(|b| **b > 0.0).count() < 2 {
         // One dof: its own limit is the exact condition (λ_max = T_m β_i A_ii).
         return 1.0;
@@ -72,7 +95,7 @@ pub fn joint_scale(beta: &Vector6<f64>, mobility: &Matrix6<f64>, t_m: f64, fract
     let root = beta.map(|b| b.max(0.0).sqrt());
     let m = Matrix6::from_fn(|i, j| root[i] * mobility[(i, j)] * root[j]) * t_m;
     let rho = m.symmetric_eigenvalues().max();
-    let edge = 2.0 * fraction;
+    let edge = edge * fraction;
     if rho > edge && rho.is_finite() {
         edge / rho
     } else {
@@ -98,10 +121,10 @@ mod tests {
     fn limited_update_reverses_no_mode() {
         let (a, t) = (mobility(), 1e-3);
         for c in [0.25, 0.5, 0.9] {
-            let max = beta_max(&a, t, c);
+            let max = beta_max(&a, t, c, 2.0);
             // Ask for far too much on every dof.
             let mut beta = Vector6::repeat(1e9).inf(&max);
-            beta *= joint_scale(&beta, &a, t, c);
+            beta *= joint_scale(&beta, &a, t, c, 2.0);
             let step = Matrix6::identity() - a * Matrix6::from_diagonal(&beta) * t;
             let eig = step.complex_eigenvalues();
             for e in eig.iter() {
@@ -121,15 +144,15 @@ mod tests {
     #[test]
     fn single_dof_limit_is_two_m_over_t() {
         let (a, t) = (mobility(), 1e-3);
-        let max = beta_max(&a, t, 0.5);
+        let max = beta_max(&a, t, 0.5, 2.0);
         assert!((max[0] - 1.0 / (t * a[(0, 0)])).abs() < 1e-6);
         let beta = Vector6::new(0.0, 0.0, 0.0, 0.0, max[4], 0.0);
-        assert_eq!(joint_scale(&beta, &a, t, 0.5), 1.0);
+        assert_eq!(joint_scale(&beta, &a, t, 0.5, 2.0), 1.0);
         // Uncoupled dofs at their own limits need no scaling; coupled ones do.
         let beta = Vector6::new(0.0, max[1], 0.0, 0.0, max[4], 0.0);
-        assert!((joint_scale(&beta, &a, t, 0.5) - 1.0).abs() < 1e-12);
+        assert!((joint_scale(&beta, &a, t, 0.5, 2.0) - 1.0).abs() < 1e-12);
         let beta = Vector6::new(max[0], 0.0, 0.0, max[3], 0.0, 0.0);
-        assert!(joint_scale(&beta, &a, t, 0.5) < 0.99);
+        assert!(joint_scale(&beta, &a, t, 0.5, 2.0) < 0.99);
     }
 
     /// Without the limit, the explicit step of eq. (20)'s damper on a 20 kg m² base reverses
@@ -142,7 +165,28 @@ mod tests {
         assert!(gain(5.1e5) < -20.0);
         let mut a = Matrix6::zeros();
         a[(4, 4)] = 1.0 / m;
-        let max = beta_max(&a, t, 0.5);
+        let max = beta_max(&a, t, 0.5, 2.0);
         assert!((gain(max[4].min(5.1e5))).abs() < 1e-12);
+    }
+
+    /// `ẋ(k+1) = ẋ(k) − g ẋ(k−d)` simulated: just below the edge it decays, just above it grows.
+    #[test]
+    fn delayed_damper_edge() {
+        let grows = |g: f64, d: usize| {
+            let mut v = vec![1.0; d + 1];
+            for k in d..20_000 {
+                let next = v[k] - g * v[k - d];
+                v.push(next);
+            }
+            v[v.len() - 1].abs() > 1.0
+        };
+        assert_eq!(edge_gain(0), 2.0);
+        for d in [0usize, 1, 2, 4, 10] {
+            let e = edge_gain(d as u32);
+            assert!(
+                !grows(0.99 * e, d) && grows(1.01 * e, d),
+                "d = {d}, edge {e}"
+            );
+        }
     }
 }

@@ -1,7 +1,7 @@
 //! PO + PC on the 6-dof base port `(F_b, ẋ_b)`, each dof separately (eq. 18), every `T_m`.
 
 use crate::config::PassivityConfig;
-use crate::damping_limit::{beta_max, joint_scale};
+use crate::damping_limit::{beta_max, edge_gain, joint_scale};
 use crate::energy_budget::{Budget, spring_budget};
 use crate::error::PassivityError;
 use crate::passivity_controller::{Deficit, PassivityController};
@@ -79,6 +79,8 @@ pub struct PortPassivity {
     t_m: f64,
     /// The damping limit's fraction `c`, `None` for eq. (20) as printed.
     limit: Option<f64>,
+    /// The damper's stability edge `g` for the PC loop's delay ([`edge_gain`]; 2 without).
+    edge: f64,
 }
 
 impl PortPassivity {
@@ -105,6 +107,7 @@ impl PortPassivity {
             budget: None,
             t_m,
             limit: config.limit_fraction(),
+            edge: edge_gain(0),
         })
     }
 
@@ -115,7 +118,9 @@ impl PortPassivity {
         let limit = self.limit.filter(|_| self.enabled);
         let max = match (limit, &s.mobility) {
             (None, _) => Vector6::repeat(f64::INFINITY),
-            (Some(c), Some(a)) if a.iter().all(|x| x.is_finite()) => beta_max(a, self.t_m, c),
+            (Some(c), Some(a)) if a.iter().all(|x| x.is_finite()) => {
+                beta_max(a, self.t_m, c, self.edge)
+            }
             (Some(_), Some(_)) => {
                 return Err(PassivityError::NoMobility {
                     reason: "which is not finite",
@@ -185,7 +190,7 @@ impl PortPassivity {
                 out.saturated[i] = r.saturated;
             }
             if let (Some(c), Some(a)) = (limit, &s.mobility) {
-                let scale = joint_scale(&out.beta, a, self.t_m, c);
+                let scale = joint_scale(&out.beta, a, self.t_m, c, self.edge);
                 if scale < 1.0 {
                     out.beta *= scale;
                     out.f_pc *= scale;
@@ -222,6 +227,14 @@ impl PortPassivity {
     /// The configured eq. (22) mode, for the caller's scheduling.
     pub fn application(&self) -> PcApplication {
         self.application
+    }
+
+    /// The same port for a PC loop whose force reaches the base `periods` periods after the
+    /// state it was computed from (the configured delays of the state and PC channels): the
+    /// damping limit's edge is then [`edge_gain`]`(periods)` instead of 2.
+    pub fn with_loop_delay(mut self, periods: u32) -> Self {
+        self.edge = edge_gain(periods);
+        self
     }
 
     /// The damping limit's fraction `c` ([`crate::damping_limit`]), `None` without a limit.

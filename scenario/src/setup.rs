@@ -279,7 +279,13 @@ impl Setup {
             position: self.base_desired.0,
             orientation: self.base_desired.1,
         };
-        let unit = PassivityUnit::new(self.port, spring).with_model(self.model.clone());
+        // The PC's loop: the state to the observer, its force to the plant (damping_limit).
+        let delay =
+            self.latency_ticks(Channel::StateToPassivity) + self.latency_ticks(Channel::PcToPlant);
+        let port = self
+            .port
+            .with_loop_delay(u32::try_from(delay).unwrap_or(u32::MAX));
+        let unit = PassivityUnit::new(port, spring).with_model(self.model.clone());
         if self.base_reference.is_moving() {
             unit.with_reference(self.base_reference.clone())
         } else {
