@@ -53,8 +53,9 @@ fn delay_margin_of_the_passivity_controller() {
         "DELAY MARGIN: paper_passivity converges with base-link delays up to {} ms; from {margin} ms on it does not",
         margin - 10
     );
-    // What README states: it converges with up to 90 ms on every base link (1 % losses);
-    // the first delay on the 10 ms grid that does not converge is 100 ms.
+    // What README states: it converges with up to 120 ms on every base link (1 % losses);
+    // the first delay on the 10 ms grid that does not converge is 130 ms (90 and 100 ms before
+    // the damping limit and the plant-reported base wrench, README "The damping limit").
     assert!((100..=200).contains(&margin), "margin {margin} ms");
     // Far beyond the margin it does not converge either. Bounded or diverged is not a
     // property of the loop there: between 150 and 220 ms some delays diverge late (24-44 s)
