@@ -125,6 +125,21 @@ fn table_of_broken_scenarios() {
             &["passivity.f_max_linear"],
         ),
         (
+            "beta_limit = inf",
+            "beta_limit = 1.5",
+            &["passivity.beta_limit", "above 0 and below 1", "1.5"],
+        ),
+        (
+            "beta_limit = inf",
+            "beta_limit = 0.0",
+            &["passivity.beta_limit", "or inf for no limit"],
+        ),
+        (
+            "beta_limit = inf",
+            "beta_limit = \"none\"",
+            &["beta_limit"],
+        ),
+        (
             "application = \"fast_rate\"",
             "application = \"medium_rate\"",
             &["medium_rate"],
