@@ -111,15 +111,15 @@ impl PassivityUnit {
         if self.port.budget_kind() == Budget::Spring {
             sample.stored = self.spring.stored(&position, &orientation);
         }
-        if self.port.enabled() && self.port.beta_limit().is_some() {
-            let mobility = self.mobility.as_mut().ok_or(PassivityError::NoMobility {
+        let mobility = &mut self.mobility;
+        let out = self.port.step_with(&sample, || {
+            let m = mobility.as_mut().ok_or(PassivityError::NoMobility {
                 reason: "and the unit has no robot model",
             })?;
-            sample.mobility = Some(mobility.at(state).ok_or(PassivityError::NoMobility {
+            m.at(state).ok_or(PassivityError::NoMobility {
                 reason: "and H is not positive definite at this state",
-            })?);
-        }
-        let out = self.port.step(&sample)?;
+            })
+        })?;
         if let (Some((_, prev)), Some(now)) = (&mut self.reference, point) {
             *prev = Some(now);
         }

@@ -51,7 +51,8 @@ pub struct PcOutput {
     /// over.
     pub saturated: [bool; 6],
     /// The damping limit `β_max` per dof this period (`c · 2 M_i / T_m`,
-    /// [`crate::damping_limit`]); `+∞` without a limit.
+    /// [`crate::damping_limit`]); `+∞` without a limit or in a period the PC does not act
+    /// (then it is not computed).
     pub beta_max: Vector6<f64>,
 }
 
@@ -112,26 +113,24 @@ impl PortPassivity {
     }
 
     /// One fast tick: PO (eq. 19), the budget, then, if enabled, PC (eqs. 20-21) within the
-    /// sampled damper's limit when one is configured ([`crate::damping_limit`]).
+    /// sampled damper's limit when one is configured ([`crate::damping_limit`]), from the
+    /// sample's `mobility`.
     pub fn step(&mut self, s: &PortSample) -> Result<PcOutput, PassivityError> {
-        // The limit is the PC's: an observer alone needs no mobility.
-        let limit = self.limit.filter(|_| self.enabled);
-        let max = match (limit, &s.mobility) {
-            (None, _) => Vector6::repeat(f64::INFINITY),
-            (Some(c), Some(a)) if a.iter().all(|x| x.is_finite()) => {
-                beta_max(a, self.t_m, c, self.edge)
-            }
-            (Some(_), Some(_)) => {
-                return Err(PassivityError::NoMobility {
-                    reason: "which is not finite",
-                });
-            }
-            (Some(_), None) => {
-                return Err(PassivityError::NoMobility {
-                    reason: "which the sample does not carry",
-                });
-            }
-        };
+        self.step_with(s, || {
+            Err(PassivityError::NoMobility {
+                reason: "which the sample does not carry",
+            })
+        })
+    }
+
+    /// [`Self::step`] where the mobility, if the sample carries none, is asked of `mobility`,
+    /// and only in a period in which the limited PC acts on some dof (the mass matrix is then
+    /// computed only when it is read; the result is the same).
+    pub fn step_with(
+        &mut self,
+        s: &PortSample,
+        mobility: impl FnOnce() -> Result<Matrix6<f64>, PassivityError>,
+    ) -> Result<PcOutput, PassivityError> {
         for (input, v) in [
             ("f_b", &s.f_b),
             ("xdot_b", &s.xdot_b),
@@ -152,11 +151,15 @@ impl PortPassivity {
                 value,
             });
         }
-        // Update a copy so that an overflow on one dof leaves every dof untouched.
+        // Update a copy so that an overflow on one dof, or a missing mobility, leaves every
+        // dof untouched.
         let mut observers = self.observers;
         // B(-1) = H(0): the spring's charge at the start is E(0).
         let mut budget = self.budget.unwrap_or(s.stored.into());
-        let mut out = PcOutput::default();
+        let mut out = PcOutput {
+            beta_max: Vector6::repeat(f64::INFINITY),
+            ..PcOutput::default()
+        };
         for (i, o) in observers.iter_mut().enumerate() {
             let before = o.energy();
             let e = o
@@ -175,22 +178,39 @@ impl PortPassivity {
             };
             budget[i] = out.budget[i];
         }
-        self.observers = observers;
-        self.budget = Some(budget);
         if self.enabled {
-            for (i, c) in self.controllers.iter().enumerate() {
-                let level = match self.budget_kind {
-                    Budget::None => out.e_obs[i],
-                    Budget::Spring => out.budget[i],
+            let level = |i: usize| match self.budget_kind {
+                Budget::None => out.e_obs[i],
+                Budget::Spring => out.budget[i],
+            };
+            let levels = Vector6::from_fn(|i, _| level(i));
+            let pc = |max: &Vector6<f64>, out: &mut PcOutput| {
+                for (i, c) in self.controllers.iter().enumerate() {
+                    let r = c.compute_limited(levels[i], s.xdot_b[i], max[i]);
+                    out.beta[i] = r.beta;
+                    out.f_pc[i] = r.f_pc;
+                    out.active[i] = r.active;
+                    out.saturated[i] = r.saturated;
+                }
+            };
+            pc(&Vector6::repeat(f64::INFINITY), &mut out);
+            // The limit only lowers the force of a dof that acts: nothing to limit otherwise.
+            if let Some(c) = self.limit
+                && out.active.iter().any(|a| *a)
+            {
+                let a = match s.mobility {
+                    Some(a) => a,
+                    None => mobility()?,
                 };
-                let r = c.compute_limited(level, s.xdot_b[i], max[i]);
-                out.beta[i] = r.beta;
-                out.f_pc[i] = r.f_pc;
-                out.active[i] = r.active;
-                out.saturated[i] = r.saturated;
-            }
-            if let (Some(c), Some(a)) = (limit, &s.mobility) {
-                let scale = joint_scale(&out.beta, a, self.t_m, c, self.edge);
+                if !a.iter().all(|x| x.is_finite()) {
+                    return Err(PassivityError::NoMobility {
+                        reason: "which is not finite",
+                    });
+                }
+                let max = beta_max(&a, self.t_m, c, self.edge);
+                pc(&max, &mut out);
+                out.beta_max = max;
+                let scale = joint_scale(&out.beta, &a, self.t_m, c, self.edge);
                 if scale < 1.0 {
                     out.beta *= scale;
                     out.f_pc *= scale;
@@ -200,7 +220,8 @@ impl PortPassivity {
                 }
             }
         }
-        out.beta_max = max;
+        self.observers = observers;
+        self.budget = Some(budget);
         Ok(out)
     }
 
