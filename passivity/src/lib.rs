@@ -21,6 +21,9 @@
 //! [`EnergySampling::Exact`] correlation (force held over the last period × the displacement
 //! over it) books exactly the work a held force did, and an optional [`Budget::Spring`] bounds
 //! what the port may deliver by what the base controller's spring holds ([`spring_budget`]).
+//! The damper of eq. (20) is held to a fraction of its sampled stability edge, `β ≤ c · 2 M / T_m`
+//! with `M` the base's apparent inertia from the mass matrix ([`damping_limit`],
+//! [`BaseMobility`], `beta_limit`); `beta_limit = inf` is eq. (20) as printed.
 //!
 //! # Per-tick use (k = fast tick, n = T_b / T_m)
 //! ```text
