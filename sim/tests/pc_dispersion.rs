@@ -9,8 +9,9 @@
 //! run may diverge or have a PC peak above the actuator range of `pc_robustness.rs`
 //! (200 N, 100 N m); the share converged is printed with its Wilson 95 % interval.
 //!
-//! Ignored in the suite for its length: `cargo test --release -p sim --test pc_dispersion --
-//! --ignored --nocapture`.
+//! Ignored in the suite for its length (103 s in release, several minutes in the dev profile,
+//! on a shared 2-core host): `cargo test --release -p sim --test pc_dispersion -- --ignored
+//! --nocapture`.
 
 use scenario::{ScenarioFile, Setup};
 use sim::Verdict;
