@@ -1,12 +1,13 @@
 //! PO + PC on the 6-dof base port `(F_b, ẋ_b)`, each dof separately (eq. 18), every `T_m`.
 
 use crate::config::PassivityConfig;
+use crate::damping_limit::{beta_max, edge_gain, joint_scale};
 use crate::energy_budget::{Budget, spring_budget};
 use crate::error::PassivityError;
 use crate::passivity_controller::{Deficit, PassivityController};
 use crate::passivity_observer::{EnergySampling, PassivityObserver};
 use crate::pc_application::PcApplication;
-use nalgebra::Vector6;
+use nalgebra::{Matrix6, Vector6};
 
 /// What the port shows in one period `k`. Dof order `[x, y, z, rx, ry, rz]`, world.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -20,9 +21,16 @@ pub struct PortSample {
     pub dx_b: Vector6<f64>,
     /// PC wrench that actually acted on the base during the previous period.
     pub f_pc_applied_prev: Vector6<f64>,
+    /// Base-controller wrench that actually acted on the base during the previous period, as
+    /// the plant reports it (`PlantState::base_applied`); read by `sampling = "exact"` in
+    /// place of the `f_b` of the previous sample. `None`: that one.
+    pub f_b_applied_prev: Option<Vector6<f64>>,
     /// Energy the base controller's spring holds now, `½ K_P Δx_b(k)²` per dof (J), read by
     /// `budget = "spring"` only.
     pub stored: Vector6<f64>,
+    /// The base's mobility with the arm's joints free, `A = (H⁻¹)_bb` now
+    /// ([`crate::BaseMobility`]), read by the damping limit (`beta_limit`) only; required then.
+    pub mobility: Option<Matrix6<f64>>,
 }
 
 /// Result of one [`PortPassivity::step`]. Dof order `[x, y, z, rx, ry, rz]`, world.
@@ -39,8 +47,13 @@ pub struct PcOutput {
     pub f_pc: Vector6<f64>,
     /// The PC requests a non-zero force on this dof.
     pub active: [bool; 6],
-    /// The force cap limited this dof; the remaining deficit is carried over.
+    /// The force cap or the damping limit limited this dof; the remaining deficit is carried
+    /// over.
     pub saturated: [bool; 6],
+    /// The damping limit `β_max` per dof this period (`c · 2 M_i / T_m`,
+    /// [`crate::damping_limit`]); `+∞` without a limit or in a period the PC does not act
+    /// (then it is not computed).
+    pub beta_max: Vector6<f64>,
 }
 
 /// Passivity observer and controller on the base-controller port.
@@ -63,6 +76,12 @@ pub struct PortPassivity {
     controllers: [PassivityController; 6],
     /// `B(k−1)` per dof (spring budget), `None` before the first period (then `B(−1) = H(0)`).
     budget: Option<[f64; 6]>,
+    /// `T_m` (s), for the damping limit.
+    t_m: f64,
+    /// The damping limit's fraction `c`, `None` for eq. (20) as printed.
+    limit: Option<f64>,
+    /// The damper's stability edge `g` for the PC loop's delay ([`edge_gain`]; 2 without).
+    edge: f64,
 }
 
 impl PortPassivity {
@@ -87,11 +106,31 @@ impl PortPassivity {
             observers: [observer; 6],
             controllers,
             budget: None,
+            t_m,
+            limit: config.limit_fraction(),
+            edge: edge_gain(0),
         })
     }
 
-    /// One fast tick: PO (eq. 19), the budget, then, if enabled, PC (eqs. 20-21).
+    /// One fast tick: PO (eq. 19), the budget, then, if enabled, PC (eqs. 20-21) within the
+    /// sampled damper's limit when one is configured ([`crate::damping_limit`]), from the
+    /// sample's `mobility`.
     pub fn step(&mut self, s: &PortSample) -> Result<PcOutput, PassivityError> {
+        self.step_with(s, || {
+            Err(PassivityError::NoMobility {
+                reason: "which the sample does not carry",
+            })
+        })
+    }
+
+    /// [`Self::step`] where the mobility, if the sample carries none, is asked of `mobility`,
+    /// and only in a period in which the limited PC acts on some dof (the mass matrix is then
+    /// computed only when it is read; the result is the same).
+    pub fn step_with(
+        &mut self,
+        s: &PortSample,
+        mobility: impl FnOnce() -> Result<Matrix6<f64>, PassivityError>,
+    ) -> Result<PcOutput, PassivityError> {
         for (input, v) in [
             ("f_b", &s.f_b),
             ("xdot_b", &s.xdot_b),
@@ -103,15 +142,34 @@ impl PortPassivity {
                 return Err(PassivityError::NonFiniteInput { input, dof, value });
             }
         }
-        // Update a copy so that an overflow on one dof leaves every dof untouched.
+        if let Some(f) = &s.f_b_applied_prev
+            && let Some((dof, &value)) = f.iter().enumerate().find(|(_, x)| !x.is_finite())
+        {
+            return Err(PassivityError::NonFiniteInput {
+                input: "f_b_applied_prev",
+                dof,
+                value,
+            });
+        }
+        // Update a copy so that an overflow on one dof, or a missing mobility, leaves every
+        // dof untouched.
         let mut observers = self.observers;
         // B(-1) = H(0): the spring's charge at the start is E(0).
         let mut budget = self.budget.unwrap_or(s.stored.into());
-        let mut out = PcOutput::default();
+        let mut out = PcOutput {
+            beta_max: Vector6::repeat(f64::INFINITY),
+            ..PcOutput::default()
+        };
         for (i, o) in observers.iter_mut().enumerate() {
             let before = o.energy();
             let e = o
-                .update(s.f_b[i], s.xdot_b[i], s.dx_b[i], s.f_pc_applied_prev[i])
+                .update_applied(
+                    s.f_b[i],
+                    s.xdot_b[i],
+                    s.dx_b[i],
+                    s.f_b_applied_prev.map(|f| f[i]),
+                    s.f_pc_applied_prev[i],
+                )
                 .map_err(|e| e.at_dof(i))?;
             out.e_obs[i] = e;
             out.budget[i] = match self.budget_kind {
@@ -120,21 +178,50 @@ impl PortPassivity {
             };
             budget[i] = out.budget[i];
         }
-        self.observers = observers;
-        self.budget = Some(budget);
         if self.enabled {
-            for (i, c) in self.controllers.iter().enumerate() {
-                let level = match self.budget_kind {
-                    Budget::None => out.e_obs[i],
-                    Budget::Spring => out.budget[i],
+            let level = |i: usize| match self.budget_kind {
+                Budget::None => out.e_obs[i],
+                Budget::Spring => out.budget[i],
+            };
+            let levels = Vector6::from_fn(|i, _| level(i));
+            let pc = |max: &Vector6<f64>, out: &mut PcOutput| {
+                for (i, c) in self.controllers.iter().enumerate() {
+                    let r = c.compute_limited(levels[i], s.xdot_b[i], max[i]);
+                    out.beta[i] = r.beta;
+                    out.f_pc[i] = r.f_pc;
+                    out.active[i] = r.active;
+                    out.saturated[i] = r.saturated;
+                }
+            };
+            pc(&Vector6::repeat(f64::INFINITY), &mut out);
+            // The limit only lowers the force of a dof that acts: nothing to limit otherwise.
+            if let Some(c) = self.limit
+                && out.active.iter().any(|a| *a)
+            {
+                let a = match s.mobility {
+                    Some(a) => a,
+                    None => mobility()?,
                 };
-                let r = c.compute(level, s.xdot_b[i]);
-                out.beta[i] = r.beta;
-                out.f_pc[i] = r.f_pc;
-                out.active[i] = r.active;
-                out.saturated[i] = r.saturated;
+                if !a.iter().all(|x| x.is_finite()) {
+                    return Err(PassivityError::NoMobility {
+                        reason: "which is not finite",
+                    });
+                }
+                let max = beta_max(&a, self.t_m, c, self.edge);
+                pc(&max, &mut out);
+                out.beta_max = max;
+                let scale = joint_scale(&out.beta, &a, self.t_m, c, self.edge);
+                if scale < 1.0 {
+                    out.beta *= scale;
+                    out.f_pc *= scale;
+                    for (sat, active) in out.saturated.iter_mut().zip(out.active) {
+                        *sat |= active;
+                    }
+                }
             }
         }
+        self.observers = observers;
+        self.budget = Some(budget);
         Ok(out)
     }
 
@@ -163,6 +250,19 @@ impl PortPassivity {
         self.application
     }
 
+    /// The same port for a PC loop whose force reaches the base `periods` periods after the
+    /// state it was computed from (the configured delays of the state and PC channels): the
+    /// damping limit's edge is then [`edge_gain`]`(periods)` instead of 2.
+    pub fn with_loop_delay(mut self, periods: u32) -> Self {
+        self.edge = edge_gain(periods);
+        self
+    }
+
+    /// The damping limit's fraction `c` ([`crate::damping_limit`]), `None` without a limit.
+    pub fn beta_limit(&self) -> Option<f64> {
+        self.limit
+    }
+
     /// The configured budget.
     pub fn budget_kind(&self) -> Budget {
         self.budget_kind
@@ -187,9 +287,11 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
+    /// Eq. (20) as printed (no limit), so that the hand sequences are the paper's.
     fn cfg() -> PassivityConfig {
         PassivityConfig {
             application: PcApplication::FastRate,
+            beta_limit: f64::INFINITY,
             ..PassivityConfig::default()
         }
     }
@@ -427,6 +529,79 @@ mod tests {
             Err(PassivityError::EnergyOverflow { dof: 5, .. })
         ));
         assert_eq!(p, before);
+    }
+
+    /// A 1 kg body on x, T = 0.1: eq. (20) asks β = 2 for a deficit of 0.2 J at 1 m/s; the limit
+    /// c 2 M / T = 0.5 * 20 = 10 does not bind. A 20x deficit asks β = 40: limited to 10, and
+    /// the rest (what the PC could not dissipate) stays in the observer's account.
+    #[test]
+    fn damping_limit_carries_the_rest_of_the_deficit_over() {
+        let limited = PassivityConfig {
+            beta_limit: 0.5,
+            ..cfg()
+        };
+        let a = Matrix6::identity(); // 1 kg (1 kg m²) on every dof, uncoupled
+        let sample = |f: f64, v: f64, prev: &Vector6<f64>| PortSample {
+            f_b: x_only(f),
+            xdot_b: x_only(v),
+            f_pc_applied_prev: *prev,
+            mobility: Some(a),
+            ..PortSample::default()
+        };
+        let mut p = PortPassivity::new(&limited, 0.1).unwrap();
+        let out = p.step(&sample(2.0, 1.0, &Vector6::zeros())).unwrap();
+        assert_relative_eq!(out.beta[0], 2.0, epsilon = 1e-12);
+        assert!(!out.saturated[0]);
+        assert_relative_eq!(out.beta_max[0], 10.0, epsilon = 1e-12);
+        let mut p = PortPassivity::new(&limited, 0.1).unwrap();
+        let out = p.step(&sample(40.0, 1.0, &Vector6::zeros())).unwrap();
+        assert_relative_eq!(out.e_obs[0], -4.0, epsilon = 1e-12);
+        assert_relative_eq!(out.beta[0], 10.0, epsilon = 1e-12);
+        assert!(out.saturated[0]);
+        // The PC dissipated 10 N at 1 m/s over 0.1 s = 1 J of the 4 J deficit.
+        let out = p.step(&sample(0.0, 1.0, &out.f_pc)).unwrap();
+        assert_relative_eq!(out.e_obs[0], -3.0, epsilon = 1e-12);
+        assert!(out.saturated[0] && out.active[0]);
+        // Without the mobility the limited port refuses to guess, and changes nothing.
+        let mut p = PortPassivity::new(&limited, 0.1).unwrap();
+        let e = step3(&mut p, &x_only(2.0), &x_only(1.0), &Vector6::zeros()).unwrap_err();
+        assert!(matches!(e, PassivityError::NoMobility { .. }));
+        assert_eq!(p.energy(), Vector6::zeros());
+    }
+
+    /// Two coupled dofs asked beyond their own limits at once are scaled together, to the edge
+    /// `T λ_max(A B) = 2c` (no mode reversed at c = 0.5).
+    #[test]
+    fn coupled_dofs_are_scaled_jointly() {
+        let limited = PassivityConfig {
+            beta_limit: 0.5,
+            ..cfg()
+        };
+        let mut h = Matrix6::identity();
+        h[(0, 3)] = 0.5;
+        h[(3, 0)] = 0.5;
+        let a = h.try_inverse().unwrap();
+        let mut p = PortPassivity::new(&limited, 0.1).unwrap();
+        let f = Vector6::new(400.0, 0.0, 0.0, 400.0, 0.0, 0.0);
+        let v = Vector6::new(1.0, 0.0, 0.0, 1.0, 0.0, 0.0);
+        let out = p
+            .step(&PortSample {
+                f_b: f,
+                xdot_b: v,
+                mobility: Some(a),
+                ..PortSample::default()
+            })
+            .unwrap();
+        assert!(out.saturated[0] && out.saturated[3]);
+        assert!(out.beta[0] < out.beta_max[0] && out.beta[3] < out.beta_max[3]);
+        let b = Matrix6::from_diagonal(&out.beta);
+        let step = Matrix6::identity() - a * b * 0.1;
+        let lowest = step
+            .complex_eigenvalues()
+            .iter()
+            .map(|e| e.re)
+            .fold(f64::MAX, f64::min);
+        assert_relative_eq!(lowest, 0.0, epsilon = 1e-9);
     }
 
     #[test]
