@@ -238,7 +238,10 @@ fn a_frozen_bridge_puts_the_robot_into_its_safe_state_until_commands_resume() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+/// A 60 s real-time acceptance run, as `bridge_phase.rs`'s are: not in the suite's time, run by
+/// `.ci/run` with the other `#[ignore]`d tests (`cargo test --all-features -- --ignored`).
 #[test]
+#[ignore = "a 60 s real-time acceptance run; .ci/run runs it (cargo test --all-features -- --ignored)"]
 fn a_5_ms_link_with_prediction_ends_where_the_simulation_ends_and_raw_measurements_end_cleanly() {
     let _machine = machine();
     // The acceptance: the paper scenario, all 60 s, in real time, 5 ms added each way

@@ -73,7 +73,7 @@ enum Outcome {
 // the suite README's `cargo test` runs (under 10 minutes on 2 cores); `.ci/run` runs it as a
 // step of its own: `cargo test --release -p launcher --test bridge_phase -- --ignored`.
 #[test]
-#[ignore = "six 60 s real-time runs (2.5 min); .ci/run runs it on its own"]
+#[ignore = "six 60 s real-time runs (2 min); .ci/run runs it (cargo test --all-features -- --ignored)"]
 fn the_bridge_converges_against_a_robot_at_any_phase_and_with_drift() {
     let root = temp_dir("phase");
     std::fs::create_dir_all(&root).unwrap();

@@ -76,10 +76,11 @@ fn with_the_pc_base_link_delays_of_0_10_and_50_ms_and_1_percent_losses_converge(
     }
 }
 
-/// At 100 ms on every base link the PC with its budget keeps the loop bounded (it converges up
-/// to 90 ms, `sim/tests/delay_margin.rs`); without the PC the same delay diverges.
+/// At 100 ms on every base link the PC with its budget and its damping limit converges (up to
+/// 120 ms, bounded from 130 ms on, `sim/tests/delay_margin.rs`); without the PC the same delay
+/// diverges.
 #[test]
-fn at_100_ms_the_pc_with_its_budget_keeps_the_loop_bounded_and_without_it_the_loop_diverges() {
+fn at_100_ms_the_limited_pc_with_its_budget_converges_and_without_it_the_loop_diverges() {
     let _machine = beside_others();
     let with = std::thread::spawn(|| base_links("pc100", true, 0.100));
     let without = base_links("nopc100", false, 0.100);
@@ -93,7 +94,7 @@ fn at_100_ms_the_pc_with_its_budget_keeps_the_loop_bounded_and_without_it_the_lo
         "PC off, 100 ms: {} stopped {}",
         without["verdict"], without["stopped"]
     );
-    assert_eq!(with["verdict"], "bounded", "{with}");
+    assert_eq!(with["verdict"], "converged", "{with}");
     assert_eq!(without["verdict"], "diverged", "{without}");
 }
 

@@ -134,11 +134,7 @@ fn table_of_broken_scenarios() {
             "beta_limit = 0.0",
             &["passivity.beta_limit", "or inf for no limit"],
         ),
-        (
-            "beta_limit = inf",
-            "beta_limit = \"none\"",
-            &["beta_limit"],
-        ),
+        ("beta_limit = inf", "beta_limit = \"none\"", &["beta_limit"]),
         (
             "application = \"fast_rate\"",
             "application = \"medium_rate\"",

@@ -9,9 +9,9 @@
 //! run may diverge or have a PC peak above the actuator range of `pc_robustness.rs`
 //! (200 N, 100 N m); the share converged is printed with its Wilson 95 % interval.
 //!
-//! Ignored in the suite for its length (103 s in release, several minutes in the dev profile,
-//! on a shared 2-core host): `cargo test --release -p sim --test pc_dispersion -- --ignored
-//! --nocapture`.
+//! Ignored in the suite for its length; `.ci/run` runs it from the suite's build
+//! (`cargo test --all-features --test pc_dispersion -- --ignored --nocapture`), the runs of a
+//! campaign spread over the host's CPUs.
 
 use scenario::{ScenarioFile, Setup};
 use sim::Verdict;
@@ -137,11 +137,38 @@ fn campaign(name: &str, seed: u64) {
     std::fs::create_dir_all(&dir).expect("temp dir");
     let mut rng = Rng(seed);
     let start = std::time::Instant::now();
+    // Drawn in order (the draws are the seed's), run on every CPU: each run is one process's
+    // deterministic simulation, so the results do not depend on which thread ran it.
+    let runs: Vec<(Setup, String)> = (0..RUNS)
+        .map(|i| dispersed(name, &mut rng, &dir, i))
+        .collect();
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut results: Vec<(usize, sim::Summary)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..workers)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut done = vec![];
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some((setup, _)) = runs.get(i) else {
+                            return done;
+                        };
+                        done.push((i, sim::summarize(setup)));
+                    }
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("a run's thread"))
+            .collect()
+    });
+    results.sort_by_key(|(i, _)| *i);
     let (mut converged, mut failures) = (0, Vec::new());
     let (mut f_hi, mut t_hi) = (0.0f64, 0.0f64);
-    for i in 0..RUNS {
-        let (setup, drawn) = dispersed(name, &mut rng, &dir, i);
-        let s = sim::summarize(&setup);
+    for (i, s) in &results {
+        let drawn = &runs[*i].1;
         f_hi = f_hi.max(s.pc.peak_force);
         t_hi = t_hi.max(s.pc.peak_torque);
         if s.verdict == Verdict::Converged {
@@ -160,6 +187,7 @@ fn campaign(name: &str, seed: u64) {
             ));
         }
     }
+    assert_eq!(results.len(), RUNS);
     let (lo, hi) = wilson(converged, RUNS);
     eprintln!(
         "{name} seed {seed}: {converged} of {RUNS} converged ({:.1} %, Wilson 95 % {:.1}-{:.1} %), \
@@ -175,13 +203,13 @@ fn campaign(name: &str, seed: u64) {
 }
 
 #[test]
-#[ignore = "400 runs of 15-60 s; run with --ignored (release: see the module docs)"]
+#[ignore = "200 runs of 15-60 s; .ci/run runs it (cargo test --all-features -- --ignored)"]
 fn paper_passivity_dispersion() {
     campaign("paper_passivity", 31);
 }
 
 #[test]
-#[ignore = "400 runs of 15-60 s; run with --ignored (release: see the module docs)"]
+#[ignore = "200 runs of 15-60 s; .ci/run runs it (cargo test --all-features -- --ignored)"]
 fn tracking_approach_passivity_dispersion() {
     campaign("tracking_approach_passivity", 32);
 }
