@@ -71,7 +71,8 @@ enum Outcome {
 
 // Six 60 s real-time runs, three side by side: about 2.5 minutes of real time, too long for
 // the suite README's `cargo test` runs (under 10 minutes on 2 cores); `.ci/run` runs it as a
-// step of its own: `cargo test --release -p launcher --test bridge_phase -- --ignored`.
+// step of its own with the other acceptance runs, from the suite's build: `cargo test
+// --all-features -- --ignored`.
 #[test]
 #[ignore = "six 60 s real-time runs (2 min); .ci/run runs it (cargo test --all-features -- --ignored)"]
 fn the_bridge_converges_against_a_robot_at_any_phase_and_with_drift() {

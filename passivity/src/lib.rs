@@ -37,6 +37,10 @@
 //! Configuration errors name the field. At run time a non-finite input (or an energy that
 //! would overflow) makes `step` return [`PassivityError`] and leaves the state untouched;
 //! for finite inputs `f_pc` and `β` are always finite.
+//!
+//! It must not know processes, transport or the clock: it is handed each period's state and the
+//! base command it sees (and, for the damping limit, the robot model to evaluate `H` at that
+//! state); the node (`nodes::observer_ports`) and `sim` call it the same way.
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 mod base_mobility;
