@@ -181,12 +181,11 @@ mod tests {
         }
     }
 
-    /// The exact observer books the held wrench times the displacement between two states.
-    #[test]
-    fn exact_sampling_uses_the_displacement_between_states() {
+    /// The observer alone (PC off) with `sampling`, `T_m` = 10 ms, no spring.
+    fn observer(sampling: EnergySampling) -> PassivityUnit {
         let config = PassivityConfig {
             enabled: false,
-            sampling: EnergySampling::Exact,
+            sampling,
             ..PassivityConfig::default()
         };
         let spring = BaseSpring {
@@ -194,7 +193,13 @@ mod tests {
             position: Vector3::zeros(),
             orientation: UnitQuaternion::identity(),
         };
-        let mut unit = PassivityUnit::new(PortPassivity::new(&config, 0.01).unwrap(), spring);
+        PassivityUnit::new(PortPassivity::new(&config, 0.01).unwrap(), spring)
+    }
+
+    /// The exact observer books the held wrench times the displacement between two states.
+    #[test]
+    fn exact_sampling_uses_the_displacement_between_states() {
+        let mut unit = observer(EnergySampling::Exact);
         let base = BaseCommand {
             f_b: [3.0, 0.0, 0.0, 0.0, 0.0, 2.0],
             ..BaseCommand::default()
@@ -220,17 +225,7 @@ mod tests {
     /// 3 N it received (which would be a phantom 2 mJ of energy delivered).
     #[test]
     fn exact_sampling_books_the_base_wrench_the_plant_held() {
-        let config = PassivityConfig {
-            enabled: false,
-            sampling: EnergySampling::Exact,
-            ..PassivityConfig::default()
-        };
-        let spring = BaseSpring {
-            kp: [0.0; 6],
-            position: Vector3::zeros(),
-            orientation: UnitQuaternion::identity(),
-        };
-        let mut unit = PassivityUnit::new(PortPassivity::new(&config, 0.01).unwrap(), spring);
+        let mut unit = observer(EnergySampling::Exact);
         let q = UnitQuaternion::identity();
         let new = BaseCommand {
             f_b: [3.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -245,11 +240,7 @@ mod tests {
         let out = unit.step(&s1, &new).unwrap();
         assert!((out.e_obs[0] + 1e-3).abs() < 1e-15, "{:?}", out.e_obs);
         // The paper's sampling books the command it received, as eq. (19) is printed.
-        let paper = PassivityConfig {
-            sampling: EnergySampling::Paper,
-            ..config
-        };
-        let mut unit = PassivityUnit::new(PortPassivity::new(&paper, 0.01).unwrap(), spring);
+        let mut unit = observer(EnergySampling::Paper);
         let moving = |tick, t| PlantState {
             base_vel: [0.1, 0.0, 0.0],
             base_applied: [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
