@@ -27,6 +27,10 @@ pub struct ScenarioFile {
     /// list `lwr_link_4`, whose Table I inertia is such (README, "Scenario files").
     #[serde(default)]
     pub accept_nonphysical_inertia: Vec<String>,
+    /// `[[model.link]]`: mass, centre of mass and inertia of bodies set on top of the URDF's
+    /// (`crate::ModelOverrides`); none by default.
+    #[serde(default, skip_serializing_if = "crate::ModelOverrides::is_empty")]
+    pub model: crate::ModelOverrides,
     /// Simulated time (s).
     pub duration_s: f64,
     /// Arm controller and passivity observer period `T_m` (s); also the plant's step.

@@ -86,7 +86,9 @@ impl Setup {
     /// the set-points and the controllers made from them.
     pub fn new(file: ScenarioFile, path: &Path) -> Result<Setup, ScenarioError> {
         let checked = validate(&file).map_err(|e| e.in_file(path))?;
-        let model = load_robot(&file, path)?;
+        let mut model = load_robot(&file, path)?;
+        crate::model_overrides::apply(&file.model, &mut model, &file.accept_nonphysical_inertia)
+            .map_err(|e| e.in_file(path))?;
         let initial = initial_state(&model, &file.initial);
         let desired = desired_poses(&model, &initial, &file.initial);
         let arm_gains = arm_gains(&file.arm, &model, &initial.cfg).map_err(|e| {
