@@ -4,7 +4,9 @@
 //! * `launcher sim SCENARIO [--out DIR]`: the deterministic multi-rate simulation in one process.
 //! * `launcher report DIR`: redraws the figures of a recording.
 //! * `launcher sweep SCENARIO`: a stability map over `T_b` and the base damping or a delay.
+//! * `launcher campaign run|show|merge|report|slurm`: Monte Carlo campaigns.
 
+mod campaign_command;
 mod out_dir;
 mod provenance;
 mod report_command;
@@ -58,6 +60,9 @@ enum Command {
     /// Stability map: verdict and worst settled error over T_b and a second parameter, PC off and
     /// on (at most 4096 cells per map; Ctrl-C writes what is done).
     Sweep(sweep_command::SweepArgs),
+    /// Monte Carlo campaigns: show a run's scenario, run (sharded, resumable), merge, report,
+    /// Slurm job arrays.
+    Campaign(campaign_command::CampaignArgs),
     /// Run one node on this computer, over the Zenoh link to the plant's host (README,
     /// "Several hosts"): `launcher node base_ctrl SCENARIO --connect tcp/ADDR:PORT`.
     #[cfg(feature = "zenoh")]
@@ -102,6 +107,7 @@ fn run(command: Command) -> Result<ExitCode> {
             run_command::run(&args.options())
         }
         Command::Sweep(args) => sweep_command::sweep(&args),
+        Command::Campaign(args) => campaign_command::campaign(&args),
         Command::Report { dir } => report_command::run(&dir),
         #[cfg(feature = "zenoh")]
         Command::Node(args) => nodes::remote_node::remote_node(&args).map(|()| ExitCode::SUCCESS),
