@@ -7,6 +7,7 @@
 //! * [`render_tracking_titled`] adds `fig_tracking.png`, reference against actual, when a
 //!   reference moves (the tracking case).
 //! * [`render_sweep`] draws a [`SweepGrid`] as a verdict / final-error heat map.
+//! * [`render_histogram`], [`render_scatter`], [`render_binned_shares`]: a campaign's figures.
 //!
 //! Text uses an embedded font (Noto Sans), so no system font library is needed.
 //!
@@ -15,6 +16,7 @@
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+mod campaign_figures;
 mod colormap;
 mod csv_reader;
 mod decimate;
@@ -30,6 +32,10 @@ mod ticked_range;
 mod time_panel;
 mod tracking_figure;
 
+pub use campaign_figures::{
+    BinnedShare, CAMPAIGN_FIGURE_SIZE, DotClass, RunDot, render_binned_shares, render_histogram,
+    render_scatter,
+};
 pub use csv_reader::read_columns;
 pub use error::ReportError;
 pub use run_figures::{
