@@ -209,19 +209,28 @@ mod tests {
             name: "no_such".into(),
             ..Default::default()
         });
-        assert!(m.contains("`model.link[0].name`: the robot has no link `no_such`"), "{m}");
+        assert!(
+            m.contains("`model.link[0].name`: the robot has no link `no_such`"),
+            "{m}"
+        );
         let m = e(LinkOverride {
             name: base.clone(),
             mass_kg: Some(-1.0),
             ..Default::default()
         });
-        assert!(m.contains("`model.link[0].mass_kg`: must be finite and > 0"), "{m}");
+        assert!(
+            m.contains("`model.link[0].mass_kg`: must be finite and > 0"),
+            "{m}"
+        );
         let m = e(LinkOverride {
             name: base,
             inertia_kgm2: Some([10.0, 1.0, 1.0, 0.0, 0.0, 0.0]),
             ..Default::default()
         });
-        assert!(m.contains("`model.link[0].inertia_kgm2`: violates the triangle"), "{m}");
+        assert!(
+            m.contains("`model.link[0].inertia_kgm2`: violates the triangle"),
+            "{m}"
+        );
         assert!(m.contains("paper_passivity.toml"), "{m}");
     }
 }

@@ -1,10 +1,163 @@
-//! `launcher campaign slurm` (to be written).
-use anyhow::Result;
-use std::process::ExitCode;
+//! `launcher campaign slurm FILE --tasks M`: a Slurm job array of M tasks, task K running shard
+//! K/M (`campaign run --shard K/M`), and a merge job (`campaign merge`, then `campaign report`)
+//! that starts after every task ended well (`--dependency=afterok`). The scripts name the
+//! launcher, the campaign and the output folder by absolute path: on a cluster all three must
+//! be on a file system every node sees (docs/campaigns.md, "On a cluster").
+
+use anyhow::{Context, Result, bail};
+use runtime::usage::UsageError;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
 #[derive(Clone, Debug, clap::Args)]
 pub struct SlurmArgs {
-    pub file: std::path::PathBuf,
+    pub file: PathBuf,
+    /// Array tasks (shards).
+    #[arg(long)]
+    pub tasks: u64,
+    /// Output folder (results, scripts, Slurm logs); default out/campaign-<name>.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Threads per task (`--cpus-per-task` and `campaign run --jobs`).
+    #[arg(long, default_value_t = 1)]
+    pub cpus_per_task: u32,
+    /// Slurm partition; default the cluster's.
+    #[arg(long)]
+    pub partition: Option<String>,
+    /// Time limit per task (sbatch `--time`, e.g. 02:00:00); default the partition's.
+    #[arg(long)]
+    pub time: Option<String>,
+    /// The launcher the tasks run; default this one.
+    #[arg(long)]
+    pub launcher: Option<PathBuf>,
+    /// Submit the array and the merge job (`sbatch`), printing their job ids.
+    #[arg(long)]
+    pub submit: bool,
 }
-pub(super) fn slurm(_a: &SlurmArgs) -> Result<ExitCode> {
-    anyhow::bail!("campaign slurm: not written yet")
+
+fn absolute(p: &Path) -> Result<PathBuf> {
+    std::fs::canonicalize(p).with_context(|| format!("{}: cannot resolve", p.display()))
+}
+
+/// A path as one shell word.
+fn quote(p: &Path) -> String {
+    format!("'{}'", p.display().to_string().replace('\'', r"'\''"))
+}
+
+pub(super) fn slurm(a: &SlurmArgs) -> Result<ExitCode> {
+    let c = super::load(&a.file)?;
+    if a.tasks == 0 || a.tasks > c.file.runs {
+        bail!(UsageError(format!(
+            "--tasks {}: between 1 and the campaign's {} runs",
+            a.tasks, c.file.runs
+        )));
+    }
+    if a.cpus_per_task == 0 {
+        bail!(UsageError("--cpus-per-task 0: at least 1".into()));
+    }
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("campaign-{}", c.file.name)));
+    std::fs::create_dir_all(&out)
+        .with_context(|| format!("--out {}: cannot create the folder", out.display()))?;
+    let out = absolute(&out)?;
+    let file = absolute(&a.file)?;
+    let launcher = match &a.launcher {
+        Some(l) => absolute(l)?,
+        None => std::env::current_exe().context("finding this launcher")?,
+    };
+    let mut common = String::new();
+    if let Some(p) = &a.partition {
+        common += &format!("#SBATCH --partition={p}\n");
+    }
+    if let Some(t) = &a.time {
+        common += &format!("#SBATCH --time={t}\n");
+    }
+    let array = format!(
+        "#!/bin/bash\n\
+         # Campaign `{name}`: {runs} runs as {m} array tasks, task K runs shard K/{m}.\n\
+         # Written by `launcher campaign slurm`; a task killed or requeued resumes its shard.\n\
+         #SBATCH --job-name=campaign-{name}\n\
+         #SBATCH --array=0-{last}\n\
+         #SBATCH --cpus-per-task={cpus}\n\
+         #SBATCH --output={out_dir}/slurm-%A_%a.out\n\
+         {common}\
+         set -euo pipefail\n\
+         exec {launcher} campaign run {file} --shard \"${{SLURM_ARRAY_TASK_ID}}/{m}\" --jobs {cpus} --out {outq}\n",
+        name = c.file.name,
+        runs = c.file.runs,
+        m = a.tasks,
+        last = a.tasks - 1,
+        cpus = a.cpus_per_task,
+        out_dir = out.display(),
+        launcher = quote(&launcher),
+        file = quote(&file),
+        outq = quote(&out),
+    );
+    let merge = format!(
+        "#!/bin/bash\n\
+         # Campaign `{name}`: joins the {m} shards' results (after the whole array ended well),\n\
+         # then writes the report. Written by `launcher campaign slurm`.\n\
+         #SBATCH --job-name=campaign-{name}-merge\n\
+         #SBATCH --cpus-per-task=1\n\
+         #SBATCH --output={out_dir}/slurm-merge-%j.out\n\
+         {common}\
+         set -euo pipefail\n\
+         {launcher} campaign merge {outq} --force\n\
+         {launcher} campaign report {outq} --campaign {file} > /dev/null\n",
+        name = c.file.name,
+        m = a.tasks,
+        out_dir = out.display(),
+        launcher = quote(&launcher),
+        file = quote(&file),
+        outq = quote(&out),
+    );
+    let array_path = out.join("campaign.sbatch");
+    let merge_path = out.join("merge.sbatch");
+    for (p, text) in [(&array_path, &array), (&merge_path, &merge)] {
+        std::fs::write(p, text).with_context(|| format!("{}: cannot write", p.display()))?;
+    }
+    println!("{}\n{}", array_path.display(), merge_path.display());
+    if !a.submit {
+        eprintln!(
+            "launcher: submit with: id=$(sbatch --parsable {}) && sbatch --dependency=afterok:${{id%%;*}} {}",
+            array_path.display(),
+            merge_path.display()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let array_id = sbatch(&[], &array_path)?;
+    let merge_id = sbatch(&[format!("--dependency=afterok:{array_id}")], &merge_path)?;
+    println!("array job {array_id}\nmerge job {merge_id}");
+    eprintln!(
+        "launcher: submitted array job {array_id} ({} tasks) and merge job {merge_id}; results in {}",
+        a.tasks,
+        out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `sbatch --parsable [args] script`: the job id (without a `;cluster` suffix).
+fn sbatch(args: &[String], script: &Path) -> Result<String> {
+    let o = Command::new("sbatch")
+        .arg("--parsable")
+        .args(args)
+        .arg(script)
+        .output()
+        .context("running sbatch (is Slurm installed and on PATH?)")?;
+    if !o.status.success() {
+        bail!(
+            "sbatch {}: {}{}",
+            script.display(),
+            o.status,
+            String::from_utf8_lossy(&o.stderr).trim()
+        );
+    }
+    let id = String::from_utf8_lossy(&o.stdout);
+    let id = id.trim().split(';').next().unwrap_or("").to_string();
+    if id.is_empty() {
+        bail!("sbatch {}: printed no job id", script.display());
+    }
+    Ok(id)
 }
