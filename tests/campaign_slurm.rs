@@ -66,10 +66,15 @@ impl Cluster {
 impl Drop for Cluster {
     fn drop(&mut self) {
         if self.slurm_started {
+            // The pids first: the daemons remove their pid files as they exit.
+            let pids: Vec<i32> = ["slurmctld.pid", "slurmd.pid"]
+                .iter()
+                .filter_map(|f| read_pid(&self.dir.join(f)))
+                .collect();
             let _ = self.tool("scontrol").arg("shutdown").output();
-            // Both daemons end after `scontrol shutdown`; wait for their pid files' processes.
-            for pidf in ["slurmctld.pid", "slurmd.pid"] {
-                if let Some(pid) = read_pid(&self.dir.join(pidf)) {
+            // Both daemons end after `scontrol shutdown`; wait for them, then make sure.
+            for pid in pids {
+                {
                     let t = Instant::now();
                     // SAFETY: signal 0 only probes whether our daemon still runs.
                     while unsafe { libc::kill(pid, 0) } == 0 && t.elapsed() < Duration::from_secs(10) {
@@ -77,14 +82,32 @@ impl Drop for Cluster {
                     }
                     // SAFETY: the daemon this test started, by its pid.
                     unsafe { libc::kill(pid, libc::SIGKILL) };
+                    wait_gone(pid);
                 }
             }
         }
         if let Some(pid) = self.munged_pid {
             // SAFETY: the munged this test started, by its pid.
             unsafe { libc::kill(pid, libc::SIGTERM) };
+            wait_gone(pid);
         }
-        let _ = std::fs::remove_dir_all(&self.dir);
+        // The daemons write their state and seed files as they exit: removed after that.
+        for _ in 0..20 {
+            let _ = std::fs::remove_dir_all(&self.dir);
+            if !self.dir.exists() {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(250));
+        }
+    }
+}
+
+/// Waits (at most 10 s) until process `pid` is gone.
+fn wait_gone(pid: i32) {
+    let t = Instant::now();
+    // SAFETY: signal 0 only probes whether the process still exists.
+    while unsafe { libc::kill(pid, 0) } == 0 && t.elapsed() < Duration::from_secs(10) {
+        std::thread::sleep(Duration::from_millis(50));
     }
 }
 
