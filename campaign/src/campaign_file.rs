@@ -40,6 +40,10 @@ pub struct CampaignFile {
     /// Redraws of a run whose drawn inertia no rigid body has, before the campaign is refused.
     #[serde(default = "default_max_redraws")]
     pub max_redraws: u32,
+    /// Values set in every run, before the draws: `set = { "passivity.enabled" = false }`
+    /// (any scenario key, of the type it has there).
+    #[serde(default)]
+    pub set: toml::Table,
     #[serde(default)]
     pub disperse: Vec<Dispersion>,
 }
@@ -127,12 +131,32 @@ impl Campaign {
             let key = format!("disperse[{k}].key");
             keys.push(model_key(&d.key, &mut base_file, &base).map_err(|r| bad(&key, r))?);
         }
-        let base_value = toml::Value::try_from(&base_file).map_err(|e| {
+        let mut base_value = toml::Value::try_from(&base_file).map_err(|e| {
             bad(
                 "scenario",
                 format!("the scenario cannot be written back as TOML: {e}"),
             )
         })?;
+        for (key, value) in &file.set {
+            let field = format!("set.\"{key}\"");
+            let p = KeyPath::parse(key)
+                .ok_or_else(|| bad(&field, format!("`{key}` is not a key of the form a.b[2].c")))?;
+            let target = p
+                .get_mut(&mut base_value)
+                .ok_or_else(|| bad(&field, format!("`{key}`: the scenario has no such key (or it is not set there)")))?;
+            let same = std::mem::discriminant(target) == std::mem::discriminant(value)
+                || (number(target).is_some() && number(value).is_some());
+            if !same {
+                return Err(bad(
+                    &field,
+                    format!("`{key}` is a {} in the scenario, not a {}", target.type_str(), value.type_str()),
+                ));
+            }
+            *target = match (&*target, value) {
+                (toml::Value::Float(_), toml::Value::Integer(n)) => toml::Value::Float(*n as f64),
+                _ => value.clone(),
+            };
+        }
         for (k, (d, resolved_key)) in file.disperse.iter().zip(keys).enumerate() {
             let field = |f: &str| format!("disperse[{k}].{f}");
             let dist = Distribution::from_fields(&d.fields())

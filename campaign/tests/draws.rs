@@ -258,3 +258,21 @@ fn bad_dispersions_name_the_file_the_key_and_why() {
     let e = refused("runs", "runs_extra = 1");
     assert!(e.contains("runs_extra"), "{e}");
 }
+
+#[test]
+fn set_values_apply_to_every_run_and_bad_ones_are_named() {
+    let p = write(
+        "set",
+        &format!("set = {{ \"passivity.enabled\" = false, \"arm.kp[0]\" = 150 }}\n{DISPERSE}"),
+    );
+    let c = Campaign::load(&p).expect("valid");
+    for i in [0, 7] {
+        let r = c.run_scenario(i).expect("run");
+        assert!(!r.file.passivity.enabled);
+        assert_eq!(r.file.arm.kp[0], 150.0);
+    }
+    let e = refused("set-bad", "set = { \"passivity.enabled\" = 1.0 }\n");
+    assert!(e.contains("`set.\"passivity.enabled\"`: `passivity.enabled` is a boolean in the scenario, not a float"), "{e}");
+    let e = refused("set-none", "set = { \"passivity.nope\" = 1.0 }\n");
+    assert!(e.contains("the scenario has no such key"), "{e}");
+}

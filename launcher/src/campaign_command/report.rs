@@ -59,7 +59,28 @@ fn load(dir: &Path) -> Result<(Header, Vec<Row>)> {
             dir.display()
         )));
     }
-    Ok(campaign::results_file::merge(&shards)?)
+    if let Ok(merged) = campaign::results_file::merge(&shards) {
+        return Ok(merged);
+    }
+    // Not every shard whole (a campaign under way, or a subsample run as one shard): the rows
+    // there are, reported as partial.
+    let mut header: Option<Header> = None;
+    let mut rows = Vec::new();
+    for p in &shards {
+        let c = campaign::results_file::read(p)?;
+        let common = Header {
+            shard: None,
+            ..c.header
+        };
+        if header.as_ref().is_some_and(|h| *h != common) {
+            bail!("{}: another campaign than {}", p.display(), shards[0].display());
+        }
+        header = Some(common);
+        rows.extend(c.rows);
+    }
+    rows.sort_by_key(|r| r.run);
+    let header = header.ok_or_else(|| anyhow::anyhow!("{}: no shard files", dir.display()))?;
+    Ok((header, rows))
 }
 
 pub(super) fn report(dir: &Path, campaign_path: Option<&Path>) -> Result<ExitCode> {
