@@ -56,7 +56,10 @@ impl Cluster {
         for f in ["log/slurmctld.log", "log/slurmd.log", "munged.log"] {
             if let Ok(t) = std::fs::read_to_string(self.dir.join(f)) {
                 let lines: Vec<&str> = t.lines().collect();
-                s += &format!("--- {f}:\n{}\n", lines[lines.len().saturating_sub(8)..].join("\n"));
+                s += &format!(
+                    "--- {f}:\n{}\n",
+                    lines[lines.len().saturating_sub(8)..].join("\n")
+                );
             }
         }
         s
@@ -77,7 +80,9 @@ impl Drop for Cluster {
                 {
                     let t = Instant::now();
                     // SAFETY: signal 0 only probes whether our daemon still runs.
-                    while unsafe { libc::kill(pid, 0) } == 0 && t.elapsed() < Duration::from_secs(10) {
+                    while unsafe { libc::kill(pid, 0) } == 0
+                        && t.elapsed() < Duration::from_secs(10)
+                    {
                         std::thread::sleep(Duration::from_millis(100));
                     }
                     // SAFETY: the daemon this test started, by its pid.
@@ -117,7 +122,14 @@ fn read_pid(p: &Path) -> Option<i32> {
 
 /// Starts munged and the two Slurm daemons; `Err(why)` when they cannot start here.
 fn start() -> Result<Cluster, String> {
-    for t in ["munged", "slurmctld", "slurmd", "sbatch", "scontrol", "sinfo"] {
+    for t in [
+        "munged",
+        "slurmctld",
+        "slurmd",
+        "sbatch",
+        "scontrol",
+        "sinfo",
+    ] {
         if which(t).is_none() {
             return Err(format!(
                 "`{t}` not found (apt-get install -y slurm-wlm munge)"
@@ -130,7 +142,10 @@ fn start() -> Result<Cluster, String> {
     }
     let key = Path::new("/etc/munge/munge.key");
     if !key.exists() {
-        return Err(format!("{} missing (the munge package makes it)", key.display()));
+        return Err(format!(
+            "{} missing (the munge package makes it)",
+            key.display()
+        ));
     }
     let dir = std::env::temp_dir().join(format!("campaign-slurm-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -147,13 +162,22 @@ fn start() -> Result<Cluster, String> {
     let o = Command::new(which("munged").expect("checked"))
         .arg("--force")
         .arg(format!("--socket={}", socket.display()))
-        .arg(format!("--pid-file={}", dir.join("munge/munged.pid").display()))
+        .arg(format!(
+            "--pid-file={}",
+            dir.join("munge/munged.pid").display()
+        ))
         .arg(format!("--log-file={}", dir.join("munged.log").display()))
-        .arg(format!("--seed-file={}", dir.join("munge/munged.seed").display()))
+        .arg(format!(
+            "--seed-file={}",
+            dir.join("munge/munged.seed").display()
+        ))
         .output()
         .map_err(|e| format!("munged: {e}"))?;
     if !o.status.success() {
-        return Err(format!("munged did not start: {}", String::from_utf8_lossy(&o.stderr).trim()));
+        return Err(format!(
+            "munged did not start: {}",
+            String::from_utf8_lossy(&o.stderr).trim()
+        ));
     }
     c.munged_pid = read_pid(&dir.join("munge/munged.pid"));
     let host = Command::new("hostname")
@@ -167,7 +191,11 @@ fn start() -> Result<Cluster, String> {
         .and_then(|t| {
             t.lines()
                 .find(|l| l.starts_with("MemTotal:"))
-                .and_then(|l| l.split_whitespace().nth(1).and_then(|k| k.parse::<u64>().ok()))
+                .and_then(|l| {
+                    l.split_whitespace()
+                        .nth(1)
+                        .and_then(|k| k.parse::<u64>().ok())
+                })
         })
         .map_or(1024, |kb| kb / 1024 * 9 / 10);
     let d = dir.display();
@@ -249,7 +277,10 @@ dist = "uniform"
 low = 0.0
 high = 0.01
 "#,
-        repo().join("scenarios/paper_passivity.toml").display().to_string()
+        repo()
+            .join("scenarios/paper_passivity.toml")
+            .display()
+            .to_string()
     );
     std::fs::write(&p, text).expect("write campaign");
     p
@@ -315,11 +346,25 @@ fn slurm_array_of_4_and_its_merge_job_equal_a_local_run() {
         .expect("out")
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "out"))
-        .map(|p| format!("{}: {}", p.display(), std::fs::read_to_string(&p).unwrap_or_default()))
+        .map(|p| {
+            format!(
+                "{}: {}",
+                p.display(),
+                std::fs::read_to_string(&p).unwrap_or_default()
+            )
+        })
         .collect();
-    assert_eq!(state, "COMPLETED", "merge job: {state}\n{}", logs.join("\n"));
+    assert_eq!(
+        state,
+        "COMPLETED",
+        "merge job: {state}\n{}",
+        logs.join("\n")
+    );
     for k in 0..4 {
-        assert!(out.join(format!("results-{k}-of-4.jsonl")).exists(), "shard {k}");
+        assert!(
+            out.join(format!("results-{k}-of-4.jsonl")).exists(),
+            "shard {k}"
+        );
     }
     assert!(out.join("report.md").exists(), "the merge job's report");
     let merged = rows(&out.join("results.jsonl"));
@@ -336,6 +381,9 @@ fn slurm_array_of_4_and_its_merge_job_equal_a_local_run() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(merged.len(), 8);
     assert_eq!(merged, rows(&local.join("results.jsonl")));
-    eprintln!("slurm: array of 4 and merge job {merge_id} completed in {:.0} s; merged = local", t.elapsed().as_secs_f64());
+    eprintln!(
+        "slurm: array of 4 and merge job {merge_id} completed in {:.0} s; merged = local",
+        t.elapsed().as_secs_f64()
+    );
     drop(cluster);
 }

@@ -56,12 +56,16 @@ fn main() {
     println!(
         "bare plant integration: {:.3} s (min of 3: {:?})",
         min(&bare),
-        bare.iter().map(|x| (x * 1e3).round() / 1e3).collect::<Vec<_>>()
+        bare.iter()
+            .map(|x| (x * 1e3).round() / 1e3)
+            .collect::<Vec<_>>()
     );
     println!(
         "run without recording:  {:.3} s (min of 3: {:?})",
         min(&run),
-        run.iter().map(|x| (x * 1e3).round() / 1e3).collect::<Vec<_>>()
+        run.iter()
+            .map(|x| (x * 1e3).round() / 1e3)
+            .collect::<Vec<_>>()
     );
     println!("run / bare integration: {:.3}", min(&run) / min(&bare));
 
@@ -80,7 +84,10 @@ fn main() {
             }
         });
         let rate = runs as f64 / t.elapsed().as_secs_f64();
-        println!("{threads} thread(s): {runs} runs in {:.2} s, {rate:.3} runs/s", t.elapsed().as_secs_f64());
+        println!(
+            "{threads} thread(s): {runs} runs in {:.2} s, {rate:.3} runs/s",
+            t.elapsed().as_secs_f64()
+        );
         rates.push(rate);
     }
     println!("2 threads / 1 thread: {:.3}", rates[1] / rates[0]);

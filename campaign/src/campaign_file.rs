@@ -141,15 +141,22 @@ impl Campaign {
             let field = format!("set.\"{key}\"");
             let p = KeyPath::parse(key)
                 .ok_or_else(|| bad(&field, format!("`{key}` is not a key of the form a.b[2].c")))?;
-            let target = p
-                .get_mut(&mut base_value)
-                .ok_or_else(|| bad(&field, format!("`{key}`: the scenario has no such key (or it is not set there)")))?;
+            let target = p.get_mut(&mut base_value).ok_or_else(|| {
+                bad(
+                    &field,
+                    format!("`{key}`: the scenario has no such key (or it is not set there)"),
+                )
+            })?;
             let same = std::mem::discriminant(target) == std::mem::discriminant(value)
                 || (number(target).is_some() && number(value).is_some());
             if !same {
                 return Err(bad(
                     &field,
-                    format!("`{key}` is a {} in the scenario, not a {}", target.type_str(), value.type_str()),
+                    format!(
+                        "`{key}` is a {} in the scenario, not a {}",
+                        target.type_str(),
+                        value.type_str()
+                    ),
                 ));
             }
             *target = match (&*target, value) {

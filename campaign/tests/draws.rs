@@ -138,7 +138,7 @@ low = 100.0
 high = 200.0
 "#,
     );
-    let e = Campaign::load(&p).err().expect("refused").to_string();
+    let e = Campaign::load(&p).expect_err("refused").to_string();
     assert!(
         e.contains("c.toml: `max_redraws`: run 0: 4 draws in a row"),
         "{e}"

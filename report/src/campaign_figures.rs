@@ -55,7 +55,11 @@ fn span(values: impl Iterator<Item = f64>) -> (f64, f64) {
     if lo > hi {
         return (0.0, 1.0);
     }
-    let pad = if hi > lo { 0.04 * (hi - lo) } else { 0.5 * lo.abs().max(1e-12) };
+    let pad = if hi > lo {
+        0.04 * (hi - lo)
+    } else {
+        0.5 * lo.abs().max(1e-12)
+    };
     (lo - pad, hi + pad)
 }
 
@@ -71,7 +75,13 @@ pub fn render_histogram(
     histogram(backend, title, x_label, values, bins.max(1)).map_err(draw_err(path))
 }
 
-fn histogram(b: PngBackend<'_>, title: &str, x_label: &str, values: &[f64], bins: usize) -> DrawResult {
+fn histogram(
+    b: PngBackend<'_>,
+    title: &str,
+    x_label: &str,
+    values: &[f64],
+    bins: usize,
+) -> DrawResult {
     let root = b.into_drawing_area();
     root.fill(&WHITE)?;
     let (lo, hi) = span(values.iter().copied());
@@ -95,7 +105,10 @@ fn histogram(b: PngBackend<'_>, title: &str, x_label: &str, values: &[f64], bins
         .draw()?;
     chart.draw_series(counts.iter().enumerate().map(|(k, &n)| {
         let x0 = lo + k as f64 * w;
-        Rectangle::new([(x0, 0.0), (x0 + w, n as f64)], RGBColor(70, 110, 180).filled())
+        Rectangle::new(
+            [(x0, 0.0), (x0 + w, n as f64)],
+            RGBColor(70, 110, 180).filled(),
+        )
     }))?;
     root.present()?;
     Ok(())
@@ -113,7 +126,13 @@ pub fn render_scatter(
     scatter(backend, title, x_label, y_label, dots).map_err(draw_err(path))
 }
 
-fn scatter(b: PngBackend<'_>, title: &str, x_label: &str, y_label: &str, dots: &[RunDot]) -> DrawResult {
+fn scatter(
+    b: PngBackend<'_>,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    dots: &[RunDot],
+) -> DrawResult {
     let root = b.into_drawing_area();
     root.fill(&WHITE)?;
     let (x0, x1) = span(dots.iter().map(|d| d.x));
@@ -196,9 +215,12 @@ fn binned(b: PngBackend<'_>, title: &str, share_label: &str, panels: &[BinnedSha
             .x_labels(4)
             .label_style((FAMILY, 12))
             .draw()?;
-        chart.draw_series(p.bins.iter().filter(|b| b.3 > 0).map(|b| {
-            Rectangle::new([(b.0, 0.0), (b.1, b.2)], RGBColor(70, 110, 180).filled())
-        }))?;
+        chart.draw_series(
+            p.bins
+                .iter()
+                .filter(|b| b.3 > 0)
+                .map(|b| Rectangle::new([(b.0, 0.0), (b.1, b.2)], RGBColor(70, 110, 180).filled())),
+        )?;
     }
     root.present()?;
     Ok(())

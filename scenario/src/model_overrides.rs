@@ -204,7 +204,7 @@ mod tests {
     fn bad_entries_name_the_key_and_why() {
         let s = Setup::load(paper()).unwrap();
         let base = s.model().bodies[0].name.clone();
-        let e = |l: LinkOverride| with(l).err().expect("refused").to_string();
+        let e = |l: LinkOverride| with(l).expect_err("refused").to_string();
         let m = e(LinkOverride {
             name: "no_such".into(),
             ..Default::default()

@@ -34,7 +34,9 @@ const OUTCOMES: [Outcome; 12] = [
     ("ee_peak_pos_m", "m", |r| r.ee_peak_pos_m),
     ("pc_peak_force_n", "N", |r| r.pc_peak_force_n),
     ("pc_peak_torque_nm", "N m", |r| r.pc_peak_torque_nm),
-    ("pc_periods_active", "periods", |r| Some(r.pc_periods_active as f64)),
+    ("pc_periods_active", "periods", |r| {
+        Some(r.pc_periods_active as f64)
+    }),
     ("energy_min_j", "J", |r| r.energy_min_j),
     ("wall_s", "s", |r| Some(r.wall_s)),
 ];
@@ -73,7 +75,11 @@ fn load(dir: &Path) -> Result<(Header, Vec<Row>)> {
             ..c.header
         };
         if header.as_ref().is_some_and(|h| *h != common) {
-            bail!("{}: another campaign than {}", p.display(), shards[0].display());
+            bail!(
+                "{}: another campaign than {}",
+                p.display(),
+                shards[0].display()
+            );
         }
         header = Some(common);
         rows.extend(c.rows);
@@ -131,18 +137,26 @@ pub(super) fn report(dir: &Path, campaign_path: Option<&Path>) -> Result<ExitCod
         "figures": figures,
     });
     let md_path = dir.join("report.md");
-    std::fs::write(&md_path, &md).with_context(|| format!("{}: cannot write", md_path.display()))?;
+    std::fs::write(&md_path, &md)
+        .with_context(|| format!("{}: cannot write", md_path.display()))?;
     let json_path = dir.join("report.json");
     std::fs::write(&json_path, serde_json::to_string_pretty(&json)?)
         .with_context(|| format!("{}: cannot write", json_path.display()))?;
     print!("{md}");
-    eprintln!("launcher: report in {} and {}", md_path.display(), json_path.display());
+    eprintln!(
+        "launcher: report in {} and {}",
+        md_path.display(),
+        json_path.display()
+    );
     Ok(ExitCode::SUCCESS)
 }
 
 fn verdict_table(rows: &[Row], md: &mut String) -> Result<Value> {
     let n = rows.len() as u64;
-    writeln!(md, "## Verdicts\n\n| verdict | runs | share | Wilson 95 % |\n|---|---|---|---|")?;
+    writeln!(
+        md,
+        "## Verdicts\n\n| verdict | runs | share | Wilson 95 % |\n|---|---|---|---|"
+    )?;
     let mut out = serde_json::Map::new();
     for v in ["converged", "bounded", "diverged", "failed"] {
         let k = rows.iter().filter(|r| r.verdict == v).count() as u64;
@@ -154,7 +168,10 @@ fn verdict_table(rows: &[Row], md: &mut String) -> Result<Value> {
             100.0 * lo,
             100.0 * hi
         )?;
-        out.insert(v.into(), json!({"runs": k, "share": k as f64 / n as f64, "wilson95": [lo, hi]}));
+        out.insert(
+            v.into(),
+            json!({"runs": k, "share": k as f64 / n as f64, "wilson95": [lo, hi]}),
+        );
     }
     writeln!(md)?;
     Ok(Value::Object(out))
@@ -178,21 +195,37 @@ fn quantile_table(rows: &[Row], md: &mut String) -> Result<Value> {
             }
         }
         writeln!(md)?;
-        out.insert(name.into(), json!({"unit": unit, "measured": xs.len(), "q": QUANTILES, "values": qs}));
+        out.insert(
+            name.into(),
+            json!({"unit": unit, "measured": xs.len(), "q": QUANTILES, "values": qs}),
+        );
     }
-    writeln!(md, "\n(`measured`: runs that measured it; a run stopped before its settle window has no settled error.)\n")?;
+    writeln!(
+        md,
+        "\n(`measured`: runs that measured it; a run stopped before its settle window has no settled error.)\n"
+    )?;
     Ok(Value::Object(out))
 }
 
 /// Diverged or failed first, then by settled ratio, largest first (not measured: worst).
-fn worst_table(rows: &[Row], header: &Header, campaign_file: &str, md: &mut String) -> Result<Value> {
+fn worst_table(
+    rows: &[Row],
+    header: &Header,
+    campaign_file: &str,
+    md: &mut String,
+) -> Result<Value> {
     let mut order: Vec<&Row> = rows.iter().collect();
     let key = |r: &Row| (diverged(r), r.settled_ratio.unwrap_or(f64::INFINITY));
     order.sort_by(|a, b| {
         let (ka, kb) = (key(a), key(b));
-        kb.0.cmp(&ka.0).then(kb.1.total_cmp(&ka.1)).then(a.run.cmp(&b.run))
+        kb.0.cmp(&ka.0)
+            .then(kb.1.total_cmp(&ka.1))
+            .then(a.run.cmp(&b.run))
     });
-    writeln!(md, "## The worst ten runs\n\n| run | verdict | settled ratio | drawn values | reproduce |\n|---|---|---|---|---|")?;
+    writeln!(
+        md,
+        "## The worst ten runs\n\n| run | verdict | settled ratio | drawn values | reproduce |\n|---|---|---|---|---|"
+    )?;
     let mut out = Vec::new();
     for r in order.iter().take(10) {
         let cmd = format!(
@@ -221,9 +254,19 @@ fn worst_table(rows: &[Row], header: &Header, campaign_file: &str, md: &mut Stri
 
 /// Spearman's rho of each parameter with the settled ratio and with divergence (0/1); the
 /// parameters ranked by the larger magnitude. Returns the table and the strongest columns.
-fn sensitivity_table(rows: &[Row], header: &Header, md: &mut String) -> Result<(Value, Vec<usize>)> {
-    let settled: Vec<f64> = rows.iter().map(|r| r.settled_ratio.unwrap_or(f64::NAN)).collect();
-    let div: Vec<f64> = rows.iter().map(|r| f64::from(u8::from(diverged(r)))).collect();
+fn sensitivity_table(
+    rows: &[Row],
+    header: &Header,
+    md: &mut String,
+) -> Result<(Value, Vec<usize>)> {
+    let settled: Vec<f64> = rows
+        .iter()
+        .map(|r| r.settled_ratio.unwrap_or(f64::NAN))
+        .collect();
+    let div: Vec<f64> = rows
+        .iter()
+        .map(|r| f64::from(u8::from(diverged(r))))
+        .collect();
     let mut s: Vec<(usize, Option<f64>, Option<f64>)> = (0..header.columns.len())
         .map(|k| {
             let x: Vec<f64> = rows.iter().map(|r| r.values[k]).collect();
@@ -249,7 +292,12 @@ fn sensitivity_table(rows: &[Row], header: &Header, md: &mut String) -> Result<(
         "\n(|rho| of 2/sqrt(n) = {:.3} is about the 95 % noise level of a rank correlation of independent values.)\n",
         2.0 / (rows.len() as f64).sqrt()
     )?;
-    let strongest = s.iter().filter(|e| strength(e) > 0.0).take(STRONGEST).map(|e| e.0).collect();
+    let strongest = s
+        .iter()
+        .filter(|e| strength(e) > 0.0)
+        .take(STRONGEST)
+        .map(|e| e.0)
+        .collect();
     Ok((Value::Array(out), strongest))
 }
 
@@ -264,7 +312,12 @@ fn bins_of(rows: &[Row], k: usize, pick: impl Fn(&Row) -> bool) -> Vec<(f64, f64
             let (i0, i1) = (b * n / bins, (b + 1) * n / bins);
             let part = v.get(i0..i1).filter(|p| !p.is_empty())?;
             let hits = part.iter().filter(|x| x.1).count();
-            Some((part[0].0, part[part.len() - 1].0, hits as f64 / part.len() as f64, part.len() as u64))
+            Some((
+                part[0].0,
+                part[part.len() - 1].0,
+                hits as f64 / part.len() as f64,
+                part.len() as u64,
+            ))
         })
         .collect()
 }
@@ -275,19 +328,42 @@ fn bin_table(
     strongest: &[usize],
     md: &mut String,
 ) -> Result<Vec<(usize, report::BinnedShare)>> {
-    writeln!(md, "## Share diverged per bin of the strongest parameters\n")?;
+    writeln!(
+        md,
+        "## Share diverged per bin of the strongest parameters\n"
+    )?;
     let mut out = Vec::new();
     for &k in strongest {
         let bins = bins_of(rows, k, diverged);
-        writeln!(md, "`{}`:\n\n| from | to | runs | diverged or failed |\n|---|---|---|---|", header.columns[k])?;
+        writeln!(
+            md,
+            "`{}`:\n\n| from | to | runs | diverged or failed |\n|---|---|---|---|",
+            header.columns[k]
+        )?;
         for b in &bins {
-            writeln!(md, "| {:.6} | {:.6} | {} | {:.1} % |", b.0, b.1, b.3, 100.0 * b.2)?;
+            writeln!(
+                md,
+                "| {:.6} | {:.6} | {} | {:.1} % |",
+                b.0,
+                b.1,
+                b.3,
+                100.0 * b.2
+            )?;
         }
         writeln!(md)?;
-        out.push((k, report::BinnedShare { label: header.columns[k].clone(), bins }));
+        out.push((
+            k,
+            report::BinnedShare {
+                label: header.columns[k].clone(),
+                bins,
+            },
+        ));
     }
     if strongest.is_empty() {
-        writeln!(md, "No parameter correlates with an outcome (all constant or too few runs).\n")?;
+        writeln!(
+            md,
+            "No parameter correlates with an outcome (all constant or too few runs).\n"
+        )?;
     }
     Ok(out)
 }
@@ -309,9 +385,19 @@ fn draw(
 ) -> Result<Vec<String>> {
     let title = format!("{}: {} runs", header.campaign, rows.len());
     let mut files = Vec::new();
-    let log_ratio: Vec<f64> = rows.iter().filter_map(|r| r.settled_ratio).map(f64::log10).collect();
+    let log_ratio: Vec<f64> = rows
+        .iter()
+        .filter_map(|r| r.settled_ratio)
+        .map(f64::log10)
+        .collect();
     let name = "campaign_settled_hist.png";
-    report::render_histogram(&dir.join(name), &title, "log10(worst settled error / initial)", &log_ratio, 30)?;
+    report::render_histogram(
+        &dir.join(name),
+        &title,
+        "log10(worst settled error / initial)",
+        &log_ratio,
+        30,
+    )?;
     files.push(name.to_string());
     for (j, &k) in strongest.iter().take(2).enumerate() {
         let dots: Vec<report::RunDot> = rows
