@@ -114,8 +114,10 @@ pub(super) fn report(dir: &Path, campaign_path: Option<&Path>) -> Result<ExitCod
     )?;
     let verdicts = verdict_table(&rows, &mut md)?;
     let quantiles = quantile_table(&rows, &mut md)?;
-    let worst = worst_table(&rows, &header, &campaign_file, &mut md)?;
-    let (sens, strongest) = sensitivity_table(&rows, &header, &mut md)?;
+    let mut sens_md = String::new();
+    let (sens, strongest) = sensitivity_table(&rows, &header, &mut sens_md)?;
+    let worst = worst_table(&rows, &header, &strongest, &campaign_file, &mut md)?;
+    md += &sens_md;
     let bins = bin_table(&rows, &header, &strongest, &mut md)?;
     let figures = draw(dir, &header, &rows, &strongest, &bins)?;
     writeln!(md, "## Figures\n")?;
@@ -211,6 +213,7 @@ fn quantile_table(rows: &[Row], md: &mut String) -> Result<Value> {
 fn worst_table(
     rows: &[Row],
     header: &Header,
+    strongest: &[usize],
     campaign_file: &str,
     md: &mut String,
 ) -> Result<Value> {
@@ -224,7 +227,7 @@ fn worst_table(
     });
     writeln!(
         md,
-        "## The worst ten runs\n\n| run | verdict | settled ratio | drawn values | reproduce |\n|---|---|---|---|---|"
+        "## The worst ten runs\n\nThe values of the strongest parameters (below) are shown; every drawn value is in report.json and in the scenario `show` writes.\n\n| run | verdict | settled ratio | strongest parameters | reproduce |\n|---|---|---|---|---|"
     )?;
     let mut out = Vec::new();
     for r in order.iter().take(10) {
@@ -232,11 +235,9 @@ fn worst_table(
             "launcher campaign show {campaign_file} --run {0} --out run{0}.toml && launcher sim run{0}.toml",
             r.run
         );
-        let values: Vec<String> = header
-            .columns
+        let values: Vec<String> = strongest
             .iter()
-            .zip(&r.values)
-            .map(|(c, v)| format!("{c} = {v:.6}"))
+            .map(|&k| format!("{} = {:.6}", header.columns[k], r.values[k]))
             .collect();
         writeln!(
             md,
@@ -409,16 +410,23 @@ fn draw(
             })
             .collect();
         let name = format!("campaign_scatter_{j}.png");
+        let unmeasured = rows.iter().filter(|r| r.settled_ratio.is_none()).count();
         report::render_scatter(
             &dir.join(&name),
-            &title,
+            &format!("{title} ({unmeasured} without a settled error, not drawn)"),
             &header.columns[k],
             "log10(worst settled error / initial)",
             &dots,
         )?;
         files.push(name);
     }
-    let panels: Vec<report::BinnedShare> = (0..header.columns.len())
+    // The strongest parameters first, then the others in column order.
+    let mut order: Vec<usize> = strongest.to_vec();
+    // A column drawn constant (a zero product of inertia scaled) has no bins to show.
+    let varies = |k: usize| rows.iter().any(|r| r.values[k] != rows[0].values[k]);
+    order.extend((0..header.columns.len()).filter(|&k| !strongest.contains(&k) && varies(k)));
+    let panels: Vec<report::BinnedShare> = order
+        .into_iter()
         .map(|k| report::BinnedShare {
             label: header.columns[k].clone(),
             bins: bins_of(rows, k, |r| r.verdict == "converged"),
