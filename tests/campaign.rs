@@ -232,6 +232,30 @@ fn merged_shards_equal_the_unsharded_campaign_row_for_row() {
     let o = launcher(&["campaign".as_ref(), "merge".as_ref(), shards.as_os_str()]);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("--force"));
+    // The report of the merged campaign: its counts are the rows', with their intervals.
+    ok(&launcher(&[
+        "campaign".as_ref(),
+        "report".as_ref(),
+        shards.as_os_str(),
+    ]));
+    let md = std::fs::read_to_string(shards.join("report.md")).expect("report.md");
+    let converged = merged.iter().filter(|r| r.verdict == "converged").count();
+    let (lo, hi) =
+        campaign::wilson::wilson(converged as u64, 6, campaign::wilson::Z95).expect("n > 0");
+    let line = format!(
+        "| converged | {converged} | {:.1} % | {:.1} to {:.1} % |",
+        100.0 * converged as f64 / 6.0,
+        100.0 * lo,
+        100.0 * hi
+    );
+    assert!(md.contains(&line), "{line} not in:\n{md}");
+    assert!(
+        md.contains("launcher campaign show") && md.contains("--run "),
+        "{md}"
+    );
+    for f in ["campaign_settled_hist.png", "campaign_success_per_bin.png"] {
+        assert!(shards.join(f).exists(), "{f}");
+    }
     let _ = std::fs::remove_dir_all(&d);
 }
 
