@@ -155,10 +155,16 @@ fn verdict(v: &VerdictRule) -> Result<(), FieldError> {
             ));
         }
     }
-    if v.converged_ratio >= 1.0 || v.diverged_ratio <= 1.0 {
+    if v.converged_ratio >= 1.0 {
         return Err(FieldError::new(
-            "verdict",
-            "need converged_ratio < 1 < diverged_ratio",
+            "verdict.converged_ratio",
+            format!("must be below 1, got {}", v.converged_ratio),
+        ));
+    }
+    if v.diverged_ratio <= 1.0 {
+        return Err(FieldError::new(
+            "verdict.diverged_ratio",
+            format!("must be above 1, got {}", v.diverged_ratio),
         ));
     }
     Ok(())
