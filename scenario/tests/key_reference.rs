@@ -11,6 +11,8 @@
 //! (the paper's, and one per trajectory kind): a value just outside each bound is refused with an
 //! error naming the key, the bound itself is not refused for that key.
 
+#![allow(clippy::unwrap_used)]
+
 use scenario::{ScenarioFile, Setup};
 use serde_json::Value as Json;
 use std::collections::{BTreeMap, BTreeSet};
@@ -264,7 +266,11 @@ fn shape_from(path: &[Step], msg: &str, element: &dyn Fn() -> String) -> Shape {
         return Shape::Enum(expected_names(msg));
     }
     let Some(what) = msg.strip_prefix("invalid type: map, expected ") else {
-        panic!("`{}`: unexpected answer `{msg}`", name(path));
+        panic!(
+            "`{}`: unexpected answer `{msg}` (a table that does not refuse unknown keys, \
+             `deny_unknown_fields`, answers a probe with what it misses)",
+            name(path)
+        );
     };
     let array = |n| {
         let m = element();
@@ -558,29 +564,28 @@ struct Schema {
 
 fn walk_schema(root: &Json, node: &Json, path: &KeyPath, out: &mut Schema) {
     let node = resolve(root, node);
-    if let Some(branches) = node.get("oneOf").and_then(Json::as_array) {
-        if branches
+    if let Some(branches) = node.get("oneOf").and_then(Json::as_array)
+        && branches
             .iter()
             .any(|b| resolve(root, b).get("properties").is_some())
-        {
-            let mut kinds = vec![];
-            for b in branches {
-                let b = resolve(root, b);
-                let kind = b["properties"]["kind"]["const"]
-                    .as_str()
-                    .expect("a variant has `kind` as a const")
-                    .to_string();
-                kinds.push(Json::String(kind.clone()));
-                let mut pv = path.clone();
-                pv.push(Step::Variant(kind));
-                walk_table(root, b, &pv, out, true);
-            }
-            out.leaves.insert(
-                name(&key(path, "kind")),
-                serde_json::json!({ "enum": kinds }),
-            );
-            return;
+    {
+        let mut kinds = vec![];
+        for b in branches {
+            let b = resolve(root, b);
+            let kind = b["properties"]["kind"]["const"]
+                .as_str()
+                .expect("a variant has `kind` as a const")
+                .to_string();
+            kinds.push(Json::String(kind.clone()));
+            let mut pv = path.clone();
+            pv.push(Step::Variant(kind));
+            walk_table(root, b, &pv, out, true);
         }
+        out.leaves.insert(
+            name(&key(path, "kind")),
+            serde_json::json!({ "enum": kinds }),
+        );
+        return;
     }
     walk_table(root, node, path, out, false);
 }
@@ -823,10 +828,10 @@ fn every_key_the_parser_accepts_is_in_both_documents_and_no_other() {
     }
     // The ranges of the page and of the schema are the same numbers.
     for (k, row) in &rows {
-        if let Some(v) = s.leaves.get(k) {
-            if let Some(p) = range_problem(k, &row.range, resolve(&root, v)) {
-                problems.push(p);
-            }
+        if let Some(v) = s.leaves.get(k)
+            && let Some(p) = range_problem(k, &row.range, resolve(&root, v))
+        {
+            problems.push(p);
         }
     }
     assert!(
@@ -1012,15 +1017,14 @@ fn the_schema_bounds_are_the_checks_bounds() {
             }
             // An inclusive bound is a value the key takes (whatever else it breaks); next to an
             // exclusive one other rules of the key may still refuse (`duration_s` of 1 ns).
-            if inclusive {
-                if let Err(e) = check(p, shape, wrap(b)) {
-                    if e.contains(&key_named) {
-                        problems.push(format!(
-                            "`{}` = {b}: the schema's bound itself, refused: {e}",
-                            name(p)
-                        ));
-                    }
-                }
+            if inclusive
+                && let Err(e) = check(p, shape, wrap(b))
+                && e.contains(&key_named)
+            {
+                problems.push(format!(
+                    "`{}` = {b}: the schema's bound itself, refused: {e}",
+                    name(p)
+                ));
             }
             checked += 1;
         }
