@@ -218,6 +218,26 @@ fn a_robot_named_with_robot_that_starts_off_the_scenario_is_refused_and_stopped(
         stderr.contains("joint 1 (`lwr_a1`) q = 0.300000 rad, the scenario says 0.000000"),
         "{stderr}"
     );
+    // The refusal is on the record, with the stop it sent (the contract, section 14).
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(s["verdict"], "failed", "{s:#}");
+    assert_eq!(s["failure"]["node"], "hardware", "{s:#}");
+    let reason = s["failure"]["reason"].as_str().unwrap_or_default();
+    assert!(
+        reason.contains("joint 1 (`lwr_a1`) q = 0.300000 rad"),
+        "{s:#}"
+    );
+    let stop = &s["inputs"]["stop"];
+    assert_eq!(stop["reason"], "failed", "{s:#}");
+    assert_eq!(stop["acknowledged"], true, "{s:#}");
+    assert_eq!(
+        (stop["last_tick"].as_u64(), stop["ack_tick"].as_u64()),
+        (Some(0), Some(0)),
+        "{s:#}"
+    );
+    assert_eq!(s["ticks"], 0, "{s:#}");
     // No emulator of the launcher's own: the robot is the external one.
     assert!(node_pids("emulator_node", &p).len() == 1);
     let (timing, log) = stop_emulator(robot);

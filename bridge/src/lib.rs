@@ -21,6 +21,7 @@ mod predictor;
 mod robot_phase;
 mod sequence;
 mod start_pose;
+mod stop_exchange;
 pub mod wire;
 
 pub use delay_queue::DelayQueue;
@@ -34,6 +35,7 @@ pub use robot_phase::{PhaseStats, RobotPhase};
 pub use scenario::{BridgeConfig, LINK_DELAY_ENV, Prediction, StartTolerance};
 pub use sequence::{SeqTracker, WINDOW};
 pub use start_pose::start_differences;
+pub use stop_exchange::StopExchange;
 pub use wire::{CommandMsg, Kind, Packet, Payload, StateMsg, StopMsg, StopReason, WireError};
 
 /// When in each period `T_m` of the bus's grid (percent) the bridge looks for new commands and

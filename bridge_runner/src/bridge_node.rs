@@ -23,7 +23,7 @@
 //! emulator) steps once per command: the recording is then `launcher sim`'s, byte for byte.
 
 use anyhow::{Context, Result, bail};
-use bridge::{CommandMsg, Kind, Payload, StopMsg, StopReason, wire};
+use bridge::{CommandMsg, Kind, Payload, StopReason, wire};
 use messages::PlantState;
 use runtime::node::{Mode, NodeArgs, NodeShell};
 use runtime::plant_inputs::{PlantInputs, Taken};
@@ -106,6 +106,10 @@ pub(crate) struct StopReport {
     pub(crate) acknowledged: bool,
     /// From the first stop packet to the acknowledging state (ms); `null` without one.
     pub(crate) ack_ms: Option<f64>,
+    /// `last_tick` of the last stop packet sent: the newest state accepted by then.
+    pub(crate) last_tick: u64,
+    /// Tick of the state that acknowledged the stop; `null` without one.
+    pub(crate) ack_tick: Option<u64>,
 }
 
 impl<B: Transport> Bridge<'_, B> {
@@ -156,15 +160,16 @@ impl<B: Transport> Bridge<'_, B> {
         }
     }
 
-    /// Stops the robot: the stop packet until a state with the stopped bit answers it.
+    /// Stops the robot: the stop packet until a state with the stopped bit answers it. Each
+    /// packet's `last_tick` is the newest state accepted by then ([`bridge::StopExchange`]).
     pub(crate) fn stop(&mut self, reason: StopReason) -> StopReport {
-        let msg = StopMsg {
-            reason: reason.code(),
-            last_tick: self.last_tick,
-        };
+        let mut x = bridge::StopExchange::new(reason, self.last_tick);
         let t0 = Instant::now();
         let mut sent = 0;
+        let mut last_sent = x.message().last_tick;
         while sent < STOP_TRIES {
+            let msg = x.message();
+            last_sent = msg.last_tick;
             self.link.send(Payload::Stop(msg), deadline::now_ns());
             sent += 1;
             let until = Instant::now() + STOP_RESEND;
@@ -174,8 +179,9 @@ impl<B: Transport> Bridge<'_, B> {
                 );
                 while let Some(p) = self.link.recv(deadline::now_ns()) {
                     if let Payload::State(s) = p.payload
-                        && s.status & wire::STATUS_STOPPED != 0
+                        && x.state(&s)
                     {
+                        self.last_tick = x.last_tick();
                         let ack_ms = t0.elapsed().as_secs_f64() * 1e3;
                         tracing::info!(?reason, ack_ms, "the robot acknowledged the stop");
                         return StopReport {
@@ -183,11 +189,14 @@ impl<B: Transport> Bridge<'_, B> {
                             packets_sent: sent,
                             acknowledged: true,
                             ack_ms: Some(ack_ms),
+                            last_tick: last_sent,
+                            ack_tick: x.acknowledged(),
                         };
                     }
                 }
             }
         }
+        self.last_tick = x.last_tick();
         tracing::warn!(
             ?reason,
             "the robot at {} did not acknowledge the stop ({sent} packets); its own link watchdog must stop it",
@@ -198,6 +207,8 @@ impl<B: Transport> Bridge<'_, B> {
             packets_sent: sent,
             acknowledged: false,
             ack_ms: None,
+            last_tick: last_sent,
+            ack_tick: None,
         }
     }
 
@@ -245,14 +256,16 @@ pub fn run_bridge<B: Transport>(
             b.stop(StopReason::Interrupted);
             return Ok(());
         }
+        // Silent or refused at the start: the stop and the reason on the record all the same
+        // (`summary.json`, `inputs.stop` and `failure`), with no period recorded.
         Err(e) => {
-            b.stop(StopReason::Failed);
-            return Err(e);
+            let stop = b.stop(StopReason::Failed);
+            return b.finish(Ending::Failed(e), &stop, 0.0);
         }
     };
     if let Err(e) = b.check_start(&first) {
-        b.stop(StopReason::Failed);
-        return Err(e);
+        let stop = b.stop(StopReason::Failed);
+        return b.finish(Ending::Failed(e), &stop, 0.0);
     }
     shell.ready("bridge");
     let start = Instant::now();

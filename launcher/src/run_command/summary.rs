@@ -36,12 +36,16 @@ pub(super) fn read_or_stand_in(path: &Path, setup: &Setup) -> (Value, bool) {
 
 /// A node that could not start: on the record at `path` (best effort: the error that follows
 /// is what counts).
+/// The plant side's own account of what failed (the bridge refusing the robot's start pose, or
+/// a robot silent at the start: it writes the run's files with the stop it sent) is kept.
 pub(super) fn record_start_failure(summary: &mut Value, path: &Path, e: &anyhow::Error) {
     summary["verdict"] = json!("failed");
-    summary["failure"] = json!({
-        "node": "launcher", "reason": format!("{e:#}"), "t_s": null, "status": null,
-        "plant_stall_ms": null,
-    });
+    if !summary["failure"].is_object() {
+        summary["failure"] = json!({
+            "node": "launcher", "reason": format!("{e:#}"), "t_s": null, "status": null,
+            "plant_stall_ms": null,
+        });
+    }
     let _ = serde_json::to_string_pretty(&summary).map(|j| std::fs::write(path, j));
 }
 
