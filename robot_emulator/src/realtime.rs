@@ -196,3 +196,33 @@ fn cycle(
         send(link, emu, grace);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `--drift-ppm` positive is a fast clock: its own periods take less host time, its stamps
+    /// count its own periods all the same.
+    #[test]
+    fn positive_drift_is_a_fast_clock() {
+        let span = |ppm: f64| {
+            let c = RobotClock::new(1e-3, 0.0, ppm, false);
+            (
+                c.host_at(20_000) - c.host_at(0),
+                c.robot_at(20_000) - c.robot_at(0),
+            )
+        };
+        let (fast, own) = span(50.0);
+        let (slow, _) = span(-50.0);
+        assert_eq!(own, 20_000_000_000);
+        // 20 s of its own at +50 ppm: 1 ms less host time; at -50 ppm, 1 ms more.
+        assert!(
+            (999_000..1_001_000).contains(&(20_000_000_000 - fast)),
+            "{fast}"
+        );
+        assert!(
+            (999_000..1_001_000).contains(&(slow - 20_000_000_000)),
+            "{slow}"
+        );
+    }
+}
