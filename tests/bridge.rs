@@ -170,6 +170,14 @@ fn lockstep_through_the_wire_records_exactly_what_the_simulation_records() {
     let stop = &support::summary(&run_out)["inputs"]["stop"];
     assert_eq!(stop["reason"], "finished", "{stop}");
     assert_eq!(stop["acknowledged"], true, "{stop}");
+    // `last_tick` is the newest state the bridge had accepted, the run's last (tick 1999 of
+    // 2000) or, resent, the one the robot stepped to under the last command; the robot
+    // acknowledges from where it stopped (the contract, section 9).
+    let (last, ack) = (stop["last_tick"].as_u64(), stop["ack_tick"].as_u64());
+    let robot = summary["timing"]["emulator"]["stop"]["tick"].as_u64();
+    assert_eq!(ack, robot, "{stop} {summary:#}");
+    let (last, ack) = (last.unwrap(), ack.unwrap());
+    assert!((1999..=2000).contains(&last) && (last..=last + 1).contains(&ack), "{stop}");
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     assert!(node_pids("_node", &p).is_empty());
     let _ = std::fs::remove_dir_all(&sim_out);
