@@ -177,7 +177,10 @@ fn lockstep_through_the_wire_records_exactly_what_the_simulation_records() {
     let robot = summary["timing"]["emulator"]["stop"]["tick"].as_u64();
     assert_eq!(ack, robot, "{stop} {summary:#}");
     let (last, ack) = (last.unwrap(), ack.unwrap());
-    assert!((1999..=2000).contains(&last) && (last..=last + 1).contains(&ack), "{stop}");
+    assert!(
+        (1999..=2000).contains(&last) && (last..=last + 1).contains(&ack),
+        "{stop}"
+    );
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     assert!(node_pids("_node", &p).is_empty());
     let _ = std::fs::remove_dir_all(&sim_out);
