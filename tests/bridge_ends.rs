@@ -251,6 +251,44 @@ fn a_robot_named_with_robot_that_starts_off_the_scenario_is_refused_and_stopped(
 }
 
 #[test]
+fn a_robot_silent_at_the_start_is_on_the_record() {
+    let _m = machine();
+    let out = temp_dir("esilent");
+    std::fs::create_dir_all(&out).unwrap();
+    // Nobody at the robot's address; the bridge waits half a second for a first state.
+    let sc = scenario_at(
+        &out.join("run.toml"),
+        5.0,
+        free_ports(),
+        "startup_timeout_s = 0.5",
+        |t| t,
+    );
+    let p = prefix("en");
+    let robot = free_ports().1;
+    let o = launcher_in("realtime", &sc, &out.join("run"), &p)
+        .args(["--robot", &format!("127.0.0.1:{robot}")])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{stderr}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(s["verdict"], "failed", "{s:#}");
+    assert_eq!(s["failure"]["node"], "hardware", "{s:#}");
+    let reason = s["failure"]["reason"].as_str().unwrap_or_default();
+    assert!(reason.contains("no valid state from the robot"), "{s:#}");
+    let stop = &s["inputs"]["stop"];
+    assert_eq!(stop["reason"], "failed", "{s:#}");
+    assert_eq!(stop["acknowledged"], false, "{s:#}");
+    assert_eq!(stop["packets_sent"], 20, "{s:#}");
+    assert_eq!(s["ticks"], 0, "{s:#}");
+    assert!(node_pids("_node", &p).is_empty());
+    assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
 fn bad_robot_flags_are_refused_naming_the_flag() {
     let out = temp_dir("eflags");
     let sc = scenario(1.0, &out, free_ports(), "");
