@@ -35,7 +35,9 @@ pub struct ModelOverrides {
 #[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct LinkOverride {
-    /// The body's URDF link name (the base link or a revolute joint's child).
+    /// The body's URDF link name (the base link or a revolute joint's child). Parsed with a
+    /// default so that the key reference sees every key of an entry; an empty one is refused.
+    #[serde(default)]
     pub name: String,
     /// Mass (kg), > 0.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -88,6 +90,21 @@ pub(crate) fn apply(
 ) -> Result<(), FieldError> {
     for (k, o) in overrides.link.iter().enumerate() {
         let key = |field: &str| format!("model.link[{k}].{field}");
+        // The values as written first (their errors name their key), then the body.
+        if let Some(m) = o.mass_kg
+            && !(m.is_finite() && m > 0.0)
+        {
+            return Err(FieldError::new(
+                key("mass_kg"),
+                format!("must be finite and > 0, got {m}"),
+            ));
+        }
+        if o.com_m.is_some_and(|c| c.iter().any(|x| !x.is_finite())) {
+            return Err(FieldError::new(key("com_m"), "must be finite"));
+        }
+        if o.name.is_empty() {
+            return Err(FieldError::new(key("name"), "required: the body to set"));
+        }
         let Some(body) = model.bodies.iter_mut().find(|b| b.name == o.name) else {
             let reason = match model.frames.iter().find(|f| f.name == o.name) {
                 Some(f) => format!(
