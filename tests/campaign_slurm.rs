@@ -6,7 +6,8 @@
 //!
 //! Where Slurm cannot start (not installed, not root, a daemon that does not come up), the test
 //! prints `SKIPPED (slurm): <why>` on stderr and returns: counted by the harness as a pass of
-//! nothing, never of the comparison (`.ci/run` greps for the line; docs/campaigns.md).
+//! nothing, never of the comparison (docs/campaigns.md). With `SATBOT_REQUIRE_SLURM=1`, as
+//! `.ci/run` sets it after installing Slurm, a Slurm that cannot start fails the test instead.
 
 use campaign::Row;
 use std::path::{Path, PathBuf};
@@ -18,6 +19,9 @@ fn repo() -> PathBuf {
 }
 
 fn skip(why: &str) {
+    if std::env::var_os("SATBOT_REQUIRE_SLURM").is_some_and(|v| v == "1") {
+        panic!("Slurm is required here (SATBOT_REQUIRE_SLURM=1) but cannot start: {why}");
+    }
     eprintln!("SKIPPED (slurm): {why}");
 }
 
