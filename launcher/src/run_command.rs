@@ -71,6 +71,8 @@ fn verdict_of(summary: &Value) -> sim::Verdict {
     match summary["verdict"].as_str() {
         Some("converged") => sim::Verdict::Converged,
         Some("bounded") => sim::Verdict::Bounded,
+        Some("growing") => sim::Verdict::Growing,
+        Some("too_short") => sim::Verdict::TooShort,
         Some("diverged") => sim::Verdict::Diverged,
         Some("interrupted") => sim::Verdict::Interrupted,
         _ => sim::Verdict::Failed,

@@ -47,6 +47,20 @@ pub fn verdict_text(summary: &Value) -> String {
                 t(&f["t_s"])
             )
         }
+        "growing" => match summary["growth"]["per_100s"].as_f64() {
+            Some(g) => format!("growing (error envelope x{g:.3} per 100 s)"),
+            None => "growing".to_string(),
+        },
+        "too_short" => {
+            let run = summary["simulated_s"].as_f64();
+            let window = summary["growth"]["window_s"].as_f64();
+            match (run, window) {
+                (Some(r), Some(w)) => format!(
+                    "too short to judge (a {r:.3} s run, shorter than its {w} s settle window)"
+                ),
+                _ => "too short to judge".to_string(),
+            }
+        }
         v => v.to_string(),
     }
 }
@@ -91,6 +105,17 @@ mod tests {
         assert_eq!(
             verdict_text(&serde_json::json!({"verdict": "converged"})),
             "converged"
+        );
+        let s = serde_json::json!({"verdict": "growing", "growth": {"per_100s": 2.27}});
+        assert_eq!(
+            verdict_text(&s),
+            "growing (error envelope x2.270 per 100 s)"
+        );
+        let s = serde_json::json!({"verdict": "too_short", "simulated_s": 1.0,
+            "growth": {"per_100s": null, "window_s": 5.0}});
+        assert_eq!(
+            verdict_text(&s),
+            "too short to judge (a 1.000 s run, shorter than its 5 s settle window)"
         );
     }
 }

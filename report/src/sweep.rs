@@ -10,20 +10,33 @@ pub enum Verdict {
     Converged,
     /// The errors stayed bounded without converging.
     Bounded,
+    /// Not converged, and the error envelope grows (the run's verdict rule).
+    Growing,
     /// The errors grew without bound (or became non-finite).
     Diverged,
+    /// The run was shorter than its settle window: not judged.
+    #[serde(rename = "too_short")]
+    TooShort,
 }
 
 impl Verdict {
     /// All verdicts, in legend order.
-    pub const ALL: [Verdict; 3] = [Verdict::Converged, Verdict::Bounded, Verdict::Diverged];
+    pub const ALL: [Verdict; 5] = [
+        Verdict::Converged,
+        Verdict::Bounded,
+        Verdict::Growing,
+        Verdict::Diverged,
+        Verdict::TooShort,
+    ];
 
-    /// The serde name: `"converged"`, `"bounded"` or `"diverged"`.
+    /// The serde name: `"converged"`, `"bounded"`, `"growing"`, `"diverged"` or `"too_short"`.
     pub fn as_str(self) -> &'static str {
         match self {
             Verdict::Converged => "converged",
             Verdict::Bounded => "bounded",
+            Verdict::Growing => "growing",
             Verdict::Diverged => "diverged",
+            Verdict::TooShort => "too_short",
         }
     }
 }
@@ -113,6 +126,11 @@ mod tests {
         let v: Vec<Verdict> = serde_json::from_str(r#"["converged","bounded"]"#).unwrap();
         assert_eq!(v, [Verdict::Converged, Verdict::Bounded]);
         assert_eq!(Verdict::Bounded.to_string(), "bounded");
+        for v in Verdict::ALL {
+            let json = serde_json::to_string(&v).unwrap();
+            assert_eq!(json, format!("\"{v}\""));
+            assert_eq!(serde_json::from_str::<Verdict>(&json).unwrap(), v);
+        }
         assert_eq!(SweepCell::not_run(1.0, 2.0).verdict, None);
     }
 }

@@ -37,7 +37,9 @@ fn verdict_color(v: Option<Verdict>) -> RGBColor {
     match v {
         Some(Verdict::Converged) => RGBColor(44, 160, 44),
         Some(Verdict::Bounded) => RGBColor(240, 170, 30),
+        Some(Verdict::Growing) => RGBColor(150, 60, 170),
         Some(Verdict::Diverged) => RGBColor(200, 35, 35),
+        Some(Verdict::TooShort) => RGBColor(120, 160, 210),
         None => NOT_RUN,
     }
 }
@@ -310,8 +312,13 @@ fn draw_verdict_legend(area: &DrawingArea<PngBackend<'_>, Shift>, grid: &SweepGr
     let top = i32::try_from(h / 2).unwrap_or(0) - 60;
     area.draw(&Text::new("verdict", (8, top), (FAMILY, 16)))?;
     let not_run = grid.cells.iter().any(|c| c.verdict.is_none());
+    // The three classic verdicts always; `growing` and `too_short` where a cell has them.
     let shown = Verdict::ALL
         .into_iter()
+        .filter(|v| {
+            !matches!(v, Verdict::Growing | Verdict::TooShort)
+                || grid.cells.iter().any(|c| c.verdict == Some(*v))
+        })
         .map(Some)
         .chain(not_run.then_some(None));
     for (n, v) in shown.enumerate() {

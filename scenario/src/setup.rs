@@ -4,7 +4,7 @@ use crate::arm_gains::{ArmGainsError, arm_gains};
 use crate::desired_poses::desired_poses;
 use crate::initial_state::initial_state;
 use crate::robot::load_robot;
-use crate::validation::validate;
+use crate::validation::{settle_window_within_run, validate};
 use crate::{
     BridgeConfig, Channel, FieldError, Record, ScenarioError, ScenarioFile, VerdictRule, Watchdog,
 };
@@ -55,7 +55,9 @@ impl Setup {
             path: path.to_path_buf(),
             message: e.to_string(),
         })?;
-        Setup::new(ScenarioFile::parse(&text, path)?, path)
+        let file = ScenarioFile::parse(&text, path)?;
+        settle_window_within_run(&file).map_err(|e| e.in_file(path))?;
+        Setup::new(file, path)
     }
 
     /// [`Setup::load`] with command-line channel impairments applied on top of the file's
@@ -70,6 +72,7 @@ impl Setup {
             message: e.to_string(),
         })?;
         let mut file = ScenarioFile::parse(&text, path)?;
+        settle_window_within_run(&file).map_err(|e| e.in_file(path))?;
         for arg in impair {
             file.channels
                 .apply_override(arg)

@@ -137,6 +137,20 @@ fn initial_values(ini: &Initial) -> Result<(), FieldError> {
     Ok(())
 }
 
+/// The file as written judges what it runs: a settle window longer than `duration_s` would
+/// include the initial error. Checked on the file as read (`Setup::load`), not on a run
+/// shortened by `--duration`, which is told "too short to judge" instead.
+pub(crate) fn settle_window_within_run(file: &ScenarioFile) -> Result<(), FieldError> {
+    let (w, d) = (file.verdict.settle_window_s, file.duration_s);
+    if w > d {
+        return Err(FieldError::new(
+            "verdict.settle_window_s",
+            format!("{w} s is longer than the run, `duration_s` = {d} s"),
+        ));
+    }
+    Ok(())
+}
+
 /// `[verdict]`: positive finite numbers, `converged_ratio < 1 < diverged_ratio`.
 fn verdict(v: &VerdictRule) -> Result<(), FieldError> {
     for (key, x) in [

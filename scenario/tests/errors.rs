@@ -245,3 +245,19 @@ fn unreadable_file_names_the_path() {
         "{msg}"
     );
 }
+
+/// A settle window longer than the run it judges is refused, naming the key and the file; a
+/// shorter run asked for on the command line (`--duration`) is not (its verdict says it is too
+/// short to judge).
+#[test]
+fn a_settle_window_longer_than_the_run_is_refused() {
+    let msg = error_of("duration_s = 60.0", "duration_s = 4.0");
+    assert!(msg.contains("`verdict.settle_window_s`"), "{msg}");
+    assert!(msg.contains("longer than the run") && msg.contains("4 s"), "{msg}");
+    let (path, _) = paper();
+    let short = scenario::Overrides {
+        impair: vec![],
+        duration_s: Some(1.0),
+    };
+    Setup::load_with_overrides(&path, &short).expect("--duration 1 is accepted");
+}

@@ -18,6 +18,7 @@
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+mod error_envelope;
 mod in_process;
 mod mantissa_rounding;
 mod mcap_recorder;
@@ -35,6 +36,7 @@ mod summarize;
 mod summary;
 mod tracking_summary;
 
+pub use error_envelope::{ErrorEnvelope, GROWING_PER_100S, GrowthSummary, MIN_WINDOWS, TREND_FLOOR};
 pub use in_process::{run, run_until};
 pub use mantissa_rounding::{max_relative_error, round_mantissa};
 pub use mcap_recorder::{

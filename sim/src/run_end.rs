@@ -155,7 +155,11 @@ pub fn exit_status(verdict: Verdict, signal: Option<i32>) -> u8 {
     match verdict {
         Verdict::Failed => 1,
         Verdict::Interrupted => (128 + signal.unwrap_or(2).clamp(1, 127)) as u8,
-        Verdict::Converged | Verdict::Bounded | Verdict::Diverged => 0,
+        Verdict::Converged
+        | Verdict::Bounded
+        | Verdict::Growing
+        | Verdict::Diverged
+        | Verdict::TooShort => 0,
     }
 }
 

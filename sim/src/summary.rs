@@ -1,5 +1,6 @@
 //! `summary.json`: the verdict and the figures of merit of a run.
 
+use crate::error_envelope::{ErrorEnvelope, GROWING_PER_100S, GrowthSummary, TREND_FLOOR};
 use crate::tracking_summary::{TRACKING_FROM_S, TrackingAcc, TrackingSummary};
 use crate::{Failure, GuardTrip, Interruption, PoseErrors, RunEnd, Tick};
 use scenario::VerdictRule;
@@ -10,7 +11,13 @@ use serde::Serialize;
 pub enum Verdict {
     Converged,
     Bounded,
+    /// Not converged, and the envelope of an error that keeps it from converging grows by more
+    /// than [`GROWING_PER_100S`] per 100 s (docs/verification.md, "Verdict").
+    Growing,
     Diverged,
+    /// The run is shorter than its settle window: nothing settled to judge.
+    #[serde(rename = "too_short")]
+    TooShort,
     /// A signal stopped the run before its last period (its settle window is not complete).
     Interrupted,
     /// A node died, or the plant latched an input into its safe state.
@@ -96,6 +103,8 @@ pub struct Summary {
     pub pc: PcSummary,
     /// RMS and peak errors against the references after the first second (tracking case).
     pub tracking: TrackingSummary,
+    /// The trend of the error envelope that the verdict judged (`growing`).
+    pub growth: GrowthSummary,
     pub wall_s: f64,
 }
 
@@ -110,8 +119,11 @@ struct TrueEnergy {
 /// Accumulates a run's figures period by period, without storing the periods.
 #[derive(Clone, Debug, Default)]
 pub struct SummaryBuilder {
-    /// Start of the settle window (s).
+    /// Start of the settle window (s), its length and the run's.
     settle_from_s: f64,
+    settle_window_s: f64,
+    duration_s: f64,
+    envelope: ErrorEnvelope,
     /// The period `T_m` (s) and the periods of a whole run.
     t_m_s: f64,
     run_ticks: u64,
@@ -143,6 +155,9 @@ impl SummaryBuilder {
     pub fn new(duration_s: f64, settle_window_s: f64, t_m_s: f64) -> Self {
         Self {
             settle_from_s: duration_s - settle_window_s,
+            settle_window_s,
+            duration_s,
+            envelope: ErrorEnvelope::new(duration_s, settle_window_s),
             t_m_s,
             run_ticks: (duration_s / t_m_s).round() as u64,
             ..Self::default()
@@ -181,6 +196,15 @@ impl SummaryBuilder {
         let settling = t.state.t_s >= self.settle_from_s;
         self.base.add(&t.base_err, first, settling);
         self.ee.add(&t.ee_err, first, settling);
+        self.envelope.add(
+            t.state.t_s,
+            [
+                t.base_err.pos.norm(),
+                t.base_err.angle,
+                t.ee_err.pos.norm(),
+                t.ee_err.angle,
+            ],
+        );
         self.track_ee.add(t.state.t_s, &t.ee_err);
         self.track_base.add(t.state.t_s, &t.base_err);
         let e = &t.pc.e_obs;
@@ -225,8 +249,11 @@ impl SummaryBuilder {
     /// The verdict (README, "Verdict"): first how the run ended ([`RunEnd::verdict`]: failed,
     /// diverged by the guard, interrupted); then, for a run that reached its last period, the
     /// error rule: diverged if any error grew past `diverged_ratio` times its initial value
-    /// (floored); converged if every error, at every period of the settle window, is at most
-    /// `converged_ratio` times its initial value (floored); else bounded.
+    /// (floored); too short if the run is shorter than its settle window (settled figures
+    /// `null`); converged if every error, at every period of the settle window, is at most
+    /// `converged_ratio` times its initial value (floored); growing if the envelope of an error
+    /// above [`TREND_FLOOR`] of that band grows by more than [`GROWING_PER_100S`] per 100 s over the last half of
+    /// the run ([`ErrorEnvelope`]); else bounded.
     pub fn finish(
         &self,
         scenario: &str,
@@ -236,8 +263,9 @@ impl SummaryBuilder {
     ) -> Summary {
         let end: RunEnd = end.into();
         let complete = self.complete();
+        let too_short = self.duration_s < self.settle_window_s;
         let (mut base, mut ee) = (self.base, self.ee);
-        if !complete {
+        if !complete || too_short {
             for e in [&mut base, &mut ee] {
                 e.settled_pos = None;
                 e.settled_rot = None;
@@ -252,15 +280,37 @@ impl SummaryBuilder {
                 settled(e.settled_pos, ip).max(settled(e.settled_rot, ir)),
             )
         };
+        // Settled ratio of each norm, [base pos, base rot, ee pos, ee rot].
+        let settled = |e: &ErrorSummary| {
+            let r = |s: Option<f64>, i: f64| s.map_or(f64::NAN, |s| s / i);
+            [
+                r(e.settled_pos, e.initial_pos.max(rule.floor_pos_m)),
+                r(e.settled_rot, e.initial_rot.max(rule.floor_rot_rad)),
+            ]
+        };
+        let mut growth = None;
         let verdict = end.verdict(complete, || {
             let (bmax, bfin) = ratios(&base);
             let (emax, efin) = ratios(&ee);
-            if bmax.max(emax) > rule.diverged_ratio || !(bfin.max(efin)).is_finite() {
+            if bmax.max(emax) > rule.diverged_ratio {
+                Verdict::Diverged
+            } else if too_short {
+                Verdict::TooShort
+            } else if !(bfin.max(efin)).is_finite() {
                 Verdict::Diverged
             } else if bfin.max(efin) <= rule.converged_ratio {
                 Verdict::Converged
             } else {
-                Verdict::Bounded
+                let [a, b] = settled(&base);
+                let [c, d] = settled(&ee);
+                growth = self
+                    .envelope
+                    .growth([a, b, c, d].map(|x| x > TREND_FLOOR * rule.converged_ratio));
+                if growth.is_some_and(|g| g > GROWING_PER_100S) {
+                    Verdict::Growing
+                } else {
+                    Verdict::Bounded
+                }
             }
         });
         let n = self.n as f64;
@@ -298,6 +348,7 @@ impl SummaryBuilder {
                 ee: self.track_ee.finish(),
                 base: self.track_base.finish(),
             },
+            growth: self.envelope.summary(growth),
             wall_s,
         }
     }

@@ -1,8 +1,8 @@
 //! The three regimes of the paper, from the scenario files users run: continuous-time control
 //! converges (Fig. 2), the 2 Hz base loop diverges (Fig. 3) with a negative energy trend
 //! (Fig. 7), and the passivity controller as printed (eqs. 19-22, E(0) = 0) keeps it from
-//! diverging: bounded, not converged, with critically damped arm gains (README, "The three
-//! regimes").
+//! diverging: not converged, its residual oscillation growing, with critically damped arm
+//! gains (docs/scenarios.md, "The three regimes").
 
 use scenario::{ScenarioFile, Setup};
 use sim::{Summary, SummaryBuilder, Verdict};
@@ -75,12 +75,16 @@ fn multirate_control_diverges_and_the_port_is_active() {
 }
 
 #[test]
-fn passivity_controller_as_printed_keeps_the_loop_bounded() {
+fn passivity_controller_as_printed_keeps_the_loop_from_diverging_but_the_error_grows() {
     let s = simulate("paper_passivity_printed");
     assert!(s.stopped.is_none());
     // The end of the last period: 60 000 periods of 1 ms.
     assert!((s.simulated_s - 60.0).abs() < 1e-9, "{}", s.simulated_s);
-    assert_eq!(s.verdict, Verdict::Bounded);
+    // Not diverged, not converged: the base rotation's 1 Hz oscillation grows (its envelope
+    // over 30-60 s by far more than the verdict's threshold per 100 s).
+    assert_eq!(s.verdict, Verdict::Growing);
+    let g = s.growth.per_100s.expect("judged");
+    assert!(g > 10.0 * sim::GROWING_PER_100S, "growth {g} per 100 s");
     // Bounded well below the initial error (what is left is a slow base oscillation of a few
     // per cent), where without the PC the same loop diverges within 24 s (test above).
     for e in [&s.base_error, &s.ee_error] {
@@ -97,6 +101,19 @@ fn passivity_controller_as_printed_keeps_the_loop_bounded() {
         .fold(f64::INFINITY, f64::min);
     assert!(e_min > -0.01, "E_obs min {e_min} J");
     assert!(s.pc.peak_force > 0.0 && s.pc.peak_torque > 0.0);
+}
+
+/// A run shorter than its settle window is not judged on its errors: nothing settled was
+/// measured (the window would hold the initial error).
+#[test]
+fn a_run_shorter_than_its_settle_window_is_too_short_to_judge() {
+    let s = simulate_with("paper_passivity", |f| f.duration_s = 1.0);
+    assert_eq!(s.verdict, Verdict::TooShort);
+    for e in [&s.base_error, &s.ee_error] {
+        assert_eq!((e.settled_pos, e.settled_rot), (None, None));
+    }
+    assert_eq!(s.growth.per_100s, None);
+    assert!((s.simulated_s - 1.0).abs() < 1e-9);
 }
 
 /// The main job: the PC with the exact observer and the spring budget (README, "Energy budget")

@@ -53,6 +53,11 @@ pub fn scenario_at(
     let text = std::fs::read_to_string(repo().join("scenarios/paper_passivity.toml"))
         .unwrap()
         .replace("duration_s = 60.0", &format!("duration_s = {duration_s:?}"))
+        // A settle window longer than the run is refused: the run is judged whole.
+        .replace(
+            "settle_window_s = 5.0",
+            &format!("settle_window_s = {:?}", duration_s.min(5.0)),
+        )
         .replace("../robots/", &format!("{}/robots/", repo().display()));
     let text = format!(
         "{}\n[bridge]\nbridge_addr = \"127.0.0.1:{}\"\nhardware_addr = \"127.0.0.1:{}\"\n{extra}\n",

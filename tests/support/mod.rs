@@ -74,6 +74,11 @@ pub fn short_scenario(name: &str, duration_s: f64, out: &Path) -> PathBuf {
     let text = std::fs::read_to_string(repo().join(format!("scenarios/{name}.toml")))
         .expect("read")
         .replace("duration_s = 60.0", &format!("duration_s = {duration_s:?}"))
+        // A settle window longer than the run is refused: the run is judged whole.
+        .replace(
+            "settle_window_s = 5.0",
+            &format!("settle_window_s = {:?}", duration_s.min(5.0)),
+        )
         .replace("../robots/", &format!("{}/robots/", repo().display()));
     let path = out.with_extension("toml");
     std::fs::write(&path, text).expect("write");

@@ -79,6 +79,8 @@ pub(super) fn cell(
         verdict: Some(match s.verdict {
             sim::Verdict::Converged => Verdict::Converged,
             sim::Verdict::Bounded => Verdict::Bounded,
+            sim::Verdict::Growing => Verdict::Growing,
+            sim::Verdict::TooShort => Verdict::TooShort,
             sim::Verdict::Diverged => Verdict::Diverged,
             // A cell runs to its end on virtual time in this process (an interrupted sweep
             // lets the cells in flight finish); a latched input would be a failed cell, which
