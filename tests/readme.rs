@@ -1,6 +1,7 @@
-//! README.md against behaviour: every `launcher` command in its shell blocks runs (shortened
-//! with `--duration`, into a temporary `--out`) and writes the files README says it writes;
-//! every flag of README's `launcher run` usage line is in `launcher run --help`.
+//! README.md and docs/*.md against behaviour: every `launcher` command in their shell blocks
+//! runs (shortened with `--duration`, into a temporary `--out`) and writes the files README says
+//! it writes; every flag of README's `launcher run` usage line is in `launcher run --help`;
+//! every docs page is linked from README, and every relative link (file and heading) resolves.
 #![allow(clippy::unwrap_used)]
 
 mod support;
@@ -9,6 +10,29 @@ use support::*;
 
 fn readme() -> String {
     std::fs::read_to_string(repo().join("README.md")).unwrap()
+}
+
+/// The docs pages (`docs/*.md`), by path relative to the repository, sorted.
+fn docs_pages() -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(repo().join("docs"))
+        .unwrap()
+        .filter_map(|e| {
+            let n = e.ok()?.file_name().to_string_lossy().into_owned();
+            n.ends_with(".md").then(|| format!("docs/{n}"))
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+/// README and every docs page, as (path, text).
+fn all_pages() -> Vec<(String, String)> {
+    let mut v = vec![("README.md".to_string(), readme())];
+    for p in docs_pages() {
+        let t = std::fs::read_to_string(repo().join(&p)).unwrap();
+        v.push((p, t));
+    }
+    v
 }
 
 /// The `launcher` commands of README's ```sh blocks, as argument lists.
@@ -65,7 +89,15 @@ fn set(args: &mut Vec<String>, flag: &str, value: &str) {
 #[test]
 fn every_readme_command_runs_and_writes_the_files_readme_names() {
     let text = readme();
-    let cmds = commands(&text);
+    // README's commands, then the docs pages' that README does not show already.
+    let mut cmds = commands(&text);
+    for (_, page) in all_pages().into_iter().skip(1) {
+        for c in commands(&page) {
+            if !cmds.contains(&c) {
+                cmds.push(c);
+            }
+        }
+    }
     let files = run_files(&text);
     assert_eq!(files.len(), 6, "{files:?}");
     let sweep_files = ["sweep.json", "sweep_pc_off.png", "sweep_pc_on.png"];
@@ -161,4 +193,109 @@ fn every_flag_of_the_readme_usage_line_is_in_help() {
             "{f} in README but not in `launcher run --help`"
         );
     }
+}
+
+/// GitHub's anchor of a heading: lower case, punctuation dropped, spaces to hyphens.
+fn slug(heading: &str) -> String {
+    heading
+        .trim()
+        .to_lowercase()
+        .chars()
+        .filter(|c| c.is_alphanumeric() || *c == ' ' || *c == '-' || *c == '_')
+        .map(|c| if c == ' ' { '-' } else { c })
+        .collect()
+}
+
+/// The anchors of a page's headings (outside code blocks).
+fn anchors(text: &str) -> Vec<String> {
+    let mut fence = false;
+    let mut out = Vec::new();
+    for line in text.lines() {
+        if line.starts_with("```") {
+            fence = !fence;
+        } else if !fence && line.starts_with('#') {
+            out.push(slug(line.trim_start_matches('#')));
+        }
+    }
+    out
+}
+
+/// The targets of a page's markdown links `](target)` (inline code and code blocks left out).
+fn links(text: &str) -> Vec<String> {
+    let mut fence = false;
+    let mut prose = String::new();
+    for line in text.lines() {
+        if line.starts_with("```") {
+            fence = !fence;
+        } else if !fence {
+            // Inline code holds examples, not links.
+            let mut in_code = false;
+            for part in line.split('`') {
+                if !in_code {
+                    prose.push_str(part);
+                }
+                in_code = !in_code;
+            }
+            prose.push('\n');
+        }
+    }
+    prose
+        .match_indices("](")
+        .filter_map(|(i, _)| {
+            let rest = &prose[i + 2..];
+            rest.find(')').map(|j| rest[..j].trim().to_string())
+        })
+        .collect()
+}
+
+#[test]
+fn every_docs_page_is_linked_from_readme_and_every_relative_link_resolves() {
+    let text = readme();
+    let readme_links = links(&text);
+    for page in docs_pages() {
+        assert!(
+            readme_links
+                .iter()
+                .any(|l| l.split('#').next() == Some(page.as_str())),
+            "{page} is not linked from README.md"
+        );
+    }
+    let pages = all_pages();
+    let mut checked = 0;
+    let mut broken = Vec::new();
+    for (path, page) in &pages {
+        let dir = Path::new(path).parent().unwrap_or(Path::new(""));
+        for l in links(page) {
+            if l.contains("://") || l.starts_with("mailto:") {
+                continue;
+            }
+            let (file, anchor) = l.split_once('#').unwrap_or((&l, ""));
+            let target = if file.is_empty() {
+                Path::new(path).to_path_buf()
+            } else {
+                dir.join(file)
+            };
+            checked += 1;
+            let full = repo().join(&target);
+            if !full.exists() {
+                broken.push(format!("{path}: `{l}`: no {}", target.display()));
+                continue;
+            }
+            if !anchor.is_empty() && target.extension().is_some_and(|e| e == "md") {
+                let t = std::fs::read_to_string(&full).unwrap();
+                if !anchors(&t).iter().any(|a| a == anchor) {
+                    broken.push(format!("{path}: `{l}`: no heading #{anchor}"));
+                }
+            }
+        }
+    }
+    assert!(checked >= 30, "only {checked} links found");
+    assert!(broken.is_empty(), "broken links:\n{}", broken.join("\n"));
+}
+
+#[test]
+fn the_link_reader_finds_links_and_anchors() {
+    let t = "# A title: (x)-(y), `z`\n[a](b.md#c) `[no](link)`\n```\n[no](code)\n```\n![i\nj](img.png)";
+    assert_eq!(links(t), ["b.md#c", "img.png"]);
+    assert_eq!(anchors(t), ["a-title-x-y-z"]);
 }
