@@ -308,7 +308,8 @@ fn a_5_ms_link_with_prediction_ends_where_the_simulation_ends_and_raw_measuremen
     // overdamped gains; what it does over a whole run is not characterised yet (issue 13), so
     // only its clean end is checked here: a finished run's verdict, nothing left behind.
     assert!(
-        ["converged", "bounded", "growing", "diverged"].contains(&run["verdict"].as_str().unwrap_or("")),
+        ["converged", "bounded", "growing", "diverged"]
+            .contains(&run["verdict"].as_str().unwrap_or("")),
         "{run:#}"
     );
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));

@@ -295,7 +295,8 @@ fn every_docs_page_is_linked_from_readme_and_every_relative_link_resolves() {
 
 #[test]
 fn the_link_reader_finds_links_and_anchors() {
-    let t = "# A title: (x)-(y), `z`\n[a](b.md#c) `[no](link)`\n```\n[no](code)\n```\n![i\nj](img.png)";
+    let t =
+        "# A title: (x)-(y), `z`\n[a](b.md#c) `[no](link)`\n```\n[no](code)\n```\n![i\nj](img.png)";
     assert_eq!(links(t), ["b.md#c", "img.png"]);
     assert_eq!(anchors(t), ["a-title-x-y-z"]);
 }

@@ -253,7 +253,10 @@ fn unreadable_file_names_the_path() {
 fn a_settle_window_longer_than_the_run_is_refused() {
     let msg = error_of("duration_s = 60.0", "duration_s = 4.0");
     assert!(msg.contains("`verdict.settle_window_s`"), "{msg}");
-    assert!(msg.contains("longer than the run") && msg.contains("4 s"), "{msg}");
+    assert!(
+        msg.contains("longer than the run") && msg.contains("4 s"),
+        "{msg}"
+    );
     let (path, _) = paper();
     let short = scenario::Overrides {
         impair: vec![],

@@ -36,7 +36,9 @@ mod summarize;
 mod summary;
 mod tracking_summary;
 
-pub use error_envelope::{ErrorEnvelope, GROWING_PER_100S, GrowthSummary, MIN_WINDOWS, TREND_FLOOR};
+pub use error_envelope::{
+    ErrorEnvelope, GROWING_PER_100S, GrowthSummary, MIN_WINDOWS, TREND_FLOOR,
+};
 pub use in_process::{run, run_until};
 pub use mantissa_rounding::{max_relative_error, round_mantissa};
 pub use mcap_recorder::{

@@ -36,7 +36,10 @@ fn pages() -> Vec<(String, String)> {
         .collect();
     docs.sort();
     for p in docs {
-        let name = format!("docs/{}", p.file_name().unwrap_or_default().to_string_lossy());
+        let name = format!(
+            "docs/{}",
+            p.file_name().unwrap_or_default().to_string_lossy()
+        );
         v.push((name, std::fs::read_to_string(&p).expect("page")));
     }
     v
@@ -109,7 +112,9 @@ fn number_prefix(s: &str) -> &str {
     // Thousands: " ddd" not followed by another digit or a decimal point of a new number.
     while b.get(k) == Some(&' ')
         && (1..=3).all(|d| b.get(k + d).is_some_and(char::is_ascii_digit))
-        && !b.get(k + 4).is_some_and(|c| c.is_ascii_digit() || *c == '.')
+        && !b
+            .get(k + 4)
+            .is_some_and(|c| c.is_ascii_digit() || *c == '.')
     {
         k += 4;
     }
@@ -210,8 +215,9 @@ fn lookup(v: &Value, path: &str) -> Vec<f64> {
     match index {
         None => all,
         Some(i) => match i.split_once(':') {
-            Some((a, b)) => all[a.parse::<usize>().expect("a")..b.parse::<usize>().expect("b")]
-                .to_vec(),
+            Some((a, b)) => {
+                all[a.parse::<usize>().expect("a")..b.parse::<usize>().expect("b")].to_vec()
+            }
             None => vec![all[i.parse::<usize>().expect("index")]],
         },
     }
@@ -270,7 +276,11 @@ fn every_checked_number_is_what_its_run_computes() {
     let checks = checks();
     // The pages quote dozens of computed numbers; a parser that found none would pass
     // vacuously.
-    assert!(checks.len() >= 40, "only {} checked numbers found", checks.len());
+    assert!(
+        checks.len() >= 40,
+        "only {} checked numbers found",
+        checks.len()
+    );
     let runs: Vec<String> = {
         let mut r: Vec<String> = checks.iter().map(|c| c.run.clone()).collect();
         r.sort();
