@@ -74,6 +74,11 @@ const CASES: &[Case] = &[
         expect: &["`duration_s`", "need 1 to 1e10"],
     },
     Case {
+        name: "a settle window longer than the run",
+        input: Input::Edit("settle_window_s = 5.0", "settle_window_s = 61.0"),
+        expect: &["`verdict.settle_window_s`", "longer than the run", "60 s"],
+    },
+    Case {
         name: "unknown top-level key",
         input: Input::Edit("t_b_s = 0.5", "t_b_s = 0.5\nspeed = 3"),
         expect: &["speed", "unknown field", "expected one of", "line 25"],
