@@ -55,9 +55,10 @@ impl Setup {
             path: path.to_path_buf(),
             message: e.to_string(),
         })?;
-        let file = ScenarioFile::parse(&text, path)?;
-        settle_window_within_run(&file).map_err(|e| e.in_file(path))?;
-        Setup::new(file, path)
+        let setup = Setup::new(ScenarioFile::parse(&text, path)?, path)?;
+        // After the file's own checks, so that a bad `duration_s` is told as such.
+        settle_window_within_run(setup.file()).map_err(|e| e.in_file(path))?;
+        Ok(setup)
     }
 
     /// [`Setup::load`] with command-line channel impairments applied on top of the file's
@@ -72,7 +73,6 @@ impl Setup {
             message: e.to_string(),
         })?;
         let mut file = ScenarioFile::parse(&text, path)?;
-        settle_window_within_run(&file).map_err(|e| e.in_file(path))?;
         for arg in impair {
             file.channels
                 .apply_override(arg)
@@ -81,7 +81,9 @@ impl Setup {
                     message,
                 })?;
         }
-        Setup::new(file, path)
+        let setup = Setup::new(file, path)?;
+        settle_window_within_run(setup.file()).map_err(|e| e.in_file(path))?;
+        Ok(setup)
     }
 
     /// Validates a parsed scenario; `path` is where it came from (the robot is found relative
