@@ -20,10 +20,13 @@ fn error_of(from: &str, to: &str) -> String {
     );
     let broken = text.replacen(from, to, 1);
     let dir = path.parent().expect("dir");
+    // Unique within the process: the tests run side by side in it.
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let name = format!(
-        ".broken-{}-{}.toml",
+        ".broken-{}-{}-{}.toml",
         std::process::id(),
-        from.len() * 31 + to.len()
+        from.len() * 31 + to.len(),
+        NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
     );
     let p = dir.join(name);
     std::fs::write(&p, broken).expect("write");
