@@ -4,7 +4,7 @@ use crate::arm_gains::{ArmGainsError, arm_gains};
 use crate::desired_poses::desired_poses;
 use crate::initial_state::initial_state;
 use crate::robot::load_robot;
-use crate::validation::validate;
+use crate::validation::{settle_window_within_run, validate};
 use crate::{
     BridgeConfig, Channel, FieldError, Record, ScenarioError, ScenarioFile, VerdictRule, Watchdog,
 };
@@ -55,7 +55,10 @@ impl Setup {
             path: path.to_path_buf(),
             message: e.to_string(),
         })?;
-        Setup::new(ScenarioFile::parse(&text, path)?, path)
+        let setup = Setup::new(ScenarioFile::parse(&text, path)?, path)?;
+        // After the file's own checks, so that a bad `duration_s` is told as such.
+        settle_window_within_run(setup.file()).map_err(|e| e.in_file(path))?;
+        Ok(setup)
     }
 
     /// [`Setup::load`] with command-line channel impairments applied on top of the file's
@@ -78,7 +81,9 @@ impl Setup {
                     message,
                 })?;
         }
-        Setup::new(file, path)
+        let setup = Setup::new(file, path)?;
+        settle_window_within_run(setup.file()).map_err(|e| e.in_file(path))?;
+        Ok(setup)
     }
 
     /// Validates a parsed scenario; `path` is where it came from (the robot is found relative

@@ -20,10 +20,13 @@ fn error_of(from: &str, to: &str) -> String {
     );
     let broken = text.replacen(from, to, 1);
     let dir = path.parent().expect("dir");
+    // Unique within the process: the tests run side by side in it.
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let name = format!(
-        ".broken-{}-{}.toml",
+        ".broken-{}-{}-{}.toml",
         std::process::id(),
-        from.len() * 31 + to.len()
+        from.len() * 31 + to.len(),
+        NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
     );
     let p = dir.join(name);
     std::fs::write(&p, broken).expect("write");
@@ -244,4 +247,23 @@ fn unreadable_file_names_the_path() {
         msg.contains("/nonexistent/scenario.toml") && msg.contains("cannot read"),
         "{msg}"
     );
+}
+
+/// A settle window longer than the run it judges is refused, naming the key and the file; a
+/// shorter run asked for on the command line (`--duration`) is not (its verdict says it is too
+/// short to judge).
+#[test]
+fn a_settle_window_longer_than_the_run_is_refused() {
+    let msg = error_of("duration_s = 60.0", "duration_s = 4.0");
+    assert!(msg.contains("`verdict.settle_window_s`"), "{msg}");
+    assert!(
+        msg.contains("longer than the run") && msg.contains("4 s"),
+        "{msg}"
+    );
+    let (path, _) = paper();
+    let short = scenario::Overrides {
+        impair: vec![],
+        duration_s: Some(1.0),
+    };
+    Setup::load_with_overrides(&path, &short).expect("--duration 1 is accepted");
 }
