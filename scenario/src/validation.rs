@@ -25,6 +25,7 @@ pub(crate) struct Checked {
 
 /// Every check of `file` that needs no robot, in the order the keys are reported.
 pub(crate) fn validate(file: &ScenarioFile) -> Result<Checked, FieldError> {
+    name(&file.name)?;
     let (ratio, ticks) = periods(file)?;
     // Checked here, made once the robot is loaded (a damping ratio needs its inertia).
     file.arm
@@ -59,6 +60,35 @@ pub(crate) fn validate(file: &ScenarioFile) -> Result<Checked, FieldError> {
         base_gains,
         port,
     })
+}
+
+/// `name`: it becomes one component of the output folder's path (`out/<name>-<time>/`), so it
+/// must be one, and a harmless one: not empty, no separator, no leading dot (`..`, hidden
+/// folders), no control character.
+fn name(name: &str) -> Result<(), FieldError> {
+    let why = if name.is_empty() {
+        Some("must not be empty")
+    } else if name.contains(['/', '\\']) {
+        Some("must not contain a path separator (`/` or `\\`)")
+    } else if name.starts_with('.') {
+        Some("must not start with a dot")
+    } else if name.chars().any(char::is_control) {
+        Some("must not contain a control character")
+    } else if name.len() > 100 {
+        Some("must be at most 100 bytes")
+    } else {
+        None
+    };
+    match why {
+        Some(why) => Err(FieldError::new(
+            "name",
+            format!(
+                "{why}, got {name:?}: the name is one component of the output folder's path \
+                 (letters, digits, `_`, `-`)"
+            ),
+        )),
+        None => Ok(()),
+    }
 }
 
 /// `duration_s`, `t_m_s`, `t_b_s`: the rate ratio `n = T_b / T_m` and the number of fast
