@@ -1,5 +1,7 @@
 //! `launcher sim` and `launcher report` as a user runs them: the real binary, real files.
 
+#![allow(clippy::unwrap_used)]
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -163,6 +165,67 @@ fn sweep_draws_the_maps_and_writes_the_grid() {
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--tb-min"));
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// `sweep` without `--out`, twice: each gets a fresh `out/<scenario>-sweep-<time>/`, as `sim`
+/// and `run` do (the second is not refused). `--y base-delay` has its own range (delays in ms,
+/// whole fast periods), and a delay that has to be rounded is said.
+#[test]
+fn sweep_without_out_twice_writes_two_fresh_folders_and_base_delay_has_its_own_range() {
+    let cwd = temp_dir("sweep-fresh");
+    std::fs::create_dir_all(&cwd).unwrap();
+    let scenario = repo().join("scenarios/paper_multirate.toml");
+    let sweep = |extra: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_launcher"))
+            .current_dir(&cwd)
+            .arg("sweep")
+            .arg(&scenario)
+            .args(["--duration", "0.2", "--x-steps", "1", "--y-steps", "2"])
+            .args(["--tb-min", "0.01", "--tb-max", "0.01", "--y", "base-delay"])
+            .args(extra)
+            .output()
+            .expect("launcher runs")
+    };
+    let first = sweep(&[]);
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let second = sweep(&["--y-max", "2.4"]);
+    let err = String::from_utf8_lossy(&second.stderr);
+    assert!(second.status.success(), "{err}");
+    assert!(
+        err.contains("rounded (ms): 2.4 -> 2"),
+        "the rounding of 2.4 ms is not said:\n{err}"
+    );
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(cwd.join("out"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    dirs.sort();
+    assert_eq!(dirs.len(), 2, "{dirs:?}");
+    let ys: Vec<serde_json::Value> = dirs
+        .iter()
+        .map(|d| {
+            let name = d.file_name().unwrap().to_string_lossy().into_owned();
+            assert!(name.starts_with("paper_multirate-sweep-"), "{name}");
+            let json: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(d.join("sweep.json")).unwrap())
+                    .unwrap();
+            json["y"].clone()
+        })
+        .collect();
+    // Both orders of the two folders' names hold the same two grids.
+    let expect = [
+        serde_json::json!([0.0, 35.0]),
+        serde_json::json!([0.0, 2.0]),
+    ];
+    assert!(
+        ys == expect || ys == [expect[1].clone(), expect[0].clone()],
+        "{ys:?}"
+    );
+    let _ = std::fs::remove_dir_all(&cwd);
 }
 
 #[test]

@@ -14,7 +14,7 @@ use runtime::signals;
 use scenario::{Overrides, Setup};
 use serde::Serialize;
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// The most cells a map may have (each is one simulation, twice: PC off and on).
@@ -32,32 +32,35 @@ pub enum YAxis {
 #[derive(Clone, Debug, clap::Args)]
 pub struct SweepArgs {
     pub scenario: PathBuf,
-    /// Output folder; a folder that holds an earlier sweep is refused unless --force.
-    #[arg(long, default_value = "out/sweep")]
-    pub out: PathBuf,
+    /// Output folder; default a fresh `out/<scenario>-sweep-<UTC time>/`. A folder that
+    /// holds an earlier sweep is refused unless --force.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
     /// Remove the files of an earlier sweep in --out first (only the files this tool writes).
     #[arg(long)]
     pub force: bool,
     #[arg(long, value_enum, default_value = "kd-scale")]
     pub y: YAxis,
     /// Smallest and largest T_b (s); log-spaced, rounded to multiples of t_m_s.
-    #[arg(long, default_value_t = 0.001)]
+    #[arg(long, default_value_t = 0.001, allow_negative_numbers = true)]
     pub tb_min: f64,
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub tb_max: f64,
     /// Number of T_b values (x-steps times y-steps at most 4096).
     #[arg(long, default_value_t = 8)]
     pub x_steps: usize,
-    /// Range of the y parameter (kd scale, or delay in ms); linear.
-    #[arg(long, default_value_t = 0.25)]
-    pub y_min: f64,
-    #[arg(long, default_value_t = 2.0)]
-    pub y_max: f64,
+    /// Range of the y parameter (kd scale, or delay in ms); linear. Default: 0.25 to 2 for
+    /// kd-scale, 0 to 35 ms for base-delay (delays are whole fast periods; others are rounded
+    /// to them, and the rounding is said).
+    #[arg(long, allow_negative_numbers = true)]
+    pub y_min: Option<f64>,
+    #[arg(long, allow_negative_numbers = true)]
+    pub y_max: Option<f64>,
     /// Number of y values.
     #[arg(long, default_value_t = 8)]
     pub y_steps: usize,
     /// Simulated time per run (s); default: the scenario's.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Worker threads; default: all cores.
     #[arg(long)]
@@ -66,6 +69,17 @@ pub struct SweepArgs {
     /// `sampling = "exact"`, `deficit = "threshold"`, `e0 = 0`) and draw `sweep_pc_budget.png`.
     #[arg(long)]
     pub budget: bool,
+}
+
+impl SweepArgs {
+    /// `--y-min`, `--y-max`, each defaulting to the y axis' own range.
+    pub fn y_range(&self) -> (f64, f64) {
+        let (lo, hi) = match self.y {
+            YAxis::KdScale => (0.25, 2.0),
+            YAxis::BaseDelay => (0.0, 35.0),
+        };
+        (self.y_min.unwrap_or(lo), self.y_max.unwrap_or(hi))
+    }
 }
 
 /// `sweep.json`.
@@ -144,7 +158,7 @@ fn gather(
 }
 
 /// Each map drawn (`sweep_pc_*.png`, the partial ones said so in the title), its path printed.
-fn draw_maps(a: &SweepArgs, name: &str, out: &SweepOutput, note: &str) -> Result<()> {
+fn draw_maps(dir: &Path, name: &str, out: &SweepOutput, note: &str) -> Result<()> {
     let mut maps = vec![
         ("sweep_pc_off.png", &out.pc_off, "passivity controller off"),
         ("sweep_pc_on.png", &out.pc_on, "passivity controller on"),
@@ -164,7 +178,7 @@ fn draw_maps(a: &SweepArgs, name: &str, out: &SweepOutput, note: &str) -> Result
             y: out.y.clone(),
             cells: cells.clone(),
         };
-        let path = a.out.join(file);
+        let path = dir.join(file);
         report::render_sweep(&grid, &format!("{name}: {title}{note}"), &path)
             .with_context(|| format!("{}: drawing", path.display()))?;
         println!("{}", path.display());
@@ -184,9 +198,9 @@ pub fn sweep(a: &SweepArgs) -> Result<ExitCode> {
     let file = setup.file();
     let grid = grid::grid(a, &setup)?;
     let n = grid.len();
-    crate::out_dir::prepare(
-        Some(&a.out),
-        &file.name,
+    let dir = crate::out_dir::prepare(
+        a.out.as_deref(),
+        &format!("{}-sweep", file.name),
         a.force,
         &crate::out_dir::SWEEP_FILES,
     )?;
@@ -199,7 +213,7 @@ pub fn sweep(a: &SweepArgs) -> Result<ExitCode> {
         "sweep of {}: {n} cells, {} runs on {jobs} threads, into {}",
         file.name,
         tasks.len(),
-        a.out.display()
+        dir.display()
     );
     let results = pool::run_all(tasks.len(), jobs, &bar, !terminal, |t| {
         let (i, pc) = tasks[t];
@@ -234,8 +248,8 @@ pub fn sweep(a: &SweepArgs) -> Result<ExitCode> {
     } else {
         String::new()
     };
-    draw_maps(a, &file.name, &out, &note)?;
-    let json_path = a.out.join("sweep.json");
+    draw_maps(&dir, &file.name, &out, &note)?;
+    let json_path = dir.join("sweep.json");
     std::fs::write(&json_path, serde_json::to_string_pretty(&out)?)
         .with_context(|| format!("{}: cannot write", json_path.display()))?;
     println!("{}", json_path.display());

@@ -39,7 +39,7 @@ pub(super) fn grid(a: &SweepArgs, setup: &Setup) -> Result<Grid> {
         )));
     }
     let xs = grid_x(a, file.t_m_s)?;
-    let ys = grid_y(a)?;
+    let ys = grid_y(a, file.t_m_s)?;
     let y_label = match a.y {
         YAxis::KdScale => "base kd scale [-]".to_string(),
         YAxis::BaseDelay => "base command delay [ms]".to_string(),
@@ -77,29 +77,32 @@ fn grid_x(a: &SweepArgs, t_m: f64) -> Result<Vec<f64>> {
     Ok(xs)
 }
 
-fn grid_y(a: &SweepArgs) -> Result<Vec<f64>> {
-    if !(a.y_min.is_finite() && a.y_max >= a.y_min && a.y_max.is_finite()) || a.y_steps == 0 {
-        bail!(UsageError(
-            "--y-min/--y-max/--y-steps: need y-min <= y-max and at least one step".into()
-        ));
-    }
-    if matches!(a.y, YAxis::KdScale) && a.y_min < 0.0 {
+/// The y values; with `--y base-delay` each a whole number of fast periods `t_m_s` (the
+/// simulation delays by whole periods), the ones that had to be rounded said so.
+fn grid_y(a: &SweepArgs, t_m: f64) -> Result<Vec<f64>> {
+    let (y_min, y_max) = a.y_range();
+    if !(y_min.is_finite() && y_max >= y_min && y_max.is_finite()) || a.y_steps == 0 {
         bail!(UsageError(format!(
-            "--y-min {}: a damping scale must be >= 0",
-            a.y_min
+            "--y-min {y_min} --y-max {y_max} --y-steps {}: need y-min <= y-max and at least one \
+             step",
+            a.y_steps
         )));
     }
-    if matches!(a.y, YAxis::BaseDelay) && a.y_min < 0.0 {
+    if matches!(a.y, YAxis::KdScale) && y_min < 0.0 {
         bail!(UsageError(format!(
-            "--y-min {}: a delay must be >= 0 ms",
-            a.y_min
+            "--y-min {y_min}: a damping scale must be >= 0"
+        )));
+    }
+    if matches!(a.y, YAxis::BaseDelay) && y_min < 0.0 {
+        bail!(UsageError(format!(
+            "--y-min {y_min}: a delay must be >= 0 ms"
         )));
     }
     let n = a.y_steps;
     let mut ys: Vec<f64> = (0..n)
         .map(|i| {
-            a.y_min
-                + (a.y_max - a.y_min)
+            y_min
+                + (y_max - y_min)
                     * if n == 1 {
                         0.0
                     } else {
@@ -107,6 +110,31 @@ fn grid_y(a: &SweepArgs) -> Result<Vec<f64>> {
                     }
         })
         .collect();
+    if matches!(a.y, YAxis::BaseDelay) {
+        let t_m_ms = t_m * 1e3;
+        let periods = |y: f64| (y / t_m_ms).round();
+        if y_max > 0.0 && periods(y_max) < 1.0 {
+            bail!(UsageError(format!(
+                "--y-max {y_max}: every delay is shorter than half a fast period (t_m_s = {t_m} \
+                 s) and would be 0; the simulation delays by whole periods"
+            )));
+        }
+        let rounded: Vec<f64> = ys.iter().map(|&y| periods(y) * t_m_ms).collect();
+        let moved: Vec<String> = ys
+            .iter()
+            .zip(&rounded)
+            .filter(|(y, r)| (*y - *r).abs() > 1e-9 * t_m_ms)
+            .map(|(y, r)| format!("{y} -> {r}"))
+            .collect();
+        if !moved.is_empty() {
+            tracing::warn!(
+                "--y base-delay: the simulation delays by whole fast periods (t_m_s = {t_m} s); \
+                 rounded (ms): {}",
+                moved.join(", ")
+            );
+        }
+        ys = rounded;
+    }
     ys.dedup();
     Ok(ys)
 }
