@@ -221,6 +221,29 @@ const CASES: &[Case] = &[
         expect: &["`passivity.e0[1]`", "must be 0 with budget = \"spring\""],
     },
     Case {
+        name: "a name that climbs out of out/",
+        input: Input::Edit(
+            "name = \"paper_passivity_printed\"",
+            "name = \"../../escape\"",
+        ),
+        expect: &["`name`", "path separator", "../../escape"],
+    },
+    Case {
+        name: "an empty name",
+        input: Input::Edit("name = \"paper_passivity_printed\"", "name = \"\""),
+        expect: &["`name`", "must not be empty"],
+    },
+    Case {
+        name: "the root as a name",
+        input: Input::Edit("name = \"paper_passivity_printed\"", "name = \"/\""),
+        expect: &["`name`", "path separator"],
+    },
+    Case {
+        name: "a hidden name",
+        input: Input::Edit("name = \"paper_passivity_printed\"", "name = \"..\""),
+        expect: &["`name`", "must not start with a dot"],
+    },
+    Case {
         name: "spring budget with the paper's deficit",
         input: Input::Edit("sampling = \"paper\"", "budget = \"spring\""),
         expect: &["`passivity.deficit`", "must be \"threshold\""],
@@ -458,6 +481,106 @@ fn bad_arguments_name_the_argument_and_the_choices() {
     }
 }
 
+/// A prefix iceoryx2 cannot use is a usage error (status 2) that names `--prefix`, found
+/// before the output folder is made: no empty folder is left.
+#[test]
+fn a_bad_prefix_exits_2_and_leaves_no_folder() {
+    let dir = temp_dir("prefix");
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("out");
+    for bad in ["a/b", ""] {
+        let o = launcher()
+            .args([
+                "run",
+                "scenarios/paper_passivity_printed.toml",
+                "--no-figures",
+            ])
+            .args(["--prefix", bad, "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "--prefix {bad:?}: {err}");
+        assert!(err.contains("--prefix"), "--prefix {bad:?}: {err}");
+        assert!(!out.exists(), "--prefix {bad:?}: left {}", out.display());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// After root ran, iceoryx2's shared directory is root's alone; another user gets a hint that
+/// names the directory and the fix, not a bare `InsufficientPermissions`. Needs root and
+/// `setpriv` to play the other user; says so and passes vacuously elsewhere.
+#[test]
+fn another_user_after_root_gets_a_hint_naming_the_shared_directory() {
+    // SAFETY: geteuid(2) has no preconditions.
+    let root = unsafe { libc_geteuid() } == 0;
+    let setpriv = std::process::Command::new("setpriv")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !root || !setpriv {
+        eprintln!("skipped: needs root and setpriv");
+        return;
+    }
+    // Root's shared directory exists (the first run here made it root's).
+    let o = launcher()
+        .args([
+            "run",
+            "scenarios/paper_passivity_printed.toml",
+            "--duration",
+            "0.01",
+        ])
+        .args([
+            "--no-figures",
+            "--prefix",
+            &format!("b{}own_", std::process::id()),
+        ])
+        .arg("--out")
+        .arg(temp_dir("own-root"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let dir = temp_dir("own-user");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::set_permissions(&dir, std::os::unix::fs::PermissionsExt::from_mode(0o777)).unwrap();
+    let o = std::process::Command::new("setpriv")
+        .args(["--reuid=65534", "--regid=65534", "--clear-groups", "--"])
+        .arg(env!("CARGO_BIN_EXE_launcher"))
+        .args([
+            "run",
+            "scenarios/paper_passivity_printed.toml",
+            "--duration",
+            "0.01",
+        ])
+        .args([
+            "--no-figures",
+            "--prefix",
+            &format!("b{}usr_", std::process::id()),
+        ])
+        .arg("--out")
+        .arg(dir.join("out"))
+        .current_dir(repo())
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(temp_dir("own-root"));
+    if o.status.success() {
+        // The directory is open to others on this machine: nothing to hint.
+        eprintln!("skipped: the shared directory is usable by another user here");
+        return;
+    }
+    assert!(
+        err.contains("InsufficientPermissions") || err.contains("PermissionDenied"),
+        "{err}"
+    );
+    for n in ["/tmp/iceoryx2", "another user", "sudo rm -rf"] {
+        assert!(err.contains(n), "lacks `{n}`:\n{err}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+}
+
 #[test]
 fn a_second_launcher_on_a_busy_prefix_is_refused_and_leaves_the_first_alone() {
     let (out1, out2) = (temp_dir("busy1"), temp_dir("busy2"));
@@ -514,4 +637,6 @@ fn a_second_launcher_on_a_busy_prefix_is_refused_and_leaves_the_first_alone() {
 unsafe extern "C" {
     #[link_name = "kill"]
     fn libc_kill(pid: i32, sig: i32) -> i32;
+    #[link_name = "geteuid"]
+    fn libc_geteuid() -> u32;
 }

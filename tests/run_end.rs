@@ -344,6 +344,59 @@ fn bad_usage_exits_2_and_names_the_flag_not_the_file() {
             &["--y-min/--y-max", "base command delay", "delay_s"],
         ),
         (&["sweep", paper, "--duration=-2"], &["--duration -2"]),
+        // A negative number after a space is the value, for the project's own range checks
+        // (not a flag `-1` for clap), and shows whole.
+        (
+            &["sim", paper, "--duration", "-1"],
+            &["--duration -1", "duration_s"],
+        ),
+        (
+            &["run", paper, "--duration", "-1"],
+            &["--duration -1", "duration_s"],
+        ),
+        (
+            &["sim", paper, "--pace", "-1"],
+            &["--pace -1", "positive number"],
+        ),
+        (
+            &["run", paper, "--pace", "-1"],
+            &["--pace -1", "positive number"],
+        ),
+        (
+            &["sweep", paper, "--y-min", "-10"],
+            &["--y-min -10", "damping scale must be >= 0"],
+        ),
+        (
+            &["sweep", paper, "--y", "base-delay", "--y-min", "-10"],
+            &["--y-min -10", "delay must be >= 0 ms"],
+        ),
+        (
+            &["sweep", paper, "--duration", "-2"],
+            &["--duration -2", "duration_s"],
+        ),
+        // A delay shorter than half a fast period would be rounded to none.
+        (
+            &["sweep", paper, "--y", "base-delay", "--y-max", "0.3"],
+            &[
+                "--y-max 0.3",
+                "shorter than half a fast period",
+                "whole periods",
+            ],
+        ),
+        // Lock-step has no clock: the real-time flags mean nothing there.
+        (
+            &["run", paper, "--trigger", "deadline"],
+            &["--trigger deadline", "real time only", "--mode realtime"],
+        ),
+        (&["run", paper, "--no-rt"], &["--no-rt", "real time only"]),
+        (
+            &["run", paper, "--rt-priority", "50"],
+            &["--rt-priority 50", "real time only"],
+        ),
+        (
+            &["run", paper, "--placement", "free"],
+            &["--placement free", "real time only"],
+        ),
     ];
     for (i, (args, needles)) in cases.iter().enumerate() {
         let p = prefix(&format!("us{i}"));

@@ -11,6 +11,7 @@ mod report_command;
 mod run_command;
 mod scenario_args;
 mod sim_command;
+mod summary_text;
 mod sweep_command;
 mod verdict_text;
 mod view_args;

@@ -108,8 +108,15 @@ fn prepare(o: &RunOptions) -> Result<(Setup, PathBuf, impl FnOnce() + use<>)> {
         );
     }
     let prefix = o.prefix;
+    // Before the output folder is made: a refused prefix leaves no empty folder behind.
+    let config = transport::run_config(prefix).map_err(|e| {
+        runtime::usage::UsageError(format!(
+            "--prefix {prefix:?}: not usable as an iceoryx2 file-name prefix ({}); use letters, \
+             digits, `_` and `-`",
+            e.detail
+        ))
+    })?;
     let out = crate::out_dir::prepare(o.out, setup.name(), o.force, &crate::out_dir::RUN_FILES)?;
-    let config = transport::run_config(prefix)?;
     let removed = transport::cleanup_stale(&config)?;
     if removed > 0 {
         tracing::warn!(
@@ -191,7 +198,7 @@ fn finish(
         report::render_tracking_titled(out, &title)
             .with_context(|| format!("{}: drawing the tracking figure", out.display()))?;
     }
-    println!("{json}");
+    crate::summary_text::print(summary, &json, &summary_path);
     let text = crate::verdict_text::verdict_text(summary);
     runtime::progress::eprint_line(&format!(
         "launcher: {}: {text}; files in {}",

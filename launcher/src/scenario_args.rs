@@ -16,7 +16,7 @@ pub struct ScenarioArgs {
     #[arg(long)]
     pub force: bool,
     /// Simulated time (s) in place of the scenario's `duration_s`.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub duration: Option<f64>,
     #[arg(long)]
     pub no_figures: bool,

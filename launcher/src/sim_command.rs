@@ -88,7 +88,7 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
         report::render_tracking_titled(out, &title)
             .with_context(|| format!("{}: drawing the tracking figure", out.display()))?;
     }
-    println!("{json}");
+    crate::summary_text::print(&value, &json, &out.join("summary.json"));
     eprintln!(
         "launcher: {}: {}; files in {}",
         setup.name(),

@@ -13,7 +13,7 @@ pub struct ViewArgs {
     #[arg(long, value_name = "ADDR:PORT", num_args = 0..=1, default_missing_value = DEFAULT_ADDR)]
     pub live: Option<String>,
     /// Pace simulated time to wall time so a person can watch: 1.0 real time, 0.5 half speed.
-    #[arg(long, value_name = "FACTOR")]
+    #[arg(long, value_name = "FACTOR", allow_negative_numbers = true)]
     pub pace: Option<f64>,
 }
 

@@ -33,7 +33,7 @@ pub struct RunArgs {
     pub plant: PlantSide,
     /// With --plant bridge: delay added to every datagram on the link, each way (ms);
     /// overrides the scenario's `bridge.link_delay_s`.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub link_delay_ms: Option<f64>,
     /// Real time: no real-time scheduling (the default scheduler, no memory locking, no
     /// CPU placement). By default every loop gets SCHED_FIFO at a rate-monotonic priority
@@ -42,11 +42,11 @@ pub struct RunArgs {
     pub no_rt: bool,
     /// Real time: SCHED_FIFO at this one priority (1-99) for every loop instead of the
     /// rate-monotonic ones (ros2_control's default is 50); for comparison.
-    #[arg(long, value_parser = clap::value_parser!(i32).range(1..=99))]
+    #[arg(long, value_parser = clap::value_parser!(i32).range(1..=99), allow_negative_numbers = true)]
     pub rt_priority: Option<i32>,
-    /// Real time: where the loops run (with real-time scheduling on).
-    #[arg(long, value_enum, default_value = "fast-last")]
-    pub placement: Placement,
+    /// Real time: where the loops run (with real-time scheduling on); default fast-last.
+    #[arg(long, value_enum)]
+    pub placement: Option<Placement>,
     /// With --plant bridge: an external robot at this address (it receives the commands
     /// there and sends its states from there) instead of the emulator; overrides the
     /// scenario's `bridge.hardware_addr`.
@@ -54,7 +54,7 @@ pub struct RunArgs {
     pub robot: Option<std::net::SocketAddr>,
     /// Lock-step with the simulated plant: pace simulated time to wall time so a person can
     /// watch (1.0 real time, 0.5 half speed); the plant waits for each period's deadline.
-    #[arg(long, value_name = "FACTOR")]
+    #[arg(long, value_name = "FACTOR", allow_negative_numbers = true)]
     pub pace: Option<f64>,
     /// Serve the run live to Foxglove over WebSocket (Foxglove: "Open connection",
     /// ws://ADDR:PORT); default 127.0.0.1:8765, the loopback only; port 0 picks a free port.
@@ -74,8 +74,22 @@ pub struct RunArgs {
     #[arg(long, value_enum, default_value = "stop")]
     pub on_link_loss: super::remote_hosts::LinkLoss,
     /// With --host: how long to wait for the remote node to connect (s).
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
     pub peer_wait: f64,
+}
+
+fn trigger_name(t: Trigger) -> &'static str {
+    match t {
+        Trigger::Deadline => "deadline",
+        Trigger::State => "state",
+    }
+}
+
+fn placement_name(p: Placement) -> &'static str {
+    match p {
+        Placement::FastLast => "fast-last",
+        Placement::Free => "free",
+    }
 }
 
 fn usage(message: impl Into<String>) -> anyhow::Error {
@@ -134,11 +148,26 @@ impl RunArgs {
             // SAFETY: set before the run starts any thread; the nodes inherit it.
             unsafe { std::env::set_var(bridge::LINK_DELAY_ENV, ms.to_string()) };
         }
-        if self.mode == Mode::Lockstep && self.trigger == Some(Trigger::State) {
-            return Err(usage(
-                "--trigger state: real time only (in lock-step the plant wakes every node); \
-                 use --mode realtime",
-            ));
+        if self.mode == Mode::Lockstep {
+            // Lock-step has no clock to schedule against: the plant wakes every node, one
+            // after the other, so none of the real-time flags would change anything.
+            let value = |v: Option<String>, flag: &str| v.map(|v| format!("{flag} {v}"));
+            let given = [
+                value(self.trigger.map(|t| trigger_name(t).into()), "--trigger"),
+                self.no_rt.then(|| "--no-rt".to_string()),
+                value(self.rt_priority.map(|p| p.to_string()), "--rt-priority"),
+                value(
+                    self.placement.map(|p| placement_name(p).into()),
+                    "--placement",
+                ),
+            ];
+            if let Some(flag) = given.into_iter().flatten().next() {
+                return Err(usage(format!(
+                    "{flag}: real time only (in lock-step the plant wakes every node in turn, \
+                     with no clock and no real-time scheduling); use --mode realtime, or leave \
+                     it out"
+                )));
+            }
         }
         if let Some(c) = self.cpu {
             if self.mode != Mode::Lockstep {
@@ -187,7 +216,7 @@ impl RunArgs {
                 (false, Some(p)) => Policy::Uniform(p),
                 (false, None) => Policy::RateMonotonic,
             },
-            placement: self.placement,
+            placement: self.placement.unwrap_or(Placement::FastLast),
             robot: self.robot,
             pace: self.pace,
             live: self.live_addr().ok().flatten(),
