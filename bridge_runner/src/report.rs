@@ -64,8 +64,8 @@ impl<B: Transport> Bridge<'_, B> {
             .finish(setup, end, wall, [("inputs", report), ("live", live)])
             .with_context(|| format!("{}: writing the run's files", shell.args.out.display()))?;
         tracing::info!(ticks = k, wall_s = wall, link = %link, "done");
-        println!("timing {timing}");
-        println!("done {k}");
+        runtime::machine_line::emit(format_args!("timing {timing}"));
+        runtime::machine_line::emit(format_args!("done {k}"));
         match ending {
             Ending::Failed(e) => Err(e),
             _ => Ok(()),

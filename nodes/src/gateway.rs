@@ -132,7 +132,7 @@ pub fn gateway_main(args: GatewayArgs) -> Result<()> {
     let report = link.report();
     let mut line = timing_line(&report, &events, on_link_loss);
     line["remote_node"] = remote.unwrap_or(serde_json::Value::Null);
-    println!("timing {line}");
+    runtime::machine_line::emit(format_args!("timing {line}"));
     link.close();
     if let Some(t) = events.stopped_at {
         bail!("base_ctrl: the link to the remote node was lost {t:.1} s into the run");

@@ -132,7 +132,7 @@ pub fn remote_node(a: &RemoteNodeArgs) -> Result<()> {
             "sending the closing report to the host: {e}"
         );
     }
-    println!("timing {report}");
+    runtime::machine_line::emit(format_args!("timing {report}"));
     link.close();
     Ok(())
 }

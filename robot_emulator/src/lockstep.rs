@@ -34,10 +34,9 @@ pub fn lockstep_loop(shell: &NodeShell, link: &mut bridge::Link, emu: &mut Emula
             }
         }
         if stop {
-            tracing::warn!(
-                tick = emu.plant().tick(),
-                "stop received: safe state until restarted"
-            );
+            if let Some((s, tick)) = emu.stopped() {
+                crate::grace::log_stop(tick, s.reason);
+            }
             last_send = deadline::now_ns();
             link.send(Payload::State(emu.state()), last_send);
             grace.sent(emu);
@@ -57,7 +56,7 @@ pub fn lockstep_loop(shell: &NodeShell, link: &mut bridge::Link, emu: &mut Emula
     if let Some(obj) = timing.as_object_mut() {
         report_end(obj, emu);
     }
-    println!("timing {timing}");
-    println!("done {}", emu.plant().tick());
+    runtime::machine_line::emit(format_args!("timing {timing}"));
+    runtime::machine_line::emit(format_args!("done {}", emu.plant().tick()));
     Ok(())
 }

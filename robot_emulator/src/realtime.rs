@@ -122,8 +122,8 @@ pub(crate) fn realtime_loop(
         report_end(obj, emu);
     }
     tracing::info!(ticks = emu.plant().tick(), "stopped");
-    println!("timing {timing}");
-    println!("done {}", emu.plant().tick());
+    runtime::machine_line::emit(format_args!("timing {timing}"));
+    runtime::machine_line::emit(format_args!("done {}", emu.plant().tick()));
     Ok(())
 }
 
@@ -160,11 +160,7 @@ fn cycle(
         }
     }
     if let (Some((s, tick)), false) = (emu.stopped(), c.stop_logged) {
-        tracing::warn!(
-            tick,
-            reason = ?bridge::StopReason::from_code(s.reason),
-            "stop received: safe state until restarted"
-        );
+        crate::grace::log_stop(tick, s.reason);
         c.stop_logged = true;
     }
     // Age of the torque about to act: 0 when computed from the state sent last period.

@@ -18,7 +18,7 @@ pub fn controller_main<P: ControllerPorts>(
     let bus = Bus::open(id.name(), &shell.args.prefix)?;
     let node = ports(&shell, &bus)?;
     let report = run_controller(&shell, &bus, node)?;
-    println!("timing {report}");
+    crate::machine_line::emit(format_args!("timing {report}"));
     Ok(())
 }
 

@@ -25,6 +25,7 @@ pub mod endpoint;
 pub mod live;
 pub mod lockstep_runner;
 pub mod logging;
+pub mod machine_line;
 pub mod node;
 pub mod pace;
 pub mod plant_handover;

@@ -203,7 +203,7 @@ impl NodeShell {
 
     /// Tells the launcher this node's ports are open.
     pub fn ready(&self, name: &str) {
-        println!("ready {name}");
+        crate::machine_line::emit(format_args!("ready {name}"));
     }
 }
 

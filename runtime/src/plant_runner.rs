@@ -96,7 +96,7 @@ impl<B: Transport> PlantLoop<'_, B> {
         // Tells the launcher (its progress bar) how far the run is, every
         // `PROGRESS_EVERY` periods: one short line, no per-period I/O.
         if let Some(line) = crate::progress::progress_line(self.k) {
-            println!("{line}");
+            crate::machine_line::emit(format_args!("{line}"));
         }
         Ok(self.trip.is_none())
     }
@@ -264,8 +264,8 @@ impl<B: Transport> PlantLoop<'_, B> {
         if let (Some(obj), Some(sched)) = (timing.as_object_mut(), sched) {
             obj.insert("sched".into(), sched);
         }
-        println!("timing {timing}");
-        println!("done {}", self.k);
+        crate::machine_line::emit(format_args!("timing {timing}"));
+        crate::machine_line::emit(format_args!("done {}", self.k));
         Ok(())
     }
 }
