@@ -33,3 +33,16 @@ impl Grace {
         self.acknowledged |= emu.state().status & bridge::wire::STATUS_STOPPED != 0;
     }
 }
+
+/// The bridge's stop, said once: at info when the run ended in order (its last period, or
+/// the launcher stopping it), a warning when something went wrong (the guard, a dead
+/// controller, the bridge failing, a code this emulator does not know).
+pub(crate) fn log_stop(tick: u64, reason_code: u32) {
+    let reason = bridge::StopReason::from_code(reason_code);
+    match reason {
+        Some(bridge::StopReason::Finished | bridge::StopReason::Interrupted) => {
+            tracing::info!(tick, ?reason, "stop received: safe state until restarted")
+        }
+        _ => tracing::warn!(tick, ?reason, "stop received: safe state until restarted"),
+    }
+}
