@@ -22,3 +22,17 @@ pub fn error_status(e: &anyhow::Error) -> u8 {
     });
     if usage { 2 } else { 1 }
 }
+
+/// The end of a node binary's `main`: an error said in one line, `NODE: error: CAUSE: ...`
+/// (the chain, as the launcher says its own), exit status 1. Not `main` returning the error,
+/// which prints its `Debug` form, with a backtrace when `RUST_BACKTRACE` is set: for an
+/// expected error (a missing file, a refused start) that is noise, not help.
+pub fn node_exit(node: &str, r: anyhow::Result<()>) -> std::process::ExitCode {
+    match r {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            crate::progress::eprint_line(&format!("{node}: error: {e:#}"));
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

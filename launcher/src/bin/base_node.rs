@@ -1,5 +1,5 @@
 //! The base controller node: every `T_b`, the base wrench of eq. (16), held by its receivers.
 
-fn main() -> anyhow::Result<()> {
-    nodes::base_main()
+fn main() -> std::process::ExitCode {
+    runtime::usage::node_exit("base_node", nodes::base_main())
 }

@@ -3,6 +3,9 @@
 
 use clap::Parser;
 
-fn main() -> anyhow::Result<()> {
-    nodes::gateway::gateway_main(nodes::gateway::GatewayArgs::parse())
+fn main() -> std::process::ExitCode {
+    runtime::usage::node_exit(
+        "gateway_node",
+        nodes::gateway::gateway_main(nodes::gateway::GatewayArgs::parse()),
+    )
 }

@@ -2,6 +2,6 @@
 //! state, watches its inputs, and records the run (the same files as `launcher sim`). The loops
 //! are the runtime's (`runtime::plant_runner`).
 
-fn main() -> anyhow::Result<()> {
-    runtime::plant_runner::plant_main()
+fn main() -> std::process::ExitCode {
+    runtime::usage::node_exit("plant_node", runtime::plant_runner::plant_main())
 }
