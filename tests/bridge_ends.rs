@@ -7,6 +7,7 @@
 
 mod support;
 use std::os::unix::process::CommandExt;
+use std::path::Path;
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 use support::bridge_kit::{
@@ -218,6 +219,12 @@ fn a_robot_named_with_robot_that_starts_off_the_scenario_is_refused_and_stopped(
         stderr.contains("joint 1 (`lwr_a1`) q = 0.300000 rad, the scenario says 0.000000"),
         "{stderr}"
     );
+    // The run's record blames the robot, in its words (not the launcher, not "exited").
+    assert_refused_by_hardware(
+        &out.join("run"),
+        &stderr,
+        &["does not start where", "joint 1 (`lwr_a1`)"],
+    );
     // No emulator of the launcher's own: the robot is the external one.
     assert!(node_pids("emulator_node", &p).len() == 1);
     let (timing, log) = stop_emulator(robot);
@@ -225,6 +232,57 @@ fn a_robot_named_with_robot_that_starts_off_the_scenario_is_refused_and_stopped(
     assert_eq!(timing["stop"]["reason"], "failed", "{timing}\n{log}");
     assert_eq!(timing["stop"]["tick"], 0, "{timing}");
     assert_eq!(timing["max_abs_tau_nm"][0], 0.0, "{timing}");
+    assert!(node_pids("_node", &p).is_empty());
+    assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// `summary.json` of a run whose start the robot refused: `failed`, `failure.node =
+/// "hardware"`, the reason with `needles`; the launcher's error says the robot refused.
+fn assert_refused_by_hardware(out: &Path, stderr: &str, needles: &[&str]) {
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["verdict"], "failed", "{s}");
+    assert_eq!(s["failure"]["node"], "hardware", "{s}");
+    let reason = s["failure"]["reason"].as_str().unwrap_or_default();
+    for n in needles {
+        assert!(reason.contains(n), "reason lacks `{n}`: {reason}");
+    }
+    assert!(
+        stderr.contains("the robot (hardware) refused the start of node bridge"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("exited while starting"), "{stderr}");
+}
+
+/// A robot that never answers (nothing at its address): the bridge gives up after
+/// `startup_timeout_s`, and the run is the robot's failure, named, with the reason.
+#[test]
+fn a_silent_robot_fails_the_run_as_hardware_with_the_reason() {
+    let out = temp_dir("esilent");
+    std::fs::create_dir_all(&out).unwrap();
+    let ports = free_ports();
+    let sc = scenario_at(
+        &out.join("run.toml"),
+        5.0,
+        ports,
+        "startup_timeout_s = 0.3",
+        |t| t,
+    );
+    let p = prefix("esl");
+    // `--robot`: an external robot, so no emulator of the launcher's own answers; nothing
+    // listens at that port.
+    let o = launcher_in("realtime", &sc, &out.join("run"), &p)
+        .args(["--robot", &format!("127.0.0.1:{}", ports.1)])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert_refused_by_hardware(
+        &out.join("run"),
+        &stderr,
+        &["no valid state from the robot", "startup_timeout_s"],
+    );
     assert!(node_pids("_node", &p).is_empty());
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     let _ = std::fs::remove_dir_all(&out);

@@ -228,6 +228,35 @@ fn sweep_without_out_twice_writes_two_fresh_folders_and_base_delay_has_its_own_r
     let _ = std::fs::remove_dir_all(&cwd);
 }
 
+/// On a terminal the end of `sim` is a few lines a person reads, the JSON only in the file;
+/// on a pipe (every other test here) stdout is the JSON. The terminal is `script`'s
+/// pseudo-terminal; where `script` is missing the test says so and passes vacuously.
+#[test]
+fn on_a_terminal_the_summary_is_short_and_the_json_stays_in_the_file() {
+    let out = temp_dir("tty");
+    let cmd = format!(
+        "{} sim scenarios/paper_continuous.toml --duration 0.5 --no-figures --out {}",
+        env!("CARGO_BIN_EXE_launcher"),
+        out.display()
+    );
+    let Ok(o) = Command::new("script")
+        .args(["-qec", &cmd, "/dev/null"])
+        .current_dir(repo())
+        .output()
+    else {
+        eprintln!("skipped: no `script` to make a terminal");
+        return;
+    };
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{text}");
+    assert!(text.contains("the whole summary:"), "{text}");
+    assert!(!text.contains("\"verdict\""), "JSON on a terminal:\n{text}");
+    assert!(text.lines().count() < 15, "{text}");
+    let json = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(json.contains("\"verdict\""), "{json}");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
 #[test]
 fn sim_interrupted_with_sigint_finishes_its_files() {
     let out = temp_dir("sigint");

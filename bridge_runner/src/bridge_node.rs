@@ -247,11 +247,13 @@ pub fn run_bridge<B: Transport>(
         }
         Err(e) => {
             b.stop(StopReason::Failed);
+            runtime::machine_line::start_refused("hardware", &e);
             return Err(e);
         }
     };
     if let Err(e) = b.check_start(&first) {
         b.stop(StopReason::Failed);
+        runtime::machine_line::start_refused("hardware", &e);
         return Err(e);
     }
     shell.ready("bridge");

@@ -37,15 +37,11 @@ fn error_line(label: &str, e: &Value) -> String {
     )
 }
 
-/// The short text: the verdict, the simulated and wall time, the two pose errors, the PC's
+/// The short text: the simulated and wall time, the two pose errors, the PC's
 /// activity, the tracking errors, and where the full summary is.
 pub fn short_summary(summary: &Value, summary_path: &std::path::Path) -> Vec<String> {
+    // The verdict is the launcher's last line, after this.
     let mut lines = vec![format!(
-        "{}: {}",
-        summary["scenario"].as_str().unwrap_or("run"),
-        crate::verdict_text::verdict_text(summary)
-    )];
-    lines.push(format!(
         "  simulated {} in {} of wall time ({} periods)",
         summary["simulated_s"]
             .as_f64()
@@ -56,12 +52,12 @@ pub fn short_summary(summary: &Value, summary_path: &std::path::Path) -> Vec<Str
         summary["ticks"]
             .as_u64()
             .map_or("n/a".into(), |t| t.to_string()),
-    ));
+    )];
     lines.push(error_line("base", &summary["base_error"]));
     lines.push(error_line("end eff.", &summary["ee_error"]));
     let pc = &summary["pc"];
     lines.push(match pc["periods_active"].as_u64() {
-        Some(0) => "  PC never acted".to_string(),
+        Some(0) => "  PC applied no wrench (off, or never needed)".to_string(),
         Some(n) => format!(
             "  PC acted in {n} periods, peak force {} (norm), peak torque {}",
             num(&pc["peak_force"], "N"),

@@ -38,8 +38,13 @@ pub(super) fn read_or_stand_in(path: &Path, setup: &Setup) -> (Value, bool) {
 /// is what counts).
 pub(super) fn record_start_failure(summary: &mut Value, path: &Path, e: &anyhow::Error) {
     summary["verdict"] = json!("failed");
+    // Refused by the robot or the link: theirs, in their words; else the launcher's.
+    let (node, reason) = match e.downcast_ref::<super::supervisor::StartRefused>() {
+        Some(r) => (r.who.clone(), r.reason.clone()),
+        None => ("launcher".to_string(), format!("{e:#}")),
+    };
     summary["failure"] = json!({
-        "node": "launcher", "reason": format!("{e:#}"), "t_s": null, "status": null,
+        "node": node, "reason": reason, "t_s": null, "status": null,
         "plant_stall_ms": null,
     });
     let _ = serde_json::to_string_pretty(&summary).map(|j| std::fs::write(path, j));

@@ -106,10 +106,64 @@ fn start_nodes(
     Ok(None)
 }
 
+/// A node's start refused by what it talks to (the robot behind the bridge, the Zenoh link),
+/// as the node said on its way out (`runtime::machine_line::start_refused`): `who` is the
+/// run's `failure.node`.
+#[derive(Debug)]
+pub(super) struct StartRefused {
+    pub(super) who: String,
+    pub(super) node: &'static str,
+    pub(super) reason: String,
+}
+
+impl std::fmt::Display for StartRefused {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} refused the start of node {}: {}",
+            match self.who.as_str() {
+                "hardware" => "the robot (hardware)",
+                "link" => "the Zenoh link",
+                w => w,
+            },
+            self.node,
+            self.reason
+        )
+    }
+}
+
+impl std::error::Error for StartRefused {}
+
+/// The node's `failed WHO REASON` line, if it sends one within a moment of its exit (its
+/// stdout is read on another thread, so the line may come after the exit is seen).
+fn refusal_of(node: &'static str, w: &Watch, seen: Option<StartRefused>) -> Option<StartRefused> {
+    if seen.is_some() {
+        return seen;
+    }
+    let until = Instant::now() + Duration::from_millis(300);
+    while let Some(left) = until.checked_duration_since(Instant::now()) {
+        match w.rx.recv_timeout(left) {
+            Ok((n, line)) if n == node => {
+                if let Some((who, reason)) = runtime::machine_line::parse_start_refused(&line) {
+                    return Some(StartRefused {
+                        who: who.to_string(),
+                        node,
+                        reason: reason.to_string(),
+                    });
+                }
+            }
+            Ok(_) => {}
+            Err(_) => return None,
+        }
+    }
+    None
+}
+
 /// Waits for node `name`'s ready report; an error if a node exits or it takes too long,
 /// `Some` when a signal came meanwhile.
 fn await_ready(name: &'static str, w: &mut Watch, within: Duration) -> Result<Option<Supervised>> {
     let t0 = Instant::now();
+    let mut refused = None;
     loop {
         if signals::stopped() {
             tracing::warn!(node = "launcher", "interrupted while starting {name}");
@@ -117,14 +171,29 @@ fn await_ready(name: &'static str, w: &mut Watch, within: Duration) -> Result<Op
         }
         match w.rx.recv_timeout(Duration::from_millis(20)) {
             Ok((n, line)) if n == name && line.starts_with("ready") => return Ok(None),
+            Ok((n, line)) if n == name => {
+                if let Some((who, reason)) = runtime::machine_line::parse_start_refused(&line) {
+                    refused = Some(StartRefused {
+                        who: who.to_string(),
+                        node: name,
+                        reason: reason.to_string(),
+                    });
+                }
+            }
             Ok(_) => {}
             Err(mpsc::RecvTimeoutError::Timeout) => {}
             Err(e) => bail!("{name}: {e}"),
         }
-        for n in w.nodes.iter_mut() {
-            if let Ok(Some(status)) = n.child.try_wait() {
-                bail!("node {} exited while starting ({status})", n.label);
+        let exited = w.nodes.iter_mut().find_map(|n| match n.child.try_wait() {
+            Ok(Some(status)) => Some((n.label, status)),
+            _ => None,
+        });
+        if let Some((label, status)) = exited {
+            if let Some(r) = refusal_of(name, w, refused.take()) {
+                // The node as the user knows it (`bridge`, not the plant's slot it takes).
+                return Err(StartRefused { node: label, ..r }.into());
             }
+            bail!("node {label} exited while starting ({status})");
         }
         if t0.elapsed() > within {
             bail!(
