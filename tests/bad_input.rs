@@ -481,6 +481,41 @@ fn bad_arguments_name_the_argument_and_the_choices() {
     }
 }
 
+/// An expected error (here a missing scenario) ends a node started by hand, and the launcher,
+/// with one line naming the cause, even with `RUST_BACKTRACE=1`: no backtrace, no `Debug` form.
+#[test]
+fn expected_errors_carry_no_backtrace_with_rust_backtrace_set() {
+    for (bin, name) in [
+        (env!("CARGO_BIN_EXE_plant_node"), "plant_node"),
+        (env!("CARGO_BIN_EXE_arm_node"), "arm_node"),
+        (env!("CARGO_BIN_EXE_launcher"), "launcher"),
+    ] {
+        let mut c = std::process::Command::new(bin);
+        if name == "launcher" {
+            c.args(["sim", "/nonexistent/scenario.toml"]);
+        } else {
+            c.args([
+                "--scenario",
+                "/nonexistent/scenario.toml",
+                "--prefix",
+                "bt_",
+            ]);
+            c.args(["--out", "/nonexistent/out"]);
+        }
+        let o = c
+            .env("RUST_BACKTRACE", "1")
+            .stdin(Stdio::null())
+            .output()
+            .unwrap();
+        let err = stderr(&o);
+        assert!(!o.status.success(), "{name}: {err}");
+        assert!(err.contains(&format!("{name}: error: ")), "{name}: {err}");
+        assert!(err.contains("/nonexistent/scenario.toml"), "{name}: {err}");
+        assert!(!err.to_lowercase().contains("backtrace"), "{name}: {err}");
+        assert!(!err.contains("Error: "), "{name}: the Debug form: {err}");
+    }
+}
+
 /// A prefix iceoryx2 cannot use is a usage error (status 2) that names `--prefix`, found
 /// before the output folder is made: no empty folder is left.
 #[test]

@@ -255,6 +255,8 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
         summary::mark_unfinished(&mut summary, out);
     }
     summary::complete(&mut summary, o, &timing, perm.as_ref());
+    // For the figures (fig_pc.png says "PC off") and the reader.
+    summary["pc_enabled"] = Value::Bool(setup.file().passivity.enabled);
     link_summary::record(&mut summary, &timing);
     finish(o, &setup, out, &summary, &timing, plant_wrote)?;
     Ok(ExitCode::from(sim::exit_status(

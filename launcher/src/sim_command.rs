@@ -78,6 +78,8 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
             ("invocation", invocation),
             ("live", live),
             ("pace", pacer.map_or(Value::Null, |p| p.report())),
+            // For the figures (fig_pc.png says "PC off") and the reader.
+            ("pc_enabled", Value::Bool(setup.file().passivity.enabled)),
         ],
     )?;
     let value: serde_json::Value = serde_json::from_str(&json)?;

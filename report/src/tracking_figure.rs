@@ -1,30 +1,31 @@
 //! `fig_tracking.png` — the tracking case: the end effector's and the base's reference against
 //! the actual motion (world), drawn only when a reference moves (the recording's `*_ref_*`
-//! columns vary); the errors between them are `fig_errors.png`.
+//! columns vary), and the tracking error between them (`fig_errors.png` has the errors on a
+//! log scale too).
 
 use std::path::{Path, PathBuf};
 
 use crate::csv_reader::read_columns;
 use crate::decimate::MinMaxDecimator;
 use crate::error::ReportError;
-use crate::png_backend::PngBackend;
 use crate::run_figures::{
     FigureSpec, PanelSpec, RECORDING_FILE,
     Source::{Column, Difference},
-    columns_of, draw_figure, line_sources_of,
+    columns_of, draw_figure, heading, line_sources_of, time_range,
 };
 
 const MAX_BUCKETS: usize = 2048;
 
 const TRACKING: [FigureSpec; 1] = [FigureSpec {
     file: "fig_tracking.png",
-    heading: "Reference and actual",
-    size: (1600, 1000),
-    grid: (2, 2),
+    heading: "Reference, actual and tracking error",
+    size: (1600, 1450),
+    grid: (3, 2),
     panels: &[
         PanelSpec {
             caption: "End-effector position, reference",
             y_desc: "position [m]",
+            log: false,
             series: [
                 (Column("ee_ref_x_m"), "x"),
                 (Column("ee_ref_y_m"), "y"),
@@ -34,6 +35,7 @@ const TRACKING: [FigureSpec; 1] = [FigureSpec {
         PanelSpec {
             caption: "End-effector position, actual (reference - error)",
             y_desc: "position [m]",
+            log: false,
             series: [
                 (Difference("ee_ref_x_m", "ee_err_x_m"), "x"),
                 (Difference("ee_ref_y_m", "ee_err_y_m"), "y"),
@@ -43,6 +45,7 @@ const TRACKING: [FigureSpec; 1] = [FigureSpec {
         PanelSpec {
             caption: "Base orientation quaternion, reference",
             y_desc: "quaternion",
+            log: false,
             series: [
                 (Column("base_ref_quat_x"), "x"),
                 (Column("base_ref_quat_y"), "y"),
@@ -52,10 +55,31 @@ const TRACKING: [FigureSpec; 1] = [FigureSpec {
         PanelSpec {
             caption: "Base orientation quaternion, actual",
             y_desc: "quaternion",
+            log: false,
             series: [
                 (Column("base_quat_x"), "x"),
                 (Column("base_quat_y"), "y"),
                 (Column("base_quat_z"), "z"),
+            ],
+        },
+        PanelSpec {
+            caption: "End-effector position error (reference - actual)",
+            y_desc: "error [m]",
+            log: false,
+            series: [
+                (Column("ee_err_x_m"), "x"),
+                (Column("ee_err_y_m"), "y"),
+                (Column("ee_err_z_m"), "z"),
+            ],
+        },
+        PanelSpec {
+            caption: "Base orientation error",
+            y_desc: "error [rad]",
+            log: false,
+            series: [
+                (Column("base_err_yaw_rad"), "yaw"),
+                (Column("base_err_pitch_rad"), "pitch"),
+                (Column("base_err_roll_rad"), "roll"),
             ],
         },
     ],
@@ -104,8 +128,8 @@ pub fn render_tracking_titled(dir: &Path, title: &str) -> Result<Option<PathBuf>
     let mut start: Option<Vec<f64>> = None;
     let mut moving = false;
     let read = read_columns(&csv, &columns, |row| {
-        for (v, &(a, b)) in values.iter_mut().zip(&lines) {
-            *v = b.map_or(row[a], |b| row[a] - row[b]);
+        for (v, line) in values.iter_mut().zip(&lines) {
+            *v = line.value(row);
         }
         decimator.push(row[0], &values);
         match &start {
@@ -124,19 +148,10 @@ pub fn render_tracking_titled(dir: &Path, title: &str) -> Result<Option<PathBuf>
         Ok(_) if !moving => return Ok(None),
         Ok(_) => {}
     }
-    let t_range = match decimator.time_range() {
-        None => (0.0, 1.0),
-        Some((a, b)) if a == b => (a - 0.5, b + 0.5),
-        Some(r) => r,
-    };
+    let t_range = time_range(&decimator);
     let path = dir.join(TRACKING[0].file);
-    let backend = PngBackend::new(&path, TRACKING[0].size)?;
-    draw_figure(&TRACKING[0], backend, &decimator, 0, t_range, title).map_err(|e| {
-        ReportError::Draw {
-            path: path.clone(),
-            message: e.to_string(),
-        }
-    })?;
+    let heading = heading(title, TRACKING[0].heading, None);
+    draw_figure(&TRACKING[0], &path, &decimator, 0, t_range, &heading)?;
     Ok(Some(path))
 }
 

@@ -121,7 +121,7 @@ fn renders_the_three_run_figures() {
         .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
         .collect();
     assert_eq!(names, ["fig_errors.png", "fig_energy.png", "fig_pc.png"]);
-    let sizes = [(1600, 1000), (1600, 1300), (1200, 900)];
+    let sizes = [(1600, 1900), (1600, 1300), (1200, 900)];
     for (path, size) in paths.iter().zip(sizes) {
         assert_eq!(path.parent(), Some(dir.as_path()));
         let png = inspect(path);
@@ -143,6 +143,48 @@ fn renders_the_three_run_figures() {
             assert!(png.has(rgb), "{} lacks {rgb:?}", path.display());
         }
     }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The log-scale half of `fig_errors.png` (its lower two rows) has the error lines drawn;
+/// a recording without the true energy (a run through the hardware bridge) gets
+/// `fig_energy.png` without the four panels that would say "no finite data" (one row left).
+#[test]
+fn errors_on_a_log_scale_and_no_empty_panels_for_a_bridge_run() {
+    let dir = unique_dir("bridge");
+    write_recording(&dir, 5_000, None);
+    // The true energy not measured: NaN in every row, as the bridge records it.
+    let text = std::fs::read_to_string(dir.join("recording.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let mut out = header.join(",");
+    for l in lines {
+        out.push('\n');
+        let row: Vec<&str> = l
+            .split(',')
+            .zip(&header)
+            .map(|(v, c)| if c.starts_with("e_true") { "NaN" } else { v })
+            .collect();
+        out.push_str(&row.join(","));
+    }
+    out.push('\n');
+    std::fs::write(dir.join("recording.csv"), out).unwrap();
+    let paths = render_run_titled(&dir, "bridge run").unwrap();
+    let errors = inspect(&paths[0]);
+    let (w, h) = errors.size;
+    let lower: Vec<&[u8; 3]> = errors.pixels[(w * h / 2) as usize..].iter().collect();
+    for rgb in [[214, 39, 40], [44, 160, 44], [31, 119, 180]] {
+        assert!(
+            lower.iter().any(|p| **p == rgb),
+            "the log panels lack {rgb:?}"
+        );
+    }
+    let energy = inspect(&paths[1]);
+    assert_eq!(
+        energy.size,
+        (1600, 60 + (1300 - 60) / 3),
+        "one row of panels"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
