@@ -69,6 +69,10 @@ pub struct SweepArgs {
     /// `sampling = "exact"`, `deficit = "threshold"`, `e0 = 0`) and draw `sweep_pc_budget.png`.
     #[arg(long)]
     pub budget: bool,
+    /// Each map's error colours on its own range (by default the maps share one colour
+    /// scale, so one colour is one error on every map).
+    #[arg(long)]
+    pub own_scales: bool,
 }
 
 impl SweepArgs {
@@ -158,7 +162,7 @@ fn gather(
 }
 
 /// Each map drawn (`sweep_pc_*.png`, the partial ones said so in the title), its path printed.
-fn draw_maps(dir: &Path, name: &str, out: &SweepOutput, note: &str) -> Result<()> {
+fn draw_maps(dir: &Path, name: &str, out: &SweepOutput, note: &str, shared: bool) -> Result<()> {
     let mut maps = vec![
         ("sweep_pc_off.png", &out.pc_off, "passivity controller off"),
         ("sweep_pc_on.png", &out.pc_on, "passivity controller on"),
@@ -170,16 +174,25 @@ fn draw_maps(dir: &Path, name: &str, out: &SweepOutput, note: &str) -> Result<()
             "passivity controller on, spring budget",
         ));
     }
-    for (file, cells, title) in maps {
-        let grid = SweepGrid {
-            x_label: out.x_label.clone(),
-            y_label: out.y_label.clone(),
-            x: out.x.clone(),
-            y: out.y.clone(),
-            cells: cells.clone(),
-        };
+    let grids: Vec<(&str, SweepGrid, &str)> = maps
+        .into_iter()
+        .map(|(file, cells, title)| {
+            let grid = SweepGrid {
+                x_label: out.x_label.clone(),
+                y_label: out.y_label.clone(),
+                x: out.x.clone(),
+                y: out.y.clone(),
+                cells: cells.clone(),
+            };
+            (file, grid, title)
+        })
+        .collect();
+    let range = shared
+        .then(|| report::shared_error_range(grids.iter().map(|(_, g, _)| g)))
+        .flatten();
+    for (file, grid, title) in &grids {
         let path = dir.join(file);
-        report::render_sweep(&grid, &format!("{name}: {title}{note}"), &path)
+        report::render_sweep_scaled(grid, &format!("{name}: {title}{note}"), &path, range)
             .with_context(|| format!("{}: drawing", path.display()))?;
         println!("{}", path.display());
     }
@@ -248,7 +261,7 @@ pub fn sweep(a: &SweepArgs) -> Result<ExitCode> {
     } else {
         String::new()
     };
-    draw_maps(&dir, &file.name, &out, &note)?;
+    draw_maps(&dir, &file.name, &out, &note, !a.own_scales)?;
     let json_path = dir.join("sweep.json");
     std::fs::write(&json_path, serde_json::to_string_pretty(&out)?)
         .with_context(|| format!("{}: cannot write", json_path.display()))?;

@@ -36,5 +36,5 @@ pub use run_figures::{
     RECORDING_FILE, TIME_COLUMN, render_run, render_run_titled, required_columns,
 };
 pub use sweep::{SweepCell, SweepGrid, Verdict};
-pub use sweep_heatmap::{SWEEP_SIZE, render_sweep};
+pub use sweep_heatmap::{SWEEP_SIZE, render_sweep, render_sweep_scaled, shared_error_range};
 pub use tracking_figure::render_tracking_titled;

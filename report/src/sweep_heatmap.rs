@@ -135,6 +135,38 @@ impl LogScale {
 /// axis is empty, non-finite or not strictly increasing;
 /// [`ReportError::Draw`] when drawing or writing the PNG fails.
 pub fn render_sweep(grid: &SweepGrid, title: &str, path: &Path) -> Result<(), ReportError> {
+    render_sweep_scaled(grid, title, path, None)
+}
+
+/// The smallest and largest positive finite settled error ratio of all `grids`: the colour
+/// scale several maps share (see [`render_sweep_scaled`]); `None` when none has one.
+pub fn shared_error_range<'a>(
+    grids: impl IntoIterator<Item = &'a SweepGrid>,
+) -> Option<(f64, f64)> {
+    let mut range: Option<(f64, f64)> = None;
+    for v in grids
+        .into_iter()
+        .flat_map(|g| g.cells.iter())
+        .filter_map(|c| c.settled_error_ratio)
+        .filter(|v| v.is_finite() && *v > 0.0)
+    {
+        range = Some(range.map_or((v, v), |(lo, hi)| (lo.min(v), hi.max(v))));
+    }
+    range
+}
+
+/// As [`render_sweep`], the error colours on `shared` (the range of
+/// [`shared_error_range`] over the maps that are read side by side) instead of this map's own
+/// range, so that one colour is one error on every map.
+///
+/// # Errors
+/// As [`render_sweep`].
+pub fn render_sweep_scaled(
+    grid: &SweepGrid,
+    title: &str,
+    path: &Path,
+    shared: Option<(f64, f64)>,
+) -> Result<(), ReportError> {
     let invalid = |reason: String| ReportError::InvalidGrid {
         path: path.to_path_buf(),
         reason,
@@ -150,7 +182,7 @@ pub fn render_sweep(grid: &SweepGrid, title: &str, path: &Path) -> Result<(), Re
         )));
     }
     let backend = PngBackend::new(path, SWEEP_SIZE)?;
-    draw(grid, &gx, &gy, title, backend).map_err(|e| ReportError::Draw {
+    draw(grid, &gx, &gy, title, shared, backend).map_err(|e| ReportError::Draw {
         path: path.to_path_buf(),
         message: e.to_string(),
     })
@@ -161,6 +193,7 @@ fn draw(
     gx: &GridAxis,
     gy: &GridAxis,
     title: &str,
+    shared: Option<(f64, f64)>,
     backend: PngBackend<'_>,
 ) -> DrawResult {
     let root = backend.into_drawing_area();
@@ -182,7 +215,10 @@ fn draw(
     draw_verdict_legend(&legend_area, grid)?;
 
     let ratio = |k: usize| grid.cells[k].settled_error_ratio.unwrap_or(f64::NAN);
-    let scale = LogScale::new((0..grid.cells.len()).map(ratio));
+    let scale = match shared {
+        Some((lo, hi)) => LogScale::new([lo, hi].into_iter()),
+        None => LogScale::new((0..grid.cells.len()).map(ratio)),
+    };
     let error_of = |k: usize| {
         if grid.cells[k].verdict.is_none() {
             NOT_RUN
@@ -197,7 +233,11 @@ fn draw(
     };
     draw_cells(
         &error_area,
-        "Worst settled error / initial",
+        if shared.is_some() {
+            "Worst settled error / initial (colours shared by the maps)"
+        } else {
+            "Worst settled error / initial"
+        },
         &labels,
         gx,
         gy,

@@ -370,3 +370,28 @@ fn sweep_grid_is_validated_and_serialisable() {
     assert!(!path.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Two maps on one colour scale: the range spans both maps' errors, and a map drawn on it
+/// differs from the same map on its own range (its colours moved).
+#[test]
+fn sweep_maps_can_share_one_colour_scale() {
+    let a = demo_grid();
+    let mut b = demo_grid();
+    for c in &mut b.cells {
+        c.settled_error_ratio = c.settled_error_ratio.map(|v| v * 1e3);
+    }
+    let own = |g: &SweepGrid| report::shared_error_range([g]).unwrap();
+    let (lo_a, hi_a) = own(&a);
+    let (lo_b, hi_b) = own(&b);
+    assert_eq!(
+        report::shared_error_range([&a, &b]),
+        Some((lo_a.min(lo_b), hi_a.max(hi_b)))
+    );
+    let dir = unique_dir("shared");
+    let (p_own, p_shared) = (dir.join("own.png"), dir.join("shared.png"));
+    render_sweep(&a, "own", &p_own).unwrap();
+    let range = report::shared_error_range([&a, &b]);
+    report::render_sweep_scaled(&a, "own", &p_shared, range).unwrap();
+    assert_ne!(inspect(&p_own).pixels, inspect(&p_shared).pixels);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
