@@ -656,3 +656,61 @@ fn a_log_line_after_a_bar_frame_without_its_clearing_is_seen_as_torn() {
     );
     assert!(torn_lines("░░░ 1.0/3.0 s\x1b[1A\r\x1b[2K2026-12-15T08:00:00Z  INFO x\n").is_empty());
 }
+
+/// A full disk (a 300 kB tmpfs, mounted in a mount namespace of its own so that nothing of
+/// this machine changes): the run fails with one error that names the file, no flood of
+/// warnings. Needs root and `unshare`; says so and passes vacuously elsewhere.
+#[test]
+fn a_full_disk_is_one_error_naming_the_file_not_a_flood() {
+    let dir = temp_dir("full");
+    std::fs::create_dir_all(&dir).unwrap();
+    let probe = std::process::Command::new("unshare")
+        .args(["--mount", "sh", "-c"])
+        .arg(format!(
+            "mount -t tmpfs -o size=300k tmpfs {}",
+            dir.display()
+        ))
+        .output();
+    if !probe.is_ok_and(|o| o.status.success()) {
+        eprintln!("skipped: cannot mount a small tmpfs here (needs root and unshare)");
+        return;
+    }
+    for cmd in ["sim", "run"] {
+        let p = prefix(&format!("full{cmd}"));
+        let script = format!(
+            "mount -t tmpfs -o size=300k tmpfs {d} && exec {l} {cmd} \
+             scenarios/paper_passivity.toml --duration 5 --no-figures --out {d}/o {extra}",
+            d = dir.display(),
+            l = env!("CARGO_BIN_EXE_launcher"),
+            extra = if cmd == "run" {
+                format!("--prefix {p}")
+            } else {
+                String::new()
+            },
+        );
+        let o = std::process::Command::new("unshare")
+            .args(["--mount", "sh", "-c", &script])
+            .current_dir(repo())
+            .stdin(std::process::Stdio::null())
+            .output()
+            .unwrap();
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{cmd}: {e}");
+        assert!(e.contains("No space left on device"), "{cmd}: {e}");
+        assert!(
+            e.contains(&format!("{}/o/recording.", dir.display())),
+            "{cmd}: the error names no file: {e}"
+        );
+        assert!(e.lines().count() < 12, "{cmd}: a flood of lines: {e}");
+        assert!(
+            e.matches("error logging message").count() <= 1,
+            "{cmd}: {e}"
+        );
+        assert!(!e.contains("panicked"), "{cmd}: {e}");
+        assert!(
+            live_nodes(&p).is_empty() && leftovers(&p).is_empty(),
+            "{cmd}: left behind"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -34,6 +34,7 @@ mod schedule;
 mod summarize;
 mod summary;
 mod tracking_summary;
+mod watched_writer;
 
 pub use in_process::{run, run_until};
 pub use mantissa_rounding::{max_relative_error, round_mantissa};

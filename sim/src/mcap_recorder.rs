@@ -14,6 +14,7 @@
 use crate::Tick;
 use crate::mantissa_rounding::max_relative_error;
 use crate::recording_channels::{CHANNELS, ChannelContext, foxglove_schema, sim_nanos};
+use crate::watched_writer::{FirstError, WatchedWriter};
 use foxglove::{ChannelBuilder, Context, McapWriterHandle, PartialMetadata, RawChannel};
 use std::io::{Seek, Write};
 use std::sync::Arc;
@@ -39,13 +40,19 @@ pub enum McapRecordError {
     Foxglove(#[from] foxglove::FoxgloveError),
     #[error("{0}")]
     Thread(String),
+    /// Writing the file failed (a full disk): the first error, after which nothing more is
+    /// logged.
+    #[error("{0}")]
+    Write(String),
 }
 
 /// Logs ticks, every `every`-th period, one message per channel, into a file (optional) and
 /// whatever other sink its context gets (the live view).
 pub struct McapRecorder<W: Write + Seek + Send + 'static> {
     context: Arc<Context>,
-    file: Option<McapWriterHandle<W>>,
+    file: Option<McapWriterHandle<WatchedWriter<W>>>,
+    /// The file's first write error.
+    failed: FirstError,
     channels: Vec<Arc<RawChannel>>,
     channel_context: ChannelContext,
     every: u64,
@@ -70,9 +77,12 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
             .compression_level(ZSTD_LEVEL)
             .compression_threads(0)
             .chunk_size(Some(CHUNK_BYTES));
+        let failed = FirstError::default();
         let file = match out {
             Some(w) => {
-                let file = context.mcap_writer_with_options(options).create(w)?;
+                let file = context
+                    .mcap_writer_with_options(options)
+                    .create(WatchedWriter::new(w, failed.clone()))?;
                 file.write_metadata(
                     PRECISION_METADATA,
                     precision_metadata(channel_context.mantissa_bits()),
@@ -94,6 +104,7 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
         Ok(Self {
             context,
             file,
+            failed,
             channels,
             channel_context,
             every: u64::from(every.max(1)),
@@ -107,8 +118,13 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
         &self.context
     }
 
+    /// The file's first write error, if writing it failed: nothing is logged after it.
+    pub fn write_error(&self) -> Option<String> {
+        self.failed.get()
+    }
+
     pub fn record(&mut self, t: &Tick) {
-        if !t.state.tick.is_multiple_of(self.every) {
+        if !t.state.tick.is_multiple_of(self.every) || self.failed.get().is_some() {
             return;
         }
         let log_time = Some(sim_nanos(t.state.t_s));
@@ -135,9 +151,12 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
         let Some(file) = self.file.take() else {
             return Ok(None);
         };
+        if let Some(e) = self.failed.get() {
+            return Err(McapRecordError::Write(e));
+        }
         let mut out = file.close()?;
         out.flush().map_err(foxglove::FoxgloveError::from)?;
-        Ok(Some(out))
+        Ok(Some(out.into_inner()))
     }
 }
 

@@ -55,6 +55,11 @@ impl McapThread {
                     for tick in &batch {
                         recorder.record(tick);
                     }
+                    // A file that cannot be written (a full disk) ends the writer with its
+                    // first error, which the control thread's next hand-over returns.
+                    if let Some(e) = recorder.write_error() {
+                        return Err(McapRecordError::Write(e));
+                    }
                     batch.clear();
                     let _ = empty_tx.send(batch);
                 }

@@ -81,7 +81,9 @@ impl RunFiles {
             m.record(tick)
                 .map_err(mcap_io(&self.dir.join("recording.mcap")))?;
         }
-        self.recorder.record(tick)
+        self.recorder
+            .record(tick)
+            .map_err(io(&self.dir.join("recording.csv")))
     }
 
     /// Ends the MCAP file and stream now (every queued period written, the file indexed), so
