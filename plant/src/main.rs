@@ -35,10 +35,27 @@ fn main() -> ExitCode {
     match run() {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("plant: error: {e:#}");
+            eprintln!("plant: error: {}", in_this_tools_words(&format!("{e:#}")));
             ExitCode::FAILURE
         }
     }
+}
+
+/// The model's error names the opt-in as a scenario spells it (`accept_nonphysical_inertia`,
+/// the key); this tool takes it as a flag, so its hint names the flag, with the link.
+fn in_this_tools_words(message: &str) -> String {
+    const KEY_HINT: &str = "list the link in `accept_nonphysical_inertia` to load it anyway";
+    if !message.contains(KEY_HINT) {
+        return message.to_string();
+    }
+    let link = message
+        .split_once("link `")
+        .and_then(|(_, rest)| rest.split_once('`'))
+        .map_or("LINK", |(name, _)| name);
+    message.replace(
+        KEY_HINT,
+        &format!("pass `--accept-nonphysical-inertia {link}` to load it anyway"),
+    )
 }
 
 fn run() -> Result<ExitCode> {

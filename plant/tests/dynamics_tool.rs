@@ -64,3 +64,25 @@ fn bad_lines_are_named_and_the_rest_still_runs() {
     assert!(err.contains("line 4: `base_quat`"), "{err}");
     assert!(err.contains("line 5:"), "{err}");
 }
+
+/// Without the opt-in, the paper robot's link 4 is refused once, and the hint names this
+/// tool's flag with the link (not the scenario key).
+#[test]
+fn the_nonphysical_inertia_hint_names_the_flag_once() {
+    let out = Command::new(env!("CARGO_BIN_EXE_plant"))
+        .args(["dynamics", "--model"])
+        .arg(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/satellite_lwr.urdf"))
+        .stdin(Stdio::null())
+        .output()
+        .expect("run plant");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{err}");
+    assert_eq!(
+        err.matches("--accept-nonphysical-inertia lwr_link_4")
+            .count(),
+        1,
+        "{err}"
+    );
+    assert!(!err.contains("`accept_nonphysical_inertia`"), "{err}");
+    assert_eq!(err.matches("triangle inequality").count(), 1, "{err}");
+}
