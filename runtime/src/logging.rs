@@ -32,8 +32,10 @@ const OURS: [&str; 18] = [
 ];
 
 /// The default: info, but Zenoh's own crates only from warnings up (their info lines are per
-/// session), and not its warning that gossip is off (off on purpose: README, "Several hosts").
-const QUIET_ZENOH: &str = "info,zenoh=warn,zenoh::net::routing::hat::peer=error";
+/// session), and not its warning that gossip is off (off on purpose: README, "Several hosts");
+/// the Foxglove SDK's likewise (its "Started server on ADDR" names the address it bound, next
+/// to the launcher's own `live at ws://...` line, which is the one to open).
+const QUIET_ZENOH: &str = "info,zenoh=warn,zenoh::net::routing::hat::peer=error,foxglove=warn";
 
 /// The filter for `verbose` (count of `-v`): `info` everywhere, and `debug` (`-v`) or `trace`
 /// (`-vv`) for this project's crates.
@@ -129,5 +131,17 @@ mod tests {
         assert!(!t.would_enable("zenoh", &tracing::Level::INFO));
         assert!(t.would_enable("quick_xml", &tracing::Level::INFO));
         assert!(!t.would_enable("quick_xml", &tracing::Level::DEBUG));
+    }
+
+    #[test]
+    fn the_sdks_own_server_line_is_not_shown() {
+        for v in [0, 1, 2] {
+            let t: Targets = filter_directives(v).parse().expect("valid directives");
+            assert!(
+                !t.would_enable("foxglove::websocket::server", &tracing::Level::INFO),
+                "-v x {v}"
+            );
+            assert!(t.would_enable("foxglove::websocket::server", &tracing::Level::WARN));
+        }
     }
 }
