@@ -146,8 +146,19 @@ fn a_remote_node_without_the_credentials_never_joins_the_run() {
     let err = String::from_utf8_lossy(&r.stderr);
     assert_eq!(r.status.code(), Some(1), "{err}");
     assert!(err.contains("no remote node connected"), "{err}");
+    assert!(
+        err.contains("the Zenoh link (base_link) refused the start"),
+        "{err}"
+    );
     let s = summary(&out);
     assert_eq!(s["verdict"], "failed", "{s}");
+    assert_eq!(s["failure"]["node"], "base_link", "{s}");
+    assert!(
+        s["failure"]["reason"]
+            .as_str()
+            .is_some_and(|r| r.contains("no remote node connected")),
+        "{s}"
+    );
     assert!(
         s["ticks"].as_u64().unwrap_or(0) == 0,
         "the plant never ran: {}",

@@ -101,11 +101,25 @@ pub fn gateway_main(args: GatewayArgs) -> Result<()> {
         auth: auth.as_deref().map(credentials).transpose()?,
         lossless: shell.args.mode == Mode::Lockstep,
     };
-    let link = ZenohBus::open(&cfg)?;
+    // A link that does not come up is the link's failure (`failure.node = "base_link"`, as
+    // for a link lost later), said to the launcher before this node exits.
+    let refused = |e: anyhow::Error| {
+        runtime::machine_line::start_refused(LINK, &e);
+        e
+    };
+    let link = ZenohBus::open(&cfg)
+        .map_err(anyhow::Error::from)
+        .map_err(refused)?;
     tracing::info!(endpoint = %listen, "waiting for the remote base_ctrl");
     let wait = Duration::from_secs_f64(peer_wait.max(0.0));
-    if !link.wait_peer_ready(wait)? {
-        bail!("base_ctrl: no remote node connected at {listen} within {peer_wait} s");
+    if !link
+        .wait_peer_ready(wait)
+        .map_err(anyhow::Error::from)
+        .map_err(refused)?
+    {
+        return Err(refused(anyhow::anyhow!(
+            "base_ctrl: no remote node connected at {listen} within {peer_wait} s"
+        )));
     }
     tracing::info!(endpoint = %listen, "remote base_ctrl connected");
     let down = {
@@ -139,6 +153,9 @@ pub fn gateway_main(args: GatewayArgs) -> Result<()> {
     }
     Ok(())
 }
+
+/// The link's name in the run's record (the launcher's `failure.node` when it fails).
+const LINK: &str = "base_link";
 
 /// The gateway's `timing` line: the link as received here, the losses and the outcome.
 fn timing_line(r: &LinkReport, e: &LinkEvents, outcome: OnLinkLoss) -> serde_json::Value {

@@ -20,7 +20,7 @@ pub fn emit(line: std::fmt::Arguments<'_>) {
 }
 
 /// The start of the line that names who refused a node's start, before its `ready`: `failed
-/// WHO REASON` (WHO `hardware` for the robot behind the bridge, `link` for the Zenoh link),
+/// WHO REASON` (WHO `hardware` for the robot behind the bridge, `base_link` for the Zenoh link),
 /// so that the launcher's `failure.node` names them, not itself.
 pub const FAILED: &str = "failed ";
 

@@ -123,7 +123,7 @@ impl std::fmt::Display for StartRefused {
             "{} refused the start of node {}: {}",
             match self.who.as_str() {
                 "hardware" => "the robot (hardware)",
-                "link" => "the Zenoh link",
+                "base_link" => "the Zenoh link (base_link)",
                 w => w,
             },
             self.node,
