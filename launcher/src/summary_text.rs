@@ -102,15 +102,14 @@ mod tests {
         });
         let lines = short_summary(&s, std::path::Path::new("out/x/summary.json"));
         assert!(lines.len() <= 8, "{lines:#?}");
-        assert_eq!(lines[0], "paper_passivity: bounded");
-        assert!(lines[1].contains("2.000 s") && lines[1].contains("2000 periods"));
+        assert!(lines[0].contains("2.000 s") && lines[0].contains("2000 periods"));
         assert!(
-            lines[2].contains("1.200e-1 m -> 1.400e-2 m"),
+            lines[1].contains("1.200e-1 m -> 1.400e-2 m"),
             "{}",
-            lines[2]
+            lines[1]
         );
-        assert!(lines[2].contains("(settled n/a)"), "{}", lines[2]);
-        assert!(lines[4].contains("685 periods") && lines[4].contains("8.630e1 N"));
+        assert!(lines[1].contains("(settled n/a)"), "{}", lines[1]);
+        assert!(lines[3].contains("685 periods") && lines[3].contains("8.630e1 N"));
         assert!(
             lines
                 .last()
