@@ -134,6 +134,10 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
             if !n.is_multiple_of(c.every) {
                 continue;
             }
+            // After the file's first failure nothing more is logged (see `watched_writer`).
+            if self.failed.get().is_some() {
+                return;
+            }
             (c.write)(t, &self.channel_context, &mut self.buf);
             raw.log_with_meta(&self.buf, PartialMetadata { log_time });
         }
