@@ -7,6 +7,7 @@
 
 mod support;
 use std::os::unix::process::CommandExt;
+use std::path::Path;
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 use support::bridge_kit::{
@@ -238,6 +239,11 @@ fn a_robot_named_with_robot_that_starts_off_the_scenario_is_refused_and_stopped(
         "{s:#}"
     );
     assert_eq!(s["ticks"], 0, "{s:#}");
+    assert_refused_by_hardware(
+        &out.join("run"),
+        &stderr,
+        &["does not start where", "joint 1 (`lwr_a1`)"],
+    );
     // No emulator of the launcher's own: the robot is the external one.
     assert!(node_pids("emulator_node", &p).len() == 1);
     let (timing, log) = stop_emulator(robot);
@@ -248,6 +254,24 @@ fn a_robot_named_with_robot_that_starts_off_the_scenario_is_refused_and_stopped(
     assert!(node_pids("_node", &p).is_empty());
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// `summary.json` of a run whose start the robot refused: `failed`, `failure.node =
+/// "hardware"`, the reason with `needles`; the launcher's error says the robot refused.
+fn assert_refused_by_hardware(out: &Path, stderr: &str, needles: &[&str]) {
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["verdict"], "failed", "{s}");
+    assert_eq!(s["failure"]["node"], "hardware", "{s}");
+    let reason = s["failure"]["reason"].as_str().unwrap_or_default();
+    for n in needles {
+        assert!(reason.contains(n), "reason lacks `{n}`: {reason}");
+    }
+    assert!(
+        stderr.contains("the robot (hardware) refused the start of node bridge"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("exited while starting"), "{stderr}");
 }
 
 #[test]
@@ -278,6 +302,7 @@ fn a_robot_silent_at_the_start_is_on_the_record() {
     assert_eq!(s["failure"]["node"], "hardware", "{s:#}");
     let reason = s["failure"]["reason"].as_str().unwrap_or_default();
     assert!(reason.contains("no valid state from the robot"), "{s:#}");
+    assert_refused_by_hardware(&out.join("run"), &stderr, &["no valid state from the robot"]);
     let stop = &s["inputs"]["stop"];
     assert_eq!(stop["reason"], "failed", "{s:#}");
     assert_eq!(stop["acknowledged"], false, "{s:#}");

@@ -239,6 +239,17 @@ pub fn bridge_main() -> Result<()> {
     run_bridge(&shell, cfg, bus)
 }
 
+/// A start the robot refused (silent, or off the start pose): the stop sent, the run's files
+/// written with the reason, then the refusal told to the launcher (`machine_line`), so that the
+/// run is the robot's failure, not a node that "exited while starting".
+fn refuse_start<B: Transport>(mut b: Bridge<'_, B>, e: anyhow::Error) -> Result<()> {
+    let shown = anyhow::anyhow!("{e:#}");
+    let stop = b.stop(StopReason::Failed);
+    b.finish(Ending::Failed(e), &stop, 0.0)?;
+    runtime::machine_line::start_refused("hardware", &shown);
+    Err(shown)
+}
+
 /// The bridge between the robot at `cfg`'s address and the controllers on `bus`: the start
 /// check, the loop of `shell`'s mode, the stop, the files.
 pub fn run_bridge<B: Transport>(
@@ -259,13 +270,11 @@ pub fn run_bridge<B: Transport>(
         // Silent or refused at the start: the stop and the reason on the record all the same
         // (`summary.json`, `inputs.stop` and `failure`), with no period recorded.
         Err(e) => {
-            let stop = b.stop(StopReason::Failed);
-            return b.finish(Ending::Failed(e), &stop, 0.0);
+            return refuse_start(b, e);
         }
     };
     if let Err(e) = b.check_start(&first) {
-        let stop = b.stop(StopReason::Failed);
-        return b.finish(Ending::Failed(e), &stop, 0.0);
+        return refuse_start(b, e);
     }
     shell.ready("bridge");
     let start = Instant::now();

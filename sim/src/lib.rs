@@ -35,6 +35,7 @@ mod schedule;
 mod summarize;
 mod summary;
 mod tracking_summary;
+mod watched_writer;
 
 pub use error_envelope::{
     ErrorEnvelope, GROWING_PER_100S, GrowthSummary, MIN_WINDOWS, TREND_FLOOR,
