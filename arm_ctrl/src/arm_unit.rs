@@ -1,7 +1,7 @@
 //! The arm controller as one node runs it: plant state in, joint torques out, every `T_m`.
 
 use crate::{ArmController, ArmInput, ArmOutput, ArmTracking, transpose_jacobian_torque};
-use messages::{ARM_DOF, ArmCommand, PlantState};
+use messages::{ArmCommand, MAX_JOINTS, PlantState};
 use model::{Configuration, Data, Model, ee_twist, jacobians};
 use nalgebra::{DVector, Rotation3, UnitQuaternion};
 
@@ -18,7 +18,9 @@ pub struct ArmUnit {
 }
 
 impl ArmUnit {
-    /// `model` must have [`ARM_DOF`] joints (checked by the scenario loader).
+    /// `model` must have at most [`MAX_JOINTS`] joints (checked by the scenario loader); the
+    /// states it is stepped on must be of that model (the message's `n_joints` is checked where
+    /// the run starts).
     pub fn new(model: Model, controller: ArmController) -> Self {
         let data = Data::new(&model);
         let cfg = Configuration::neutral(&model);
@@ -56,14 +58,15 @@ impl ArmUnit {
             )),
             twist: ee_twist(&self.data, &self.nu),
         };
-        let mut tau = [0.0; ARM_DOF];
+        let nj = self.model.nj().min(MAX_JOINTS);
+        let mut tau = [0.0; MAX_JOINTS];
         let out = match &self.tracking {
-            None => self.regulate(&input, &mut tau),
+            None => self.regulate(&input, &mut tau[..nj]),
             Some(t) => {
                 let out = t.update(self.controller.gains(), state.t_s, &input);
                 // Shapes fixed at construction, as in `regulate`.
-                if transpose_jacobian_torque(&self.data.jm, &out.f_m, &mut tau).is_err() {
-                    tau = [0.0; ARM_DOF];
+                if transpose_jacobian_torque(&self.data.jm, &out.f_m, &mut tau[..nj]).is_err() {
+                    tau = [0.0; MAX_JOINTS];
                 }
                 out
             }
@@ -73,6 +76,7 @@ impl ArmUnit {
             state_tick: state.tick,
             stamp_ns: 0,
             state_stamp_ns: state.stamp_ns,
+            n_joints: nj as u64,
             tau,
             f_m: out.f_m.into(),
             ee_pos: input.position.into(),
@@ -80,8 +84,8 @@ impl ArmUnit {
     }
 
     /// Eq. (15) against the constant set-point, `τ` into `tau`.
-    fn regulate(&self, input: &ArmInput, tau: &mut [f64; ARM_DOF]) -> ArmOutput {
-        // The shapes are fixed at construction (6 x ARM_DOF), so this cannot fail; a zero
+    fn regulate(&self, input: &ArmInput, tau: &mut [f64]) -> ArmOutput {
+        // The shapes are fixed at construction (6 x nj), so this cannot fail; a zero
         // torque is the safe answer if it ever did.
         match self
             .controller
@@ -89,7 +93,7 @@ impl ArmUnit {
         {
             Ok(out) => out,
             Err(_) => {
-                *tau = [0.0; ARM_DOF];
+                tau.fill(0.0);
                 self.controller.update(input)
             }
         }

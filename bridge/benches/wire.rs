@@ -22,8 +22,9 @@ fn state() -> Packet {
         payload: Payload::State(StateMsg {
             tick: 12345,
             t_s: 12.345,
+            n_joints: 7,
             base_quat: [1.0, 0.0, 0.0, 0.0],
-            q: [0.1, 0.6, -0.2, -1.1, 0.3, 0.7, -0.4],
+            q: messages::joint_array(&[0.1, 0.6, -0.2, -1.1, 0.3, 0.7, -0.4]),
             ..StateMsg::default()
         }),
     }
@@ -81,10 +82,11 @@ fn bench(c: &mut Criterion) {
     .unwrap();
     let mut measured =
         plant::PlantUnit::new(model.clone(), plant::RobotState::rest(&model), 1e-3, true).message();
-    measured.q = [0.0, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0];
+    measured.q = messages::joint_array(&[0.0, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0]);
     let mut pred = bridge::Predictor::new(model, 1e-3, 50);
     let tau = CommandMsg {
-        tau: [1.0, -2.0, 0.5, 1.5, -0.3, 0.2, 0.1],
+        n_joints: 7,
+        tau: messages::joint_array(&[1.0, -2.0, 0.5, 1.5, -0.3, 0.2, 0.1]),
         ..CommandMsg::default()
     };
     let mut n = 100u64;

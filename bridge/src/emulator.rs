@@ -22,8 +22,10 @@ pub struct Emulator {
     applied: CommandMsg,
     /// The stop packet obeyed, if one came, and the robot's tick when it came.
     stopped: Option<(StopMsg, u64)>,
-    /// Largest joint torque applied, per joint (N m).
-    max_abs_tau: [f64; 7],
+    /// Largest joint torque applied, per joint slot (N m).
+    max_abs_tau: [f64; crate::wire::MAX_JOINTS],
+    /// Commands refused because their `n_joints` is not the robot's.
+    wrong_joint_count: u64,
 }
 
 impl Emulator {
@@ -43,7 +45,8 @@ impl Emulator {
             held: CommandMsg::default(),
             applied: CommandMsg::default(),
             stopped: None,
-            max_abs_tau: [0.0; 7],
+            max_abs_tau: [0.0; crate::wire::MAX_JOINTS],
+            wrong_joint_count: 0,
         }
     }
 
@@ -60,9 +63,19 @@ impl Emulator {
         self.stopped
     }
 
-    /// Largest joint torque applied so far, per joint (N m).
-    pub fn max_abs_tau(&self) -> [f64; 7] {
-        self.max_abs_tau
+    /// Largest joint torque applied so far, per joint of the robot (N m).
+    pub fn max_abs_tau(&self) -> &[f64] {
+        &self.max_abs_tau[..self.nj()]
+    }
+
+    /// Commands refused because they were for another joint count than the robot's (each
+    /// counts as no command that period, so the link watchdog sees them missing).
+    pub fn wrong_joint_count(&self) -> u64 {
+        self.wrong_joint_count
+    }
+
+    fn nj(&self) -> usize {
+        self.plant.model().nj().min(crate::wire::MAX_JOINTS)
     }
 
     /// The state to report now.
@@ -82,6 +95,12 @@ impl Emulator {
     /// keeps holding still).
     pub fn period(&mut self, newest: Option<&CommandMsg>) -> LinkHealth {
         let newest = if self.stopped.is_some() { None } else { newest };
+        let nj = self.nj();
+        let newest = newest.filter(|c| {
+            let ok = c.n_joints as usize == nj;
+            self.wrong_joint_count += u64::from(!ok);
+            ok
+        });
         if let Some(c) = newest {
             self.held = *c;
         }
@@ -95,6 +114,7 @@ impl Emulator {
                 CommandMsg {
                     arm_state_tick: s.tick,
                     base_state_tick: s.tick,
+                    n_joints: nj as u32,
                     tau: self.safe.arm_command(&s).tau,
                     base_wrench: self.safe.base_command(&s).f_b,
                     pc_wrench: [0.0; 6],
@@ -130,6 +150,7 @@ impl Emulator {
 /// and the newest PC command's.
 pub(crate) fn actuate(plant: &mut PlantUnit, c: &CommandMsg) {
     plant.set_arm(&ArmCommand {
+        n_joints: u64::from(c.n_joints),
         tau: c.tau,
         ..ArmCommand::default()
     });

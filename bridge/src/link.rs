@@ -21,6 +21,8 @@ pub struct LinkCounts {
     pub bad_checksum: u64,
     pub garbled: u64,
     pub non_finite: u64,
+    /// A state or command whose `n_joints` is outside `1..=MAX_JOINTS`.
+    pub bad_joint_count: u64,
     pub wrong_kind: u64,
     pub wrong_source: u64,
     pub duplicate: u64,
@@ -42,6 +44,7 @@ impl LinkCounts {
             WireError::BadChecksum => &mut self.bad_checksum,
             WireError::Garbled | WireError::Encode => &mut self.garbled,
             WireError::NonFinite => &mut self.non_finite,
+            WireError::BadJointCount { .. } => &mut self.bad_joint_count,
             WireError::WrongKind { .. } => &mut self.wrong_kind,
             WireError::WrongSource => &mut self.wrong_source,
             WireError::Duplicate { .. } => &mut self.duplicate,
@@ -60,6 +63,7 @@ impl LinkCounts {
             + self.bad_checksum
             + self.garbled
             + self.non_finite
+            + self.bad_joint_count
             + self.wrong_kind
             + self.wrong_source
             + self.duplicate

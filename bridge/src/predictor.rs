@@ -58,7 +58,7 @@ struct Sent {
 #[derive(Clone, Copy, Debug, Default)]
 struct Check {
     tick: u64,
-    q: [f64; 7],
+    q: [f64; crate::wire::MAX_JOINTS],
     base_pos: [f64; 3],
     valid: bool,
 }
@@ -271,7 +271,8 @@ impl Predictor {
         let s = &mut self.stats;
         s.checked += 1;
         let mut worst = 0.0_f64;
-        for (a, b) in c.q.iter().zip(&measured.q) {
+        let nj = measured.joints();
+        for (a, b) in c.q[..nj].iter().zip(measured.joint_q()) {
             let d = (a - b).abs();
             worst = worst.max(d);
             s.joint_sq_sum += d * d;
@@ -280,7 +281,7 @@ impl Predictor {
         if worst > OFF_JOINT_ERROR_RAD {
             s.off_checks += 1;
         }
-        s.joint_error_rms_rad = (s.joint_sq_sum / (7 * s.checked) as f64).sqrt();
+        s.joint_error_rms_rad = (s.joint_sq_sum / (nj.max(1) as u64 * s.checked) as f64).sqrt();
         let d = (0..3)
             .map(|i| (c.base_pos[i] - measured.base_pos[i]).powi(2))
             .sum::<f64>()
@@ -322,7 +323,14 @@ mod tests {
         CommandMsg {
             arm_state_tick: m,
             base_state_tick: m,
-            tau: std::array::from_fn(|j| (t * (j + 1) as f64).sin()),
+            n_joints: 7,
+            tau: std::array::from_fn(|j| {
+                if j < 7 {
+                    (t * (j + 1) as f64).sin()
+                } else {
+                    0.0
+                }
+            }),
             base_wrench: std::array::from_fn(|i| 5.0 * (t + i as f64).cos()),
             pc_wrench: std::array::from_fn(|i| if i == 1 { -2.0 * t } else { 0.0 }),
         }

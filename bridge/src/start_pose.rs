@@ -20,6 +20,13 @@ pub fn start_differences(
     joint_names: &[String],
 ) -> Vec<String> {
     let mut out = Vec::new();
+    if got.n_joints as usize != expected.joints() {
+        out.push(format!(
+            "n_joints = {}, the scenario's robot has {} actuated joints",
+            got.n_joints,
+            expected.joints()
+        ));
+    }
     let mut field = |name: String, got: f64, want: f64, unit: &str, tol: f64| {
         if (got - want).abs() > tol || !got.is_finite() {
             let mut s = String::new();
@@ -31,7 +38,7 @@ pub fn start_differences(
             out.push(s);
         }
     };
-    for j in 0..7 {
+    for j in 0..expected.joints().min(got.n_joints as usize) {
         let name = joint_names.get(j).map_or("?", String::as_str);
         field(
             format!("joint {} (`{name}`) q", j + 1),
@@ -94,7 +101,8 @@ mod tests {
 
     fn expected() -> PlantState {
         PlantState {
-            q: [0.0, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0],
+            n_joints: 7,
+            q: messages::joint_array(&[0.0, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0]),
             base_quat: [1.0, 0.0, 0.0, 0.0],
             ..PlantState::default()
         }

@@ -31,8 +31,12 @@ use serde::{Deserialize, Serialize};
 pub const MAGIC: u32 = u32::from_le_bytes(*b"SBRG");
 /// Bumped on any change of layout or meaning; a peer of another version is rejected. Version 2
 /// added the stop packet ([`StopMsg`]) and the [`STATUS_STOPPED`] bit; version 3 the state's
-/// [`StateMsg::base_applied`].
-pub const VERSION: u16 = 3;
+/// [`StateMsg::base_applied`]; version 4 the joint count (`n_joints`) and room for
+/// [`messages::MAX_JOINTS`] joints in the state and the command.
+pub const VERSION: u16 = 4;
+/// Joint slots of a state or a command packet: the first `n_joints` are the robot's, the rest
+/// are sent as zero and ignored.
+pub const MAX_JOINTS: usize = messages::MAX_JOINTS;
 /// Header plus payload kind: where the payload starts.
 pub const HEADER_LEN: usize = 42;
 const CRC_LEN: usize = 4;
@@ -71,18 +75,21 @@ pub struct StateMsg {
     pub t_s: f64,
     /// [`STATUS_SAFE`], [`STATUS_WAITING`].
     pub status: u32,
+    /// The robot's actuated joints, `1..=MAX_JOINTS` (checked by [`decode`]; the bridge
+    /// checks it against the scenario's robot).
+    pub n_joints: u32,
     /// Base centre of mass in world (m).
     pub base_pos: [f64; 3],
     /// Base orientation, base to world, `[w, x, y, z]`.
     pub base_quat: [f64; 4],
-    /// Joint angles (rad).
-    pub q: [f64; 7],
+    /// Joint angles (rad; m for a prismatic joint), `n_joints` of them, then zeros.
+    pub q: [f64; MAX_JOINTS],
     /// Base centre-of-mass velocity in world (m/s).
     pub base_vel: [f64; 3],
     /// Base angular velocity in world (rad/s).
     pub base_omega: [f64; 3],
-    /// Joint rates (rad/s).
-    pub dq: [f64; 7],
+    /// Joint rates (rad/s; m/s), `n_joints` of them, then zeros.
+    pub dq: [f64; MAX_JOINTS],
     /// Passivity-controller wrench that acted on the base over the last period (N, N m).
     pub pc_applied: [f64; 6],
     /// Base-controller wrench (without the PC's) that acted on the base over the last period
@@ -91,14 +98,15 @@ pub struct StateMsg {
 }
 
 impl StateMsg {
-    /// Encoded size: `tick`, `t_s`, `status`, 39 `f64`.
-    pub const LEN: usize = 8 + 8 + 4 + 39 * 8;
+    /// Encoded size: `tick`, `t_s`, `status`, `n_joints`, `25 + 2 MAX_JOINTS` `f64`.
+    pub const LEN: usize = 8 + 8 + 4 + 4 + (25 + 2 * MAX_JOINTS) * 8;
 
     pub fn from_plant(s: &messages::PlantState, status: u32) -> Self {
         Self {
             tick: s.tick,
             t_s: s.t_s,
             status,
+            n_joints: s.joints() as u32,
             base_pos: s.base_pos,
             base_quat: s.base_quat,
             q: s.q,
@@ -116,6 +124,7 @@ impl StateMsg {
             tick: self.tick,
             stamp_ns: 0,
             t_s: self.t_s,
+            n_joints: u64::from(self.n_joints),
             base_pos: self.base_pos,
             base_quat: self.base_quat,
             q: self.q,
@@ -141,8 +150,11 @@ pub struct CommandMsg {
     pub arm_state_tick: u64,
     /// Tick of the state the base wrench was computed from.
     pub base_state_tick: u64,
-    /// Joint torques (N m).
-    pub tau: [f64; 7],
+    /// The joints the torques are for, `1..=MAX_JOINTS` (checked by [`decode`]; the robot
+    /// checks it against its own count).
+    pub n_joints: u32,
+    /// Joint torques (N m; N for a prismatic joint), `n_joints` of them, then zeros.
+    pub tau: [f64; MAX_JOINTS],
     /// Base wrench `[f; n]` at the base centre of mass, world (N, N m), without the PC part.
     pub base_wrench: [f64; 6],
     /// Passivity-controller wrench, same frame; the hardware applies `base_wrench + pc_wrench`
@@ -151,8 +163,8 @@ pub struct CommandMsg {
 }
 
 impl CommandMsg {
-    /// Encoded size: two ticks, 19 `f64`.
-    pub const LEN: usize = 16 + 19 * 8;
+    /// Encoded size: two ticks, `n_joints`, `12 + MAX_JOINTS` `f64`.
+    pub const LEN: usize = 16 + 4 + (12 + MAX_JOINTS) * 8;
 
     /// The command the simulated plant would apply for these bus messages: `F_b` and the PC
     /// wrench of eq. (22) as [`messages::base_actuation`] picks it (`pc_every_period`: the
@@ -168,6 +180,7 @@ impl CommandMsg {
         Self {
             arm_state_tick: arm.state_tick,
             base_state_tick: base.state_tick,
+            n_joints: arm.joints() as u32,
             tau: arm.tau,
             base_wrench: base.f_b,
             pc_wrench: a.pc,
@@ -329,6 +342,8 @@ pub enum WireError {
     Garbled,
     #[error("non-finite number in the payload")]
     NonFinite,
+    #[error("joint count {got} outside 1..={MAX_JOINTS}")]
+    BadJointCount { got: u32 },
     #[error("unexpected payload kind {got:?}")]
     WrongKind { got: Kind },
     #[error("packet from an unexpected address")]
@@ -398,6 +413,16 @@ pub fn decode(bytes: &[u8]) -> Result<Packet, WireError> {
     if !finite {
         return Err(WireError::NonFinite);
     }
+    let joints = match &packet.payload {
+        Payload::State(s) => Some(s.n_joints),
+        Payload::Command(c) => Some(c.n_joints),
+        Payload::Stop(_) => None,
+    };
+    if let Some(n) = joints
+        && !(1..=MAX_JOINTS as u32).contains(&n)
+    {
+        return Err(WireError::BadJointCount { got: n });
+    }
     Ok(packet)
 }
 
@@ -418,8 +443,9 @@ mod tests {
             payload: Payload::State(StateMsg {
                 tick: seq,
                 t_s: seq as f64 * 1e-3,
+                n_joints: 7,
                 base_quat: [1.0, 0.0, 0.0, 0.0],
-                q: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7],
+                q: messages::joint_array(&[0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]),
                 ..StateMsg::default()
             }),
         }
@@ -434,7 +460,8 @@ mod tests {
                 ..Header::default()
             },
             payload: Payload::Command(CommandMsg {
-                tau: [1.0, -2.0, 3.0, 0.0, 0.5, 0.25, -1e-9],
+                n_joints: 7,
+                tau: messages::joint_array(&[1.0, -2.0, 3.0, 0.0, 0.5, 0.25, -1e-9]),
                 base_wrench: [10.0; 6],
                 ..CommandMsg::default()
             }),
@@ -496,8 +523,8 @@ mod tests {
             assert_eq!(u32::from_le_bytes(b[38..42].try_into().unwrap()), kind);
             assert_eq!(decode(&b).unwrap(), p);
         }
-        assert_eq!(STATE_LEN, 378);
-        assert_eq!(COMMAND_LEN, 214);
+        assert_eq!(STATE_LEN, 526);
+        assert_eq!(COMMAND_LEN, 290);
         assert_eq!(STOP_LEN, 58);
         for r in [1, 2, 3, 4, 5] {
             assert_eq!(StopReason::from_code(r).map(StopReason::code), Some(r));
@@ -560,7 +587,34 @@ mod tests {
         body[38..42].copy_from_slice(&7u32.to_le_bytes()); // no such payload kind
         assert_eq!(decode(&reseal(body)), Err(WireError::Garbled));
         let mut body = b[..b.len() - 4].to_vec();
-        body[HEADER_LEN + 20..HEADER_LEN + 28].copy_from_slice(&f64::NAN.to_le_bytes());
+        body[HEADER_LEN + 24..HEADER_LEN + 32].copy_from_slice(&f64::NAN.to_le_bytes());
         assert_eq!(decode(&reseal(body)), Err(WireError::NonFinite));
+    }
+
+    #[test]
+    fn a_joint_count_outside_the_capacity_is_rejected() {
+        // State: `n_joints` after `tick`, `t_s`, `status`; command: after the two ticks.
+        for (packet, at) in [
+            (state_packet(5), HEADER_LEN + 20),
+            (command_packet(), HEADER_LEN + 16),
+        ] {
+            for (n, ok) in [
+                (0u32, false),
+                (1, true),
+                (16, true),
+                (17, false),
+                (u32::MAX, false),
+            ] {
+                let b = encoded(&packet);
+                let mut body = b[..b.len() - 4].to_vec();
+                body[at..at + 4].copy_from_slice(&n.to_le_bytes());
+                let got = decode(&reseal(body));
+                if ok {
+                    assert!(got.is_ok(), "{n}: {got:?}");
+                } else {
+                    assert_eq!(got, Err(WireError::BadJointCount { got: n }));
+                }
+            }
+        }
     }
 }

@@ -18,14 +18,16 @@ fn state_msg() -> impl Strategy<Value = StateMsg> {
         any::<u64>(),
         finite(),
         any::<u32>(),
-        prop::array::uniform7(finite()),
-        prop::array::uniform7(finite()),
+        1..=wire::MAX_JOINTS as u32,
+        prop::array::uniform16(finite()),
+        prop::array::uniform16(finite()),
         prop::array::uniform6(finite()),
     )
-        .prop_map(|(tick, t_s, status, q, dq, pc)| StateMsg {
+        .prop_map(|(tick, t_s, status, n_joints, q, dq, pc)| StateMsg {
             tick,
             t_s,
             status,
+            n_joints,
             q,
             dq,
             pc_applied: pc,
@@ -37,12 +39,14 @@ fn state_msg() -> impl Strategy<Value = StateMsg> {
 fn command_msg() -> impl Strategy<Value = CommandMsg> {
     (
         any::<u64>(),
-        prop::array::uniform7(finite()),
+        1..=wire::MAX_JOINTS as u32,
+        prop::array::uniform16(finite()),
         prop::array::uniform6(finite()),
     )
-        .prop_map(|(t, tau, w)| CommandMsg {
+        .prop_map(|(t, n_joints, tau, w)| CommandMsg {
             arm_state_tick: t,
             base_state_tick: t / 2,
+            n_joints,
             tau,
             base_wrench: w,
             pc_wrench: w,

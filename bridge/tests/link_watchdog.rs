@@ -40,7 +40,8 @@ fn holds_still_until_the_first_command() {
 fn stops_obeying_within_the_timeout_and_resumes_on_commands() {
     let mut e = emulator();
     let cmd = CommandMsg {
-        tau: [2.0, -1.0, 0.5, 1.0, 0.0, 0.3, -0.2],
+        n_joints: 7,
+        tau: messages::joint_array(&[2.0, -1.0, 0.5, 1.0, 0.0, 0.3, -0.2]),
         base_wrench: [5.0, 0.0, 0.0, 0.0, 0.0, 1.0],
         ..CommandMsg::default()
     };
@@ -81,7 +82,8 @@ fn stops_obeying_within_the_timeout_and_resumes_on_commands() {
 fn a_stop_packet_is_obeyed_at_once_and_for_good() {
     let mut e = emulator();
     let cmd = CommandMsg {
-        tau: [2.0, -1.0, 0.5, 1.0, 0.0, 0.3, -0.2],
+        n_joints: 7,
+        tau: messages::joint_array(&[2.0, -1.0, 0.5, 1.0, 0.0, 0.3, -0.2]),
         base_wrench: [5.0, 0.0, 0.0, 0.0, 0.0, 1.0],
         ..CommandMsg::default()
     };
@@ -116,7 +118,8 @@ fn a_stop_before_the_first_command_keeps_the_robot_still() {
         last_tick: 0,
     });
     let cmd = CommandMsg {
-        tau: [5.0; 7],
+        n_joints: 7,
+        tau: messages::joint_array(&[5.0; 7]),
         ..CommandMsg::default()
     };
     for _ in 0..10 {

@@ -42,7 +42,10 @@ fn controller(s: &PlantState, label: u64) -> CommandMsg {
     CommandMsg {
         arm_state_tick: label,
         base_state_tick: label,
-        tau: std::array::from_fn(|j| 8.0 * (target[j] - s.q[j]) - 0.5 * s.dq[j]),
+        n_joints: 7,
+        tau: messages::joint_array(&std::array::from_fn::<f64, 7, _>(|j| {
+            8.0 * (target[j] - s.q[j]) - 0.5 * s.dq[j]
+        })),
         base_wrench: [1.0, -0.5, 0.2, 0.05, 0.0, -0.02],
         pc_wrench: [0.0; 6],
     }
@@ -83,13 +86,13 @@ fn run(c: &Case) -> Outcome {
     let mut held: Option<(u64, u64, CommandMsg)> = None;
     let mut taken_at = 0u64;
     let mut produced_by: Option<(u64, u64)> = None; // (send_ns, cycle taken) of the last step's
-    let mut truth: HashMap<u64, [f64; 7]> = HashMap::new();
+    let mut truth: HashMap<u64, [f64; messages::MAX_JOINTS]> = HashMap::new();
     // Tick from which each bridge period's command first acted.
     let mut acted_from: HashMap<u64, u64> = HashMap::new();
     // The bridge: the newest state and its uses; what each period's command was computed from.
     let mut newest: Option<(StateMsg, Header)> = None;
     let mut uses = 0;
-    let mut computed: HashMap<u64, (u64, [f64; 7])> = HashMap::new();
+    let mut computed: HashMap<u64, (u64, [f64; messages::MAX_JOINTS])> = HashMap::new();
     let mut to_send: Option<CommandMsg> = None;
     // As the arm controller: a command only from a state newer than the last one used.
     let mut last_label: Option<u64> = None;

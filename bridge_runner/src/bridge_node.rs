@@ -117,12 +117,7 @@ impl<B: Transport> Bridge<'_, B> {
     }
 
     /// A command for the robot, within the joint limits (`dq`: the newest measured rates).
-    pub(crate) fn send_command(
-        &mut self,
-        taken: &Taken,
-        dq: &[f64; 7],
-        stamp_ns: u64,
-    ) -> CommandMsg {
+    pub(crate) fn send_command(&mut self, taken: &Taken, dq: &[f64], stamp_ns: u64) -> CommandMsg {
         let sim::Commands { arm, base, pc } = &taken.commands;
         let mut c = CommandMsg::from_bus(arm, base, pc, self.pc_every_period);
         self.limits.apply(&mut c, dq);

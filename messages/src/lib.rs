@@ -64,9 +64,26 @@ pub use plant_state::PlantState;
 pub use stamped::Stamped;
 pub use supervision::Supervision;
 
-/// Joints of the arm the stack is built for (the LWR of the paper). The model crate loads any
-/// tree; the messages are fixed-size, so the nodes check the model against this.
-pub const ARM_DOF: usize = 7;
+/// The most joints a message carries. The messages stay fixed-size (zero-copy shared memory),
+/// so they have room for this many and say how many are used (`n_joints`); the scenario loader
+/// refuses a robot with more, and every reader uses the first `n_joints` entries only.
+pub const MAX_JOINTS: usize = 16;
+
+/// `n` as a joint count, clamped to `0..=MAX_JOINTS` (a corrupted count indexes nothing past
+/// the arrays).
+pub fn joint_count(n: u64) -> usize {
+    usize::try_from(n).map_or(MAX_JOINTS, |n| n.min(MAX_JOINTS))
+}
+
+/// `values` in a message's joint array: the first `values.len()` entries, zeros after; more
+/// than [`MAX_JOINTS`] values are cut to the capacity.
+pub fn joint_array(values: &[f64]) -> [f64; MAX_JOINTS] {
+    let mut a = [0.0; MAX_JOINTS];
+    for (a, v) in a.iter_mut().zip(values) {
+        *a = *v;
+    }
+    a
+}
 
 #[cfg(test)]
 mod tests {

@@ -6,18 +6,21 @@ pub struct PlantState {
     /// Monotonic clock of the publisher when published (ns), for latency measurement.
     pub stamp_ns: u64,
     pub t_s: f64,
+    /// Joints this state carries, `1..=MAX_JOINTS`: `q[..n_joints]` and `dq[..n_joints]` are
+    /// the robot's, the rest zero. A `u64` so that the `#[repr(C)]` layout has no padding.
+    pub n_joints: u64,
     /// Base centre of mass in world (m).
     pub base_pos: [f64; 3],
     /// Base orientation, base to world, `[w, x, y, z]`.
     pub base_quat: [f64; 4],
     /// Joint angles (rad).
-    pub q: [f64; super::ARM_DOF],
+    pub q: [f64; super::MAX_JOINTS],
     /// Base centre-of-mass velocity in world (m/s).
     pub base_vel: [f64; 3],
     /// Base angular velocity in world (rad/s).
     pub base_omega: [f64; 3],
     /// Joint rates (rad/s).
-    pub dq: [f64; super::ARM_DOF],
+    pub dq: [f64; super::MAX_JOINTS],
     /// Passivity-controller wrench that acted on the base over the last period, as the plant
     /// applied it (zero when no PC acted). The passivity observer accounts this, not what it
     /// asked for, so held, delayed or lost PC commands are honestly counted (eq. 19).
@@ -33,6 +36,7 @@ crate::zero_copy_send!(PlantState {
     tick,
     stamp_ns,
     t_s,
+    n_joints,
     base_pos,
     base_quat,
     q,
@@ -44,6 +48,21 @@ crate::zero_copy_send!(PlantState {
 });
 
 impl PlantState {
+    /// The joint count, clamped to the capacity (a corrupted count never indexes past it).
+    pub fn joints(&self) -> usize {
+        super::joint_count(self.n_joints)
+    }
+
+    /// The robot's joint angles, `q[..n_joints]` (rad).
+    pub fn joint_q(&self) -> &[f64] {
+        &self.q[..self.joints()]
+    }
+
+    /// The robot's joint rates, `dq[..n_joints]` (rad/s).
+    pub fn joint_dq(&self) -> &[f64] {
+        &self.dq[..self.joints()]
+    }
+
     /// The base orientation (`base_quat`, `[w, x, y, z]`, body to world) as a unit quaternion:
     /// the one conversion every reader of a state uses (plant, bridge, controllers), so that
     /// all see the same rotation to the last bit. A unit quaternion (as the plant sends it,

@@ -18,7 +18,8 @@ fn state(q: [f64; 7], rpy: [f64; 3]) -> PlantState {
     PlantState {
         base_pos: [0.3, -0.2, 1.0],
         base_quat: [r.w, r.i, r.j, r.k],
-        q,
+        n_joints: 7,
+        q: messages::joint_array(&q),
         ..PlantState::default()
     }
 }

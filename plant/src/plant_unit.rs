@@ -2,7 +2,7 @@
 //! publish the state.
 
 use crate::{Rk4, RobotState as State};
-use messages::{ARM_DOF, ArmCommand, BaseCommand, PcCommand, PlantState};
+use messages::{ArmCommand, BaseCommand, PcCommand, PlantState};
 use model::{Data, Model};
 use nalgebra::DVector;
 
@@ -103,12 +103,13 @@ impl PlantUnit {
             tick: self.tick,
             stamp_ns: 0,
             t_s: self.tick as f64 * self.t_m,
+            n_joints: s.cfg.q.len() as u64,
             base_pos: s.cfg.base_pos.into(),
             base_quat: [q.w, q.i, q.j, q.k],
-            q: std::array::from_fn(|j| s.cfg.q[j]),
+            q: messages::joint_array(s.cfg.q.as_slice()),
             base_vel: [s.nu[0], s.nu[1], s.nu[2]],
             base_omega: [s.nu[3], s.nu[4], s.nu[5]],
-            dq: std::array::from_fn(|j| s.nu[6 + j]),
+            dq: messages::joint_array(&s.nu.as_slice()[6..]),
             pc_applied: self.pc_applied,
             base_applied: self.base_applied,
         }
@@ -133,9 +134,12 @@ impl PlantUnit {
     pub fn step(&mut self) {
         let a = self.actuation();
         self.force.fixed_rows_mut::<6>(0).copy_from_slice(&a.wrench);
+        // The model's joints (the loader keeps them within the message's capacity); a command
+        // for fewer joints leaves the others at zero torque.
+        let nj = self.model.nj().min(messages::MAX_JOINTS);
         self.force
-            .rows_mut(6, ARM_DOF)
-            .copy_from_slice(&self.arm.tau);
+            .rows_mut(6, nj)
+            .copy_from_slice(&self.arm.tau[..nj]);
         self.pc_applied = a.pc;
         self.base_applied = self.base.f_b;
         self.rk4.step(

@@ -39,7 +39,14 @@ impl SafeState {
         ArmCommand {
             tick: s.tick,
             state_tick: s.tick,
-            tau: std::array::from_fn(|j| -self.joint_damping_nmsprad * s.dq[j]),
+            n_joints: s.joints() as u64,
+            tau: std::array::from_fn(|j| {
+                if j < s.joints() {
+                    -self.joint_damping_nmsprad * s.dq[j]
+                } else {
+                    0.0
+                }
+            }),
             ..ArmCommand::default()
         }
     }
@@ -95,7 +102,8 @@ mod tests {
     #[test]
     fn damping_only_takes_energy_out() {
         let s = PlantState {
-            dq: [1.0, -2.0, 0.5, 0.0, 3.0, -1.0, 0.2],
+            n_joints: 7,
+            dq: messages::joint_array(&[1.0, -2.0, 0.5, 0.0, 3.0, -1.0, 0.2]),
             base_vel: [0.1, -0.2, 0.3],
             base_omega: [-0.4, 0.5, 0.6],
             ..PlantState::default()

@@ -69,10 +69,12 @@ pub struct ScenarioFile {
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Initial {
-    /// Joint angles (rad).
-    pub q_rad: [f64; 7],
+    /// Joint angles (rad, m for a prismatic joint), one per actuated joint of the robot in the
+    /// model's joint order (depth-first from the root, URDF order among siblings).
+    pub q_rad: Vec<f64>,
+    /// Joint rates (rad/s, m/s); empty (the default): all zero, else one per joint.
     #[serde(default)]
-    pub dq_radps: [f64; 7],
+    pub dq_radps: Vec<f64>,
     /// Base centre of mass in world (m).
     #[serde(default)]
     pub base_pos_m: [f64; 3],

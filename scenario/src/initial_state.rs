@@ -3,7 +3,6 @@
 //! `[v; omega]` in world, orientation from roll, pitch, yaw about fixed world x, y, z).
 
 use crate::Initial;
-use messages::ARM_DOF;
 use model::Model;
 use nalgebra::{DVector, UnitQuaternion, Vector3};
 use plant::RobotState;
@@ -23,9 +22,12 @@ pub(crate) fn initial_state(model: &Model, ini: &Initial) -> RobotState {
         .nu
         .fixed_rows_mut::<3>(3)
         .copy_from_slice(&ini.base_omega_radps);
-    initial
-        .nu
-        .rows_mut(6, ARM_DOF)
-        .copy_from_slice(&ini.dq_radps);
+    // Lengths checked by the loader (`robot::check_joint_counts`); empty rates are zero.
+    if !ini.dq_radps.is_empty() {
+        initial
+            .nu
+            .rows_mut(6, ini.dq_radps.len())
+            .copy_from_slice(&ini.dq_radps);
+    }
     initial
 }

@@ -2,7 +2,7 @@
 //! scenario's end effector and accepted inertias, with as many joints as the messages carry.
 
 use crate::{FieldError, ScenarioError, ScenarioFile};
-use messages::ARM_DOF;
+use messages::MAX_JOINTS;
 use model::{Model, ModelOptions};
 use std::path::Path;
 
@@ -18,16 +18,41 @@ pub(crate) fn load_robot(file: &ScenarioFile, path: &Path) -> Result<Model, Scen
         path: path.to_path_buf(),
         error,
     })?;
-    if model.nj() != ARM_DOF {
+    let nj = model.nj();
+    if !(1..=MAX_JOINTS).contains(&nj) {
         return Err(FieldError::new(
             "robot",
             format!(
-                "{} has {} joints; the stack's messages are built for {ARM_DOF}",
+                "{} has {nj} actuated joints; the stack's messages carry 1 to {MAX_JOINTS}",
                 robot.display(),
-                model.nj()
             ),
         )
         .in_file(path));
     }
+    check_joint_counts(file, nj).map_err(|e| e.in_file(path))?;
     Ok(model)
+}
+
+/// `initial.q_rad` has one entry per joint, `initial.dq_radps` one per joint or none.
+fn check_joint_counts(file: &ScenarioFile, nj: usize) -> Result<(), FieldError> {
+    let ini = &file.initial;
+    if ini.q_rad.len() != nj {
+        return Err(FieldError::new(
+            "initial.q_rad",
+            format!(
+                "has {} entries; the robot has {nj} actuated joints",
+                ini.q_rad.len()
+            ),
+        ));
+    }
+    if !ini.dq_radps.is_empty() && ini.dq_radps.len() != nj {
+        return Err(FieldError::new(
+            "initial.dq_radps",
+            format!(
+                "has {} entries; the robot has {nj} actuated joints (or leave it out: all zero)",
+                ini.dq_radps.len()
+            ),
+        ));
+    }
+    Ok(())
 }

@@ -42,7 +42,7 @@ pub use mcap_recorder::{
 };
 pub use mcap_thread::McapThread;
 pub use pose_errors::{PoseErrors, pose_errors};
-pub use recorder::{CSV_HEADER, CsvRecorder};
+pub use recorder::{CsvRecorder, csv_header};
 pub use recording_channels::recording_topics as mcap_topics;
 pub use robot_side::{Commands, RobotSide, Taken};
 pub use run_end::{

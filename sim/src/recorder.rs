@@ -17,7 +17,7 @@ const AXES6: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
 /// kinetic energy; the age (periods) of the arm, base and PC command the plant holds
 /// (-1 before the first; delays show as a steady age, losses and outages as a rising one);
 /// the inputs in the safe state (bit 0 arm, 1 base, 2 passivity), last.
-pub fn csv_header() -> String {
+pub fn csv_header(nj: usize) -> String {
     let mut cols: Vec<String> = vec!["t_s".into()];
     for who in ["base", "ee"] {
         for a in ["x_m", "y_m", "z_m", "yaw_rad", "pitch_rad", "roll_rad"] {
@@ -35,21 +35,21 @@ pub fn csv_header() -> String {
                 .map(|(i, a)| format!("{name}_{a}_{}", wrench_units(i))),
         );
     }
-    cols.extend((1..=7).map(|j| format!("tau_{j}_Nm")));
+    cols.extend((1..=nj).map(|j| format!("tau_{j}_Nm")));
     cols.extend(["x", "y", "z"].iter().map(|a| format!("base_pos_{a}_m")));
     cols.extend(
         ["w", "x", "y", "z"]
             .iter()
             .map(|a| format!("base_quat_{a}")),
     );
-    cols.extend((1..=7).map(|j| format!("q_{j}_rad")));
+    cols.extend((1..=nj).map(|j| format!("q_{j}_rad")));
     cols.extend(["x", "y", "z"].iter().map(|a| format!("base_vel_{a}_mps")));
     cols.extend(
         ["x", "y", "z"]
             .iter()
             .map(|a| format!("base_omega_{a}_radps")),
     );
-    cols.extend((1..=7).map(|j| format!("dq_{j}_radps")));
+    cols.extend((1..=nj).map(|j| format!("dq_{j}_radps")));
     cols.extend(
         AXES6
             .iter()
@@ -67,9 +67,6 @@ pub fn csv_header() -> String {
     cols.join(",")
 }
 
-/// The header as a constant-like accessor for readers that want to check it.
-pub static CSV_HEADER: std::sync::LazyLock<String> = std::sync::LazyLock::new(csv_header);
-
 /// Writes ticks as CSV rows, every `every`-th period.
 pub struct CsvRecorder<W: Write> {
     out: W,
@@ -79,8 +76,10 @@ pub struct CsvRecorder<W: Write> {
 }
 
 impl<W: Write> CsvRecorder<W> {
-    pub fn new(mut out: W, every: u32) -> std::io::Result<Self> {
-        writeln!(out, "{}", *CSV_HEADER)?;
+    /// A recorder for a robot of `nj` actuated joints (the joint columns `tau_j`, `q_j`, `dq_j`
+    /// for `j = 1..=nj`; a prismatic joint's are in N, m, m/s under the same names).
+    pub fn new(mut out: W, every: u32, nj: usize) -> std::io::Result<Self> {
+        writeln!(out, "{}", csv_header(nj))?;
         Ok(Self {
             out,
             every: u64::from(every.max(1)),
@@ -122,13 +121,13 @@ impl<W: Write> CsvRecorder<W> {
         put(&t.pc_applied)?;
         put(&t.base.f_b)?;
         put(&t.arm.f_m)?;
-        put(&t.arm.tau)?;
+        put(t.arm.joint_tau())?;
         put(&s.base_pos)?;
         put(&s.base_quat)?;
-        put(&s.q)?;
+        put(s.joint_q())?;
         put(&s.base_vel)?;
         put(&s.base_omega)?;
-        put(&s.dq)?;
+        put(s.joint_dq())?;
         put(&t.pc.beta)?;
         put(&refs)?;
         put(&[t.kinetic_energy])?;

@@ -30,6 +30,8 @@ pub enum Kind {
     Num,
     /// `repeated double` of this length (empty: not measured).
     Arr(usize),
+    /// `repeated double`, one per actuated joint of the robot (its `n_joints`).
+    Joints,
 }
 
 /// How a channel's messages are described.
@@ -149,7 +151,7 @@ fn fixed_links(m: &model::Model) -> Vec<(String, String, model::spatial::Se3)> {
         .collect()
 }
 
-use Kind::{Arr, Int, Num, Uint};
+use Kind::{Arr, Int, Joints, Num, Uint};
 
 /// The frame of the world (inertial) and of the base, for the 3D panel; the base frame is the
 /// URDF's root link.
@@ -174,10 +176,14 @@ pub const CHANNELS: &[Channel] = &[
                     Arr(4),
                     "base orientation [w, x, y, z], base to world",
                 ),
-                ("q", Arr(7), "joint angles (rad)"),
+                ("q", Joints, "joint angles (rad; m for a prismatic joint)"),
                 ("base_vel", Arr(3), "base linear velocity, world (m/s)"),
                 ("base_omega", Arr(3), "base angular velocity, world (rad/s)"),
-                ("dq", Arr(7), "joint rates (rad/s)"),
+                (
+                    "dq",
+                    Joints,
+                    "joint rates (rad/s; m/s for a prismatic joint)",
+                ),
                 (
                     "base_wrench",
                     Arr(6),
@@ -197,10 +203,10 @@ pub const CHANNELS: &[Channel] = &[
             p.uint(s.tick);
             p.arr(&s.base_pos);
             p.arr(&s.base_quat);
-            p.arr(&s.q);
+            p.arr(s.joint_q());
             p.arr(&s.base_vel);
             p.arr(&s.base_omega);
-            p.arr(&s.dq);
+            p.arr(s.joint_dq());
             p.arr(&t.base_wrench);
             p.arr(&t.pc_applied);
             match &t.e_true {
@@ -217,7 +223,11 @@ pub const CHANNELS: &[Channel] = &[
             fields: &[
                 ("tick", Uint, "period of the command"),
                 ("state_tick", Uint, "period of the state it answers"),
-                ("tau", Arr(7), "joint torques (N m), eq. 7"),
+                (
+                    "tau",
+                    Joints,
+                    "joint torques (N m; N for a prismatic joint), eq. 7",
+                ),
                 ("f_m", Arr(6), "end-effector wrench (N, N m), eq. 15"),
                 ("ee_pos", Arr(3), "end-effector position in world (m)"),
             ],
@@ -226,7 +236,7 @@ pub const CHANNELS: &[Channel] = &[
             let mut p = Pb::start(buf, c.mantissa_bits);
             p.uint(t.arm.tick);
             p.uint(t.arm.state_tick);
-            p.arr(&t.arm.tau);
+            p.arr(t.arm.joint_tau());
             p.arr(&t.arm.f_m);
             p.arr(&t.arm.ee_pos);
         },
@@ -419,7 +429,7 @@ fn transforms(t: &Tick, c: &ChannelContext) -> FrameTransforms {
         }),
         rotation: Some(Quaternion { x, y, z, w }),
     };
-    let links = c.links.iter().zip(s.q).map(|(link, qi)| {
+    let links = c.links.iter().zip(s.joint_q()).map(|(link, &qi)| {
         let m = link.parent_from_body * model::kinematics::joint_transform(&link.body, qi);
         FrameTransform {
             timestamp: stamp,
@@ -511,7 +521,7 @@ fn descriptor_set(name: &str, fields: &[(&str, Kind, &str)]) -> FileDescriptorSe
                 Uint => (Label::Optional, Type::Uint64),
                 Int => (Label::Optional, Type::Int64),
                 Num => (Label::Optional, Type::Double),
-                Arr(_) => (Label::Repeated, Type::Double),
+                Arr(_) | Joints => (Label::Repeated, Type::Double),
             };
             FieldDescriptorProto {
                 name: Some(fname.into()),

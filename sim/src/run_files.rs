@@ -40,6 +40,7 @@ impl RunFiles {
         let recorder = CsvRecorder::new(
             BufWriter::with_capacity(1 << 20, file),
             setup.record().every,
+            setup.model().nj(),
         )
         .map_err(io(&csv))?
         .with_references(setup.ee_reference().clone(), setup.base_reference().clone());

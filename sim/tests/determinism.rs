@@ -23,7 +23,7 @@ fn record(impaired: bool) -> Vec<u8> {
         c.pc_to_plant.drop_probability = 0.01;
     }
     let setup = Setup::new(file, &path).expect("valid");
-    let mut rec = CsvRecorder::new(Vec::new(), 1).expect("header");
+    let mut rec = CsvRecorder::new(Vec::new(), 1, setup.model().nj()).expect("header");
     let outcome = sim::run(&setup, |t| rec.record(t)).expect("run");
     assert!(outcome.trip.is_none(), "{:?}", outcome.trip);
     assert_eq!(outcome.ticks, 3000);
