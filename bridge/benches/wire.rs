@@ -56,13 +56,25 @@ fn bench(c: &mut Criterion) {
     c.bench_function("exchange_udp_loopback_both_ends", |b| {
         b.iter(|| {
             t += 1;
-            bridge.send(Payload::Command(CommandMsg::default()), t);
+            bridge.send(
+                Payload::Command(CommandMsg {
+                    n_joints: 7,
+                    ..CommandMsg::default()
+                }),
+                t,
+            );
             let c = loop {
                 if let Some(p) = hw.recv(t) {
                     break p;
                 }
             };
-            hw.send(Payload::State(StateMsg::default()), t);
+            hw.send(
+                Payload::State(StateMsg {
+                    n_joints: 7,
+                    ..StateMsg::default()
+                }),
+                t,
+            );
             let s = loop {
                 if let Some(p) = bridge.recv(t) {
                     break p;

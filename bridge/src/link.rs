@@ -329,11 +329,23 @@ mod tests {
     #[test]
     fn packets_cross_and_echo_stamps_follow() {
         let (mut bridge, mut hw) = pair(0);
-        hw.send(Payload::State(StateMsg::default()), 100);
+        hw.send(
+            Payload::State(StateMsg {
+                n_joints: 7,
+                ..StateMsg::default()
+            }),
+            100,
+        );
         let p = wait_for(&mut bridge).unwrap();
         assert_eq!(p.header.seq, 1);
         assert_eq!(p.header.send_ns, 100);
-        bridge.send(Payload::Command(CommandMsg::default()), 200);
+        bridge.send(
+            Payload::Command(CommandMsg {
+                n_joints: 7,
+                ..CommandMsg::default()
+            }),
+            200,
+        );
         let c = wait_for(&mut hw).unwrap();
         assert_eq!(c.header.echo_send_ns, 100);
         assert_eq!(bridge.counts().accepted, 1);
@@ -343,7 +355,13 @@ mod tests {
     fn wrong_kind_and_wrong_source_are_rejected() {
         let (mut bridge, mut hw) = pair(0);
         // The hardware sending a command: wrong kind at the bridge.
-        hw.send(Payload::Command(CommandMsg::default()), 1);
+        hw.send(
+            Payload::Command(CommandMsg {
+                n_joints: 7,
+                ..CommandMsg::default()
+            }),
+            1,
+        );
         // A stranger sending a valid state.
         let mut stranger = Link::bind(
             loopback(),
@@ -353,7 +371,13 @@ mod tests {
             1,
         )
         .unwrap();
-        stranger.send(Payload::State(StateMsg::default()), 1);
+        stranger.send(
+            Payload::State(StateMsg {
+                n_joints: 7,
+                ..StateMsg::default()
+            }),
+            1,
+        );
         std::thread::sleep(std::time::Duration::from_millis(20));
         assert_eq!(bridge.recv(1), None);
         assert_eq!(bridge.counts().wrong_kind, 1);
@@ -388,7 +412,13 @@ mod tests {
     #[test]
     fn added_delay_holds_packets_until_due() {
         let (mut bridge, mut hw) = pair(5_000_000);
-        hw.send(Payload::State(StateMsg::default()), 1_000);
+        hw.send(
+            Payload::State(StateMsg {
+                n_joints: 7,
+                ..StateMsg::default()
+            }),
+            1_000,
+        );
         hw.flush(5_000_999);
         std::thread::sleep(std::time::Duration::from_millis(20));
         assert_eq!(bridge.recv(1), None);

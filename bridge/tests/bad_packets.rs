@@ -23,6 +23,7 @@ fn state(seq: u64) -> Vec<u8> {
         },
         payload: Payload::State(StateMsg {
             tick: seq,
+            n_joints: 7,
             base_quat: [1.0, 0.0, 0.0, 0.0],
             ..StateMsg::default()
         }),
@@ -76,7 +77,10 @@ fn each_bad_kind_is_rejected_and_counted_and_valid_ones_pass() {
                 seq: 2,
                 ..Header::default()
             },
-            payload: Payload::Command(CommandMsg::default()),
+            payload: Payload::Command(CommandMsg {
+                n_joints: 7,
+                ..CommandMsg::default()
+            }),
         };
         let mut buf = [0u8; MAX_LEN];
         let n = wire::encode(&p, &mut buf).unwrap();
