@@ -37,4 +37,4 @@ pub use kinematics::forward_kinematics;
 pub use model::{AxisKind, Body, Frame, Model};
 pub use momentum::{center_of_mass, momentum};
 pub use rnea::{nonlinear_effects, rnea};
-pub use urdf::{ModelOptions, PAPER_LINK_4};
+pub use urdf::{BASE_LINK, BaseSpec, MOUNT_JOINT, ModelOptions, MountPose, PAPER_LINK_4};

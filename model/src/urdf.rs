@@ -8,6 +8,7 @@
 
 mod base_frame;
 mod bodies;
+mod composition;
 mod document;
 mod end_effector;
 mod link_inertia;
@@ -22,6 +23,8 @@ use end_effector::end_effector_frame;
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 use tree::Tree;
+
+pub use composition::{BASE_LINK, BaseSpec, MOUNT_JOINT, MountPose};
 
 /// Choices that a URDF file does not carry.
 #[derive(Clone, Debug, Default)]

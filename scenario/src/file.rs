@@ -17,8 +17,13 @@ pub struct ScenarioFile {
     /// What the scenario shows, and why its numbers are what they are.
     #[serde(default)]
     pub description: String,
-    /// URDF of the robot, relative to the scenario file.
+    /// URDF of the robot: with a floating root, or, with `[mount]`, the arm alone. A relative
+    /// path is relative to the folder of the scenario file (not the working directory), an
+    /// absolute one is taken as it is.
     pub robot: PathBuf,
+    /// The base and the mount pose when `robot` is an arm alone (`crate::Mount`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mount: Option<crate::Mount>,
     /// End-effector link (default: the URDF's only leaf link).
     #[serde(default)]
     pub ee_link: Option<String>,

@@ -19,6 +19,7 @@ mod desired_poses;
 mod error;
 mod file;
 mod initial_state;
+mod mount;
 mod overrides;
 mod robot;
 mod setup;
@@ -33,6 +34,7 @@ pub use file::{
     DEFAULT_MCAP_MANTISSA_BITS, Initial, MCAP_EXACT_BITS, Record, ScenarioFile, VerdictRule,
     Watchdog,
 };
+pub use mount::Mount;
 pub use overrides::Overrides;
 pub use setup::Setup;
 pub use tracking::Tracking;

@@ -8,13 +8,21 @@ use std::path::Path;
 
 /// Loads the robot of `file`, read from `path`; errors name the scenario and `robot`.
 pub(crate) fn load_robot(file: &ScenarioFile, path: &Path) -> Result<Model, ScenarioError> {
-    let robot = path.parent().unwrap_or(Path::new(".")).join(&file.robot);
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let robot = dir.join(&file.robot);
     let options = ModelOptions {
         ee_link: file.ee_link.clone(),
         accept_nonphysical_inertia: file.accept_nonphysical_inertia.clone(),
         ..Default::default()
     };
-    let model = Model::from_urdf_file(&robot, &options).map_err(|error| ScenarioError::Robot {
+    let model = match &file.mount {
+        None => Model::from_urdf_file(&robot, &options),
+        Some(mount) => {
+            let (base, pose) = mount.spec(dir).map_err(|e| e.in_file(path))?;
+            Model::from_composition(&base, &robot, &pose, &options)
+        }
+    }
+    .map_err(|error| ScenarioError::Robot {
         path: path.to_path_buf(),
         error,
     })?;
