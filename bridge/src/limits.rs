@@ -106,6 +106,11 @@ impl Limits {
         }
     }
 
+    /// The joints limited: the robot's joint count.
+    pub fn joints(&self) -> usize {
+        self.effort.len()
+    }
+
     pub fn counts(&self) -> &LimitCounts {
         &self.counts
     }

@@ -120,6 +120,9 @@ impl<B: Transport> Bridge<'_, B> {
     pub(crate) fn send_command(&mut self, taken: &Taken, dq: &[f64], stamp_ns: u64) -> CommandMsg {
         let sim::Commands { arm, base, pc } = &taken.commands;
         let mut c = CommandMsg::from_bus(arm, base, pc, self.pc_every_period);
+        // The robot's joint count, also before the first arm command (whose default has none):
+        // the robot ignores a command for another count.
+        c.n_joints = self.limits.joints() as u32;
         self.limits.apply(&mut c, dq);
         self.link.send(Payload::Command(c), stamp_ns);
         c

@@ -130,6 +130,33 @@ mod tests {
     }
 
     #[test]
+    fn joint_counts_are_clamped_to_the_capacity_and_arrays_padded_with_zeros() {
+        assert_eq!(joint_count(0), 0);
+        assert_eq!(joint_count(7), 7);
+        assert_eq!(joint_count(MAX_JOINTS as u64), MAX_JOINTS);
+        assert_eq!(joint_count(MAX_JOINTS as u64 + 1), MAX_JOINTS);
+        assert_eq!(joint_count(u64::MAX), MAX_JOINTS);
+        let a = joint_array(&[1.0, 2.0, 3.0]);
+        assert_eq!(a[..4], [1.0, 2.0, 3.0, 0.0]);
+        assert!(a[3..].iter().all(|x| *x == 0.0));
+        assert_eq!(joint_array(&[5.0; 20]), [5.0; MAX_JOINTS]);
+        let s = PlantState {
+            n_joints: 3,
+            q: a,
+            dq: joint_array(&[4.0, 5.0, 6.0]),
+            ..Default::default()
+        };
+        assert_eq!(s.joint_q(), [1.0, 2.0, 3.0]);
+        assert_eq!(s.joint_dq(), [4.0, 5.0, 6.0]);
+        // A corrupted count reads the whole capacity, never past it.
+        let c = ArmCommand {
+            n_joints: 1_000,
+            ..Default::default()
+        };
+        assert_eq!(c.joint_tau().len(), MAX_JOINTS);
+    }
+
+    #[test]
     fn payload_type_names_are_the_type_paths() {
         fn name<T: ZeroCopySend>() -> &'static str {
             // SAFETY: only reads the name.

@@ -71,6 +71,9 @@ pub fn csv_header(nj: usize) -> String {
 pub struct CsvRecorder<W: Write> {
     out: W,
     every: u64,
+    /// The robot's joints: the joint columns of every row (a command not yet received, whose
+    /// `n_joints` is 0, still fills them, with its zeros).
+    nj: usize,
     /// The end effector's and the base's references, for the reference columns.
     references: Option<[Reference; 2]>,
 }
@@ -83,6 +86,7 @@ impl<W: Write> CsvRecorder<W> {
         Ok(Self {
             out,
             every: u64::from(every.max(1)),
+            nj: nj.min(messages::MAX_JOINTS),
             references: None,
         })
     }
@@ -99,6 +103,7 @@ impl<W: Write> CsvRecorder<W> {
             return Ok(());
         }
         let s = &t.state;
+        let nj = self.nj;
         let refs = reference_values(self.references.as_ref(), s.t_s);
         let o = &mut self.out;
         // ryu: shortest round-trip text, several times faster than `{}` (the recording is most
@@ -121,13 +126,13 @@ impl<W: Write> CsvRecorder<W> {
         put(&t.pc_applied)?;
         put(&t.base.f_b)?;
         put(&t.arm.f_m)?;
-        put(t.arm.joint_tau())?;
+        put(&t.arm.tau[..nj])?;
         put(&s.base_pos)?;
         put(&s.base_quat)?;
-        put(s.joint_q())?;
+        put(&s.q[..nj])?;
         put(&s.base_vel)?;
         put(&s.base_omega)?;
-        put(s.joint_dq())?;
+        put(&s.dq[..nj])?;
         put(&t.pc.beta)?;
         put(&refs)?;
         put(&[t.kinetic_energy])?;
