@@ -281,6 +281,9 @@ impl Header {
 }
 
 /// The payloads; the variant index is the kind field.
+// A state is twice a command's size since the 16 joint slots of version 4; boxing it would
+// allocate for every packet on the 1 kHz path, so the packet stays a plain stack value.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Payload {
     State(StateMsg),

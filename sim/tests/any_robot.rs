@@ -116,7 +116,10 @@ fn a_start_pose_of_the_wrong_length_names_the_key_and_the_count() {
         "tool0",
         &[0.0, -1.2, 1.2, -1.5, -1.5, 0.0, 0.0],
     );
-    let err = setup(&text).err().expect("refused").to_string();
+    let Err(err) = setup(&text) else {
+        panic!("accepted")
+    };
+    let err = err.to_string();
     assert!(err.contains("initial.q_rad"), "{err}");
     assert!(err.contains("has 7 entries; the robot has 6"), "{err}");
 }
@@ -125,6 +128,9 @@ fn a_start_pose_of_the_wrong_length_names_the_key_and_the_count() {
 fn a_prismatic_joint_is_refused_by_name() {
     // The Panda's fingers are prismatic; the model does not support that joint type yet.
     let text = scenario(&robots().join("panda/panda.urdf"), "panda_hand", &[0.0; 9]);
-    let err = setup(&text).err().expect("refused").to_string();
+    let Err(err) = setup(&text) else {
+        panic!("accepted")
+    };
+    let err = err.to_string();
     assert!(err.contains("prismatic"), "{err}");
 }

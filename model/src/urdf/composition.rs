@@ -171,6 +171,7 @@ fn bad(path: &Path, name: &str, what: impl Into<String>) -> ModelError {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 
