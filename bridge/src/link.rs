@@ -21,6 +21,8 @@ pub struct LinkCounts {
     pub bad_checksum: u64,
     pub garbled: u64,
     pub non_finite: u64,
+    /// A state or command whose `n_joints` is outside `1..=MAX_JOINTS`.
+    pub bad_joint_count: u64,
     pub wrong_kind: u64,
     pub wrong_source: u64,
     pub duplicate: u64,
@@ -42,6 +44,7 @@ impl LinkCounts {
             WireError::BadChecksum => &mut self.bad_checksum,
             WireError::Garbled | WireError::Encode => &mut self.garbled,
             WireError::NonFinite => &mut self.non_finite,
+            WireError::BadJointCount { .. } => &mut self.bad_joint_count,
             WireError::WrongKind { .. } => &mut self.wrong_kind,
             WireError::WrongSource => &mut self.wrong_source,
             WireError::Duplicate { .. } => &mut self.duplicate,
@@ -60,6 +63,7 @@ impl LinkCounts {
             + self.bad_checksum
             + self.garbled
             + self.non_finite
+            + self.bad_joint_count
             + self.wrong_kind
             + self.wrong_source
             + self.duplicate
@@ -325,11 +329,23 @@ mod tests {
     #[test]
     fn packets_cross_and_echo_stamps_follow() {
         let (mut bridge, mut hw) = pair(0);
-        hw.send(Payload::State(StateMsg::default()), 100);
+        hw.send(
+            Payload::State(StateMsg {
+                n_joints: 7,
+                ..StateMsg::default()
+            }),
+            100,
+        );
         let p = wait_for(&mut bridge).unwrap();
         assert_eq!(p.header.seq, 1);
         assert_eq!(p.header.send_ns, 100);
-        bridge.send(Payload::Command(CommandMsg::default()), 200);
+        bridge.send(
+            Payload::Command(CommandMsg {
+                n_joints: 7,
+                ..CommandMsg::default()
+            }),
+            200,
+        );
         let c = wait_for(&mut hw).unwrap();
         assert_eq!(c.header.echo_send_ns, 100);
         assert_eq!(bridge.counts().accepted, 1);
@@ -339,7 +355,13 @@ mod tests {
     fn wrong_kind_and_wrong_source_are_rejected() {
         let (mut bridge, mut hw) = pair(0);
         // The hardware sending a command: wrong kind at the bridge.
-        hw.send(Payload::Command(CommandMsg::default()), 1);
+        hw.send(
+            Payload::Command(CommandMsg {
+                n_joints: 7,
+                ..CommandMsg::default()
+            }),
+            1,
+        );
         // A stranger sending a valid state.
         let mut stranger = Link::bind(
             loopback(),
@@ -349,7 +371,13 @@ mod tests {
             1,
         )
         .unwrap();
-        stranger.send(Payload::State(StateMsg::default()), 1);
+        stranger.send(
+            Payload::State(StateMsg {
+                n_joints: 7,
+                ..StateMsg::default()
+            }),
+            1,
+        );
         std::thread::sleep(std::time::Duration::from_millis(20));
         assert_eq!(bridge.recv(1), None);
         assert_eq!(bridge.counts().wrong_kind, 1);
@@ -384,7 +412,13 @@ mod tests {
     #[test]
     fn added_delay_holds_packets_until_due() {
         let (mut bridge, mut hw) = pair(5_000_000);
-        hw.send(Payload::State(StateMsg::default()), 1_000);
+        hw.send(
+            Payload::State(StateMsg {
+                n_joints: 7,
+                ..StateMsg::default()
+            }),
+            1_000,
+        );
         hw.flush(5_000_999);
         std::thread::sleep(std::time::Duration::from_millis(20));
         assert_eq!(bridge.recv(1), None);

@@ -64,9 +64,26 @@ pub use plant_state::PlantState;
 pub use stamped::Stamped;
 pub use supervision::Supervision;
 
-/// Joints of the arm the stack is built for (the LWR of the paper). The model crate loads any
-/// tree; the messages are fixed-size, so the nodes check the model against this.
-pub const ARM_DOF: usize = 7;
+/// The most joints a message carries. The messages stay fixed-size (zero-copy shared memory),
+/// so they have room for this many and say how many are used (`n_joints`); the scenario loader
+/// refuses a robot with more, and every reader uses the first `n_joints` entries only.
+pub const MAX_JOINTS: usize = 16;
+
+/// `n` as a joint count, clamped to `0..=MAX_JOINTS` (a corrupted count indexes nothing past
+/// the arrays).
+pub fn joint_count(n: u64) -> usize {
+    usize::try_from(n).map_or(MAX_JOINTS, |n| n.min(MAX_JOINTS))
+}
+
+/// `values` in a message's joint array: the first `values.len()` entries, zeros after; more
+/// than [`MAX_JOINTS`] values are cut to the capacity.
+pub fn joint_array(values: &[f64]) -> [f64; MAX_JOINTS] {
+    let mut a = [0.0; MAX_JOINTS];
+    for (a, v) in a.iter_mut().zip(values) {
+        *a = *v;
+    }
+    a
+}
 
 #[cfg(test)]
 mod tests {
@@ -110,6 +127,33 @@ mod tests {
         .base_orientation();
         assert!((scaled.coords - q.coords).norm() < 1e-15);
         assert!((scaled.norm() - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn joint_counts_are_clamped_to_the_capacity_and_arrays_padded_with_zeros() {
+        assert_eq!(joint_count(0), 0);
+        assert_eq!(joint_count(7), 7);
+        assert_eq!(joint_count(MAX_JOINTS as u64), MAX_JOINTS);
+        assert_eq!(joint_count(MAX_JOINTS as u64 + 1), MAX_JOINTS);
+        assert_eq!(joint_count(u64::MAX), MAX_JOINTS);
+        let a = joint_array(&[1.0, 2.0, 3.0]);
+        assert_eq!(a[..4], [1.0, 2.0, 3.0, 0.0]);
+        assert!(a[3..].iter().all(|x| *x == 0.0));
+        assert_eq!(joint_array(&[5.0; 20]), [5.0; MAX_JOINTS]);
+        let s = PlantState {
+            n_joints: 3,
+            q: a,
+            dq: joint_array(&[4.0, 5.0, 6.0]),
+            ..Default::default()
+        };
+        assert_eq!(s.joint_q(), [1.0, 2.0, 3.0]);
+        assert_eq!(s.joint_dq(), [4.0, 5.0, 6.0]);
+        // A corrupted count reads the whole capacity, never past it.
+        let c = ArmCommand {
+            n_joints: 1_000,
+            ..Default::default()
+        };
+        assert_eq!(c.joint_tau().len(), MAX_JOINTS);
     }
 
     #[test]

@@ -17,8 +17,13 @@ pub struct ScenarioFile {
     /// What the scenario shows, and why its numbers are what they are.
     #[serde(default)]
     pub description: String,
-    /// URDF of the robot, relative to the scenario file.
+    /// URDF of the robot: with a floating root, or, with `[mount]`, the arm alone. A relative
+    /// path is relative to the folder of the scenario file (not the working directory), an
+    /// absolute one is taken as it is.
     pub robot: PathBuf,
+    /// The base and the mount pose when `robot` is an arm alone (`crate::Mount`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mount: Option<crate::Mount>,
     /// End-effector link (default: the URDF's only leaf link).
     #[serde(default)]
     pub ee_link: Option<String>,
@@ -73,10 +78,12 @@ pub struct ScenarioFile {
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Initial {
-    /// Joint angles (rad).
-    pub q_rad: [f64; 7],
+    /// Joint angles (rad, m for a prismatic joint), one per actuated joint of the robot in the
+    /// model's joint order (depth-first from the root, URDF order among siblings).
+    pub q_rad: Vec<f64>,
+    /// Joint rates (rad/s, m/s); empty (the default): all zero, else one per joint.
     #[serde(default)]
-    pub dq_radps: [f64; 7],
+    pub dq_radps: Vec<f64>,
     /// Base centre of mass in world (m).
     #[serde(default)]
     pub base_pos_m: [f64; 3],

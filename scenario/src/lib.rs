@@ -20,6 +20,7 @@ mod error;
 mod file;
 mod initial_state;
 mod model_overrides;
+mod mount;
 mod overrides;
 mod robot;
 mod setup;
@@ -35,6 +36,7 @@ pub use file::{
     Watchdog,
 };
 pub use model_overrides::{LinkOverride, ModelOverrides, check_inertia};
+pub use mount::Mount;
 pub use overrides::Overrides;
 pub use setup::Setup;
 pub use tracking::Tracking;
