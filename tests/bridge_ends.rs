@@ -302,7 +302,11 @@ fn a_robot_silent_at_the_start_is_on_the_record() {
     assert_eq!(s["failure"]["node"], "hardware", "{s:#}");
     let reason = s["failure"]["reason"].as_str().unwrap_or_default();
     assert!(reason.contains("no valid state from the robot"), "{s:#}");
-    assert_refused_by_hardware(&out.join("run"), &stderr, &["no valid state from the robot"]);
+    assert_refused_by_hardware(
+        &out.join("run"),
+        &stderr,
+        &["no valid state from the robot"],
+    );
     let stop = &s["inputs"]["stop"];
     assert_eq!(stop["reason"], "failed", "{s:#}");
     assert_eq!(stop["acknowledged"], false, "{s:#}");

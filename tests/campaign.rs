@@ -259,6 +259,13 @@ fn merged_shards_equal_the_unsharded_campaign_row_for_row() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// The whole lines of the results file after its header (a torn last line not counted).
+fn whole_rows(path: &Path) -> usize {
+    std::fs::read(path)
+        .map(|b| b.iter().filter(|&&c| c == b'\n').count().saturating_sub(1))
+        .unwrap_or(0)
+}
+
 /// SplitMix64, for the kill times: the same sequence on every host (what it hits depends on
 /// the host's speed, which is the point; the checks hold wherever it hits).
 fn next(s: &mut u64) -> u64 {
@@ -291,9 +298,28 @@ fn a_campaign_killed_at_random_points_resumes_without_losing_or_repeating_a_row(
             .stderr(Stdio::null())
             .spawn()
             .expect("spawn");
-        // 20 to 700 ms, later attempts longer, so that the campaign ends.
-        let ms = 20 + next(&mut seed) % 680 + 100 * attempt;
-        std::thread::sleep(Duration::from_millis(ms));
+        // Killed at a point chosen by the campaign's progress, not by the clock alone (the
+        // host's speed must not decide whether anything is killed): once the file has 0 or 1
+        // more whole rows than at this start, plus 0 to 30 ms. After six kills it runs to
+        // its end.
+        // The Ctrl-C (attempt 3) once a row is written: the handler is in place by then.
+        let more = if attempt == 3 { 1 } else { next(&mut seed) % 2 };
+        let target = whole_rows(&results) + more as usize;
+        let extra = Duration::from_millis(next(&mut seed) % 31);
+        let t0 = std::time::Instant::now();
+        while whole_rows(&results) < target && t0.elapsed() < Duration::from_secs(60) {
+            if child.try_wait().expect("wait").is_some() {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        std::thread::sleep(extra);
+        if kills >= 6 {
+            let status = child.wait().expect("wait");
+            assert!(status.success(), "{status:?}");
+            finished = true;
+            break;
+        }
         if child.try_wait().expect("wait").is_some() {
             finished = true;
             break;

@@ -53,6 +53,15 @@ fn next(link: &mut Link, now_ns: u64) -> Packet {
     panic!("nothing arrived on loopback in 2 s");
 }
 
+/// A command for the paper's arm (the wire refuses a joint count outside 1..=16, so the
+/// default's 0 would not decode).
+fn seven_joints() -> bridge::CommandMsg {
+    bridge::CommandMsg {
+        n_joints: 7,
+        ..bridge::CommandMsg::default()
+    }
+}
+
 fn emulator(setup: &scenario::Setup) -> Emulator {
     Emulator::new(
         setup.model().clone(),
@@ -138,7 +147,7 @@ fn the_lockstep_example_is_what_the_code_does() {
 
     // The bridge's command: its echo names the newest state it accepted (the repeat).
     bridge.send_stamped(
-        Payload::Command(bridge::CommandMsg::default()),
+        Payload::Command(seven_joints()),
         5_000_200_000,
         5_000_200_000,
     );
@@ -165,6 +174,7 @@ fn the_lockstep_example_is_what_the_code_does() {
     };
     bridge.send_stamped(
         Payload::Command(bridge::CommandMsg {
+            n_joints: 7,
             arm_state_tick: last.tick,
             base_state_tick: last.tick,
             ..bridge::CommandMsg::default()
@@ -251,7 +261,7 @@ fn the_stop_shares_the_commands_counter_at_the_robot_too() {
         let n = bridge::wire::encode(&p, &mut buf).unwrap();
         buf[..n].to_vec()
     };
-    let command = packet(10, Payload::Command(bridge::CommandMsg::default()));
+    let command = packet(10, Payload::Command(seven_joints()));
     let stale_stop = packet(9, Payload::Stop(bridge::StopMsg::default()));
     let stop = packet(11, Payload::Stop(bridge::StopMsg::default()));
     assert!(gate.accept(&command, bridge_addr, 1).is_ok());
@@ -278,7 +288,7 @@ fn the_bridge_sends_from_the_address_it_listens_on() {
     let (bridge_addr, _) = addrs();
     let mut bridge =
         Link::bind(bridge_addr, robot.local_addr().unwrap(), Kind::State, 0, 1).unwrap();
-    bridge.send(Payload::Command(bridge::CommandMsg::default()), 1);
+    bridge.send(Payload::Command(seven_joints()), 1);
     robot
         .set_read_timeout(Some(std::time::Duration::from_secs(2)))
         .unwrap();
@@ -296,8 +306,11 @@ fn before_the_first_command_and_in_the_safe_state() {
         emu.period(None);
     }
     assert_eq!((emu.state().tick, emu.state().status), (0, STATUS_WAITING));
+    let mut tau = [0.0; messages::MAX_JOINTS];
+    tau[..7].fill(1.0);
     let cmd = bridge::CommandMsg {
-        tau: [1.0; 7],
+        n_joints: 7,
+        tau,
         ..bridge::CommandMsg::default()
     };
     emu.period(Some(&cmd));

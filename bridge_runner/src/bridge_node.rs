@@ -237,15 +237,14 @@ pub fn bridge_main() -> Result<()> {
     run_bridge(&shell, cfg, bus)
 }
 
-/// A start the robot refused (silent, or off the start pose): the stop sent, the run's files
-/// written with the reason, then the refusal told to the launcher (`machine_line`), so that the
-/// run is the robot's failure, not a node that "exited while starting".
+/// A start the robot refused (silent, or off the start pose): the stop sent, the refusal told
+/// to the launcher (`machine_line`: the run is the robot's failure, not a node that "exited
+/// while starting"; the launcher waits for this process's exit, so for the files), then the
+/// run's files written with the reason.
 fn refuse_start<B: Transport>(mut b: Bridge<'_, B>, e: anyhow::Error) -> Result<()> {
-    let shown = anyhow::anyhow!("{e:#}");
     let stop = b.stop(StopReason::Failed);
-    b.finish(Ending::Failed(e), &stop, 0.0)?;
-    runtime::machine_line::start_refused("hardware", &shown);
-    Err(shown)
+    runtime::machine_line::start_refused("hardware", &e);
+    b.finish(Ending::Failed(e), &stop, 0.0)
 }
 
 /// The bridge between the robot at `cfg`'s address and the controllers on `bus`: the start
