@@ -142,7 +142,7 @@ fn the_bridge_converges_against_a_robot_at_any_phase_and_with_drift() {
 struct Run {
     p: String,
     out: std::path::PathBuf,
-    robot: std::process::Child,
+    robot: support::bridge_kit::Emulator,
     run: std::process::Child,
 }
 

@@ -122,14 +122,27 @@ pub fn node_pids(bin: &str, prefix: &str) -> Vec<i32> {
 /// The emulator started by hand, as an integrator starts a robot: real time, on the
 /// scenario's `hardware_addr`, at `phase` of `T_m` and `drift_ppm` fast. `prefix` only marks
 /// its command line (it uses no bus). `extra`: more flags (`--report-first`).
+/// A hand-started emulator, killed when dropped unless [`stop_emulator`] stopped it: a test
+/// that fails on its way must not leave a SCHED_FIFO robot running into the next tests.
+pub struct Emulator(Option<Child>);
+
+impl Drop for Emulator {
+    fn drop(&mut self) {
+        if let Some(mut child) = self.0.take() {
+            let _ = child.kill();
+            let _ = child.wait();
+        }
+    }
+}
+
 pub fn start_emulator(
     scenario: &Path,
     prefix: &str,
     phase: f64,
     drift_ppm: f64,
     extra: &[&str],
-) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_emulator_node"))
+) -> Emulator {
+    let child = Command::new(env!("CARGO_BIN_EXE_emulator_node"))
         .current_dir(repo())
         .stdin(Stdio::null())
         .arg("--scenario")
@@ -144,11 +157,13 @@ pub fn start_emulator(
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
-        .unwrap()
+        .unwrap();
+    Emulator(Some(child))
 }
 
 /// SIGTERM to a hand-started emulator; its closing `timing` report and its log.
-pub fn stop_emulator(mut child: Child) -> (serde_json::Value, String) {
+pub fn stop_emulator(mut emulator: Emulator) -> (serde_json::Value, String) {
+    let mut child = emulator.0.take().expect("a running emulator");
     // SAFETY: kill(2) on our own child.
     unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
     let status = child.wait().unwrap();
