@@ -85,7 +85,7 @@ fn bridge_and_emulator_run_the_paper_scenario_on_its_events_and_garbage_never_ge
     assert!(rows > 2900, "{rows} rows");
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     assert!(node_pids("_node", &p).is_empty());
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 #[test]
@@ -135,7 +135,7 @@ fn a_silent_hardware_stops_the_run_with_a_named_error() {
     assert_eq!(stop["packets_sent"], 20, "{stop}");
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     assert!(node_pids("_node", &p).is_empty());
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 #[test]
@@ -246,7 +246,7 @@ fn a_frozen_bridge_puts_the_robot_into_its_safe_state_until_commands_resume() {
         "{stderr}"
     );
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 /// A 60 s real-time acceptance run, as `bridge_phase.rs`'s are: not in the suite's time, run by

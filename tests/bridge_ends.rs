@@ -50,7 +50,7 @@ fn a_guard_trip_stops_the_robot() {
     assert_eq!(stop["acknowledged"], true, "{stop}");
     assert_eq!(s["timing"]["emulator"]["stop"]["reason"], "guard", "{s:#}");
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 #[test]
@@ -83,7 +83,7 @@ fn ctrl_c_stops_the_robot() {
     assert!(s["simulated_s"].as_f64().unwrap() < 10.0, "{s:#}");
     assert!(node_pids("_node", &p).is_empty());
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 #[test]
@@ -112,7 +112,7 @@ fn a_dead_controller_stops_the_robot() {
     assert_eq!(s["failure"]["node"], "arm_ctrl", "{s:#}");
     assert!(node_pids("_node", &p).is_empty());
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 #[test]
@@ -157,7 +157,7 @@ fn joint_torques_never_exceed_the_urdf_effort_limits_at_the_robot() {
         assert!(t <= 5.0, "joint {} applied {t} N m: {applied}", j + 1);
     }
     assert!(applied[1].as_f64().unwrap() > 4.9, "{applied}");
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 /// Every `effort="..."` of a URDF set to `value`.
@@ -253,7 +253,7 @@ fn a_robot_named_with_robot_that_starts_off_the_scenario_is_refused_and_stopped(
     assert_eq!(timing["max_abs_tau_nm"][0], 0.0, "{timing}");
     assert!(node_pids("_node", &p).is_empty());
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 /// `summary.json` of a run whose start the robot refused: `failed`, `failure.node =
@@ -314,7 +314,7 @@ fn a_robot_silent_at_the_start_is_on_the_record() {
     assert_eq!(s["ticks"], 0, "{s:#}");
     assert!(node_pids("_node", &p).is_empty());
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 #[test]

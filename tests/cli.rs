@@ -82,7 +82,7 @@ fn sim_writes_recording_summary_and_figures() {
     for f in figures {
         assert!(out.join(f).exists(), "{f} redrawn");
     }
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 #[test]
@@ -120,7 +120,7 @@ fn report_on_a_folder_without_recording_fails_clearly() {
     let r = launcher(&["report".as_ref(), out.as_os_str()]);
     assert!(!r.status.success());
     assert!(String::from_utf8_lossy(&r.stderr).contains("recording.csv"));
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 #[test]
@@ -164,7 +164,7 @@ fn sweep_draws_the_maps_and_writes_the_grid() {
     ]);
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--tb-min"));
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 /// `sweep` without `--out`, twice: each gets a fresh `out/<scenario>-sweep-<time>/`, as `sim`
@@ -254,7 +254,7 @@ fn on_a_terminal_the_summary_is_short_and_the_json_stays_in_the_file() {
     assert!(text.lines().count() < 15, "{text}");
     let json = std::fs::read_to_string(out.join("summary.json")).unwrap();
     assert!(json.contains("\"verdict\""), "{json}");
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 #[test]
@@ -305,7 +305,7 @@ fn sim_interrupted_with_sigint_finishes_its_files() {
         s.stats.expect("statistics").message_count,
         sim::recording_channels::messages_for(ticks)
     );
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 unsafe extern "C" {

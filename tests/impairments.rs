@@ -38,7 +38,7 @@ fn base_links(tag: &str, pc: bool, delay_s: f64) -> serde_json::Value {
     );
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     let s = summary(&out);
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
     s
 }
 
@@ -154,7 +154,7 @@ fn an_outage_of_the_arm_commands_puts_the_arm_in_its_safe_state() {
     assert_eq!(rows[1080][mask], "1");
     assert_eq!(rows[1079][age], "80");
     assert_eq!(rows.last().unwrap()[mask], "1", "latched");
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 #[test]
@@ -208,7 +208,7 @@ fn realtime_run_with_impaired_base_links_delays_and_drops_on_wall_time() {
         ages.len()
     );
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 /// Impaired channels keep the lock-step processes and the simulation identical: every draw

@@ -617,5 +617,5 @@ fn a_bridge_run_is_served_live_by_the_bridge_node() {
             .all(|t| t["policy"] == "other")
     );
     assert!(leftovers(&p).is_empty() && live_nodes(&p).is_empty());
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }

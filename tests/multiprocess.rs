@@ -116,7 +116,7 @@ fn sigterm_stops_every_node_within_a_second_and_keeps_the_recording() {
     }
     assert_eq!(streamed, stats.message_count);
     eprintln!("stopped in {stopped_in:?} after {ticks} periods");
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 #[test]
@@ -142,7 +142,7 @@ fn a_run_killed_with_sigkill_does_not_block_the_next() {
     let r = c.output().expect("second run");
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
     let _ = std::fs::remove_file(&scenario);
 }
 
@@ -176,7 +176,7 @@ fn realtime_smoke_run_keeps_time_and_converges() {
     }
     assert!(summary["timing"]["plant"]["state_to_torque_latency"]["p99_us"].is_f64());
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
     let _ = std::fs::remove_file(&scenario);
 }
 
@@ -199,6 +199,6 @@ fn realtime_run_with_the_arm_and_observer_woken_by_the_state() {
     assert!(arm > 1000, "{arm} arm cycles");
     assert!(summary["timing"]["plant"]["state_to_torque_latency"]["p50_us"].is_f64());
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
     let _ = std::fs::remove_file(&scenario);
 }

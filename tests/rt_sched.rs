@@ -18,7 +18,7 @@ fn run(tag: &str, extra: &[&str]) -> (serde_json::Value, String) {
     assert!(r.status.success(), "{tag}: {stderr}");
     assert!(leftovers(&p).is_empty(), "{tag}: {:?}", leftovers(&p));
     let s = summary(&out);
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
     (s, stderr)
 }
 
@@ -95,7 +95,7 @@ fn loops_get_rate_monotonic_fifo_one_priority_or_none_as_asked() {
             assert_eq!(sched(&s, n).0, "other", "{n}");
         }
         assert!(leftovers(&p).is_empty());
-        let _ = std::fs::remove_dir_all(&out);
+        remove_run(&out);
     }
 
     if permitted >= 50 {

@@ -200,7 +200,7 @@ fn a_killed_controller_in_lock_step_fails_the_run_with_the_node_named() {
         assert!(s[e]["settled_pos"].is_null());
     }
     assert!(live_nodes(&p).is_empty() && leftovers(&p).is_empty());
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 fn sim(args: &[&str], out: Option<&Path>) -> std::process::Output {
@@ -532,7 +532,7 @@ fn an_interrupted_sweep_writes_what_is_done_marked_partial_and_exits_130() {
     for f in ["sweep_pc_off.png", "sweep_pc_on.png"] {
         assert!(out.join(f).exists(), "{f}");
     }
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 #[test]
@@ -645,7 +645,7 @@ fn on_a_terminal_log_lines_and_the_progress_bar_do_not_tear() {
         "log lines written over a bar frame: {torn:#?}"
     );
     assert!(live_nodes(&p).is_empty() && leftovers(&p).is_empty());
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
 }
 
 #[test]

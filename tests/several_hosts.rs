@@ -166,8 +166,71 @@ fn a_remote_node_without_the_credentials_never_joins_the_run() {
     );
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     assert!(live_nodes(&p).is_empty());
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
     let _ = std::fs::remove_file(&secret);
+}
+
+/// A wrong password is named at both ends, once, with the file to look at: the remote gives up
+/// after three refusals instead of repeating Zenoh's raw handshake error every 0.5 s, and the
+/// host's failure says that attempts were refused for their credentials.
+#[test]
+fn a_wrong_password_is_named_at_both_ends() {
+    let _machine = beside_others();
+    let (out, p) = (temp_dir("zpass"), prefix("zp"));
+    let (host_file, remote_file) = (out.with_extension("host"), out.with_extension("remote"));
+    std::fs::write(&host_file, "host:7c1e9a4f0b3d6e2a\n").unwrap();
+    std::fs::write(&remote_file, "host:not-the-password\n").unwrap();
+    let scenario = "scenarios/paper_passivity.toml";
+    let port = free_port();
+    let remote = launcher()
+        .args([
+            "node",
+            "base_ctrl",
+            scenario,
+            "--mode",
+            "lockstep",
+            "--connect",
+        ])
+        .arg(format!("tcp/127.0.0.1:{port}"))
+        .arg("--auth")
+        .arg(&remote_file)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("launcher node");
+    let mut c = launcher();
+    run_args(&mut c, scenario, "lockstep", &out, &p);
+    c.args(["--duration", "2", "--peer-wait", "6", "--link-auth"])
+        .arg(&host_file)
+        .arg("--host")
+        .arg(format!("base_ctrl=tcp/127.0.0.1:{port}"));
+    let r = c.output().expect("run");
+    let remote = remote.wait_with_output().expect("remote ends by itself");
+    let (host_err, remote_err) = (
+        String::from_utf8_lossy(&r.stderr),
+        String::from_utf8_lossy(&remote.stderr),
+    );
+    assert_eq!(r.status.code(), Some(1), "{host_err}");
+    assert!(
+        host_err.contains("tried to join with credentials that")
+            && host_err.contains("attempts to join were refused for their credentials"),
+        "{host_err}"
+    );
+    assert!(!remote.status.success(), "{remote_err}");
+    assert!(
+        remote_err.contains("refused this node's credentials 3 times")
+            && remote_err.contains(&remote_file.display().to_string()),
+        "{remote_err}"
+    );
+    assert!(
+        !remote_err.contains("Received a close message"),
+        "Zenoh's raw line is not repeated: {remote_err}"
+    );
+    assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
+    for f in [&host_file, &remote_file] {
+        let _ = std::fs::remove_file(f);
+    }
+    remove_run(&out);
 }
 
 #[test]

@@ -187,7 +187,7 @@ fn run_with_a_cut(ns: &Netns, outcome: &str, duration_s: f64) -> serde_json::Val
         serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary")).unwrap();
     eprintln!("launcher exit {status}; link {}", s["link"]);
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
-    let _ = std::fs::remove_dir_all(&out);
+    remove_run(&out);
     let _ = std::fs::remove_file(&scenario);
     let _ = std::fs::remove_file(&secret);
     s

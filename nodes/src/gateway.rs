@@ -82,6 +82,36 @@ struct LinkEvents {
     stopped_at: Option<f64>,
 }
 
+/// Waits up to `peer_wait` s for the remote node; says once, when it happens, that a peer was
+/// refused for its credentials (Zenoh keeps that to a DEBUG line and the peer retries).
+fn wait_for_remote(
+    link: &ZenohBus,
+    listen: &str,
+    auth: Option<&std::path::Path>,
+    peer_wait: f64,
+) -> Result<bool> {
+    let deadline = std::time::Instant::now() + Duration::from_secs_f64(peer_wait.max(0.0));
+    let mut warned = false;
+    loop {
+        let left = deadline.saturating_duration_since(std::time::Instant::now());
+        if link.wait_peer_ready(left.min(Duration::from_millis(250)))? {
+            return Ok(true);
+        }
+        if !warned && crate::handshake_refusals::refused_here() > 0 {
+            warned = true;
+            tracing::warn!(
+                endpoint = %listen,
+                "a node tried to join with credentials that {} does not accept (another \
+                 password for its user, an unknown user, or none); waiting for one that has them",
+                auth.map_or("--link-auth".into(), |f| f.display().to_string())
+            );
+        }
+        if left.is_zero() {
+            return Ok(false);
+        }
+    }
+}
+
 /// The gateway's `main` (module doc).
 pub fn gateway_main(args: GatewayArgs) -> Result<()> {
     let GatewayArgs {
@@ -107,18 +137,25 @@ pub fn gateway_main(args: GatewayArgs) -> Result<()> {
         runtime::machine_line::start_refused(LINK, &e);
         e
     };
+    crate::handshake_refusals::watch();
     let link = ZenohBus::open(&cfg)
         .map_err(anyhow::Error::from)
         .map_err(refused)?;
     tracing::info!(endpoint = %listen, "waiting for the remote base_ctrl");
-    let wait = Duration::from_secs_f64(peer_wait.max(0.0));
-    if !link
-        .wait_peer_ready(wait)
-        .map_err(anyhow::Error::from)
-        .map_err(refused)?
-    {
+    if !wait_for_remote(&link, &listen, auth.as_deref(), peer_wait).map_err(refused)? {
+        let refusals = crate::handshake_refusals::refused_here();
+        let why = if refusals > 0 {
+            format!(
+                "; {refusals} attempts to join were refused for their credentials (a user or \
+                 password that {} does not list, or none)",
+                auth.as_deref()
+                    .map_or("--link-auth".into(), |f| f.display().to_string())
+            )
+        } else {
+            String::new()
+        };
         return Err(refused(anyhow::anyhow!(
-            "base_ctrl: no remote node connected at {listen} within {peer_wait} s"
+            "base_ctrl: no remote node connected at {listen} within {peer_wait} s{why}"
         )));
     }
     tracing::info!(endpoint = %listen, "remote base_ctrl connected");

@@ -16,6 +16,8 @@ pub mod arm_ports;
 pub mod base_ports;
 #[cfg(feature = "zenoh")]
 pub mod gateway;
+#[cfg(feature = "zenoh")]
+pub mod handshake_refusals;
 pub mod observer_ports;
 #[cfg(feature = "zenoh")]
 pub mod remote_node;

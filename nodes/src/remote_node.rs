@@ -62,6 +62,9 @@ fn shell_of(a: &RemoteNodeArgs) -> Result<NodeShell> {
     })
 }
 
+/// Refused handshakes (Zenoh retries every 0.5 s) after which the node gives up.
+const REFUSALS_TO_GIVE_UP: u64 = 3;
+
 /// Runs the remote node (module doc).
 pub fn remote_node(a: &RemoteNodeArgs) -> Result<()> {
     if a.node != NodeId::Base.name() {
@@ -93,11 +96,31 @@ pub fn remote_node(a: &RemoteNodeArgs) -> Result<()> {
             .transpose()?,
         lossless: a.mode == Mode::Lockstep,
     };
+    crate::handshake_refusals::watch();
     let link = ZenohBus::open(&cfg)?;
     tracing::info!(node = "base_ctrl", endpoint = ?a.connect, "connecting to the plant's host");
     while !link.wait_peer(Duration::from_millis(200))? {
         if shell.stopped() {
             return Ok(());
+        }
+        // Credentials do not fix themselves: after a few refusals in a row, say so and stop.
+        if crate::handshake_refusals::closed_by_peer() >= REFUSALS_TO_GIVE_UP {
+            let ep = a.connect.join(", ");
+            return Err(match (&cfg.auth, &a.auth) {
+                (Some(c), Some(file)) => anyhow::anyhow!(
+                    "{ep}: the plant's host refused this node's credentials \
+                     {REFUSALS_TO_GIVE_UP} times (user `{}` of --auth {}): its --link-auth file \
+                     has another password for that user, or not the user (Zenoh's \
+                     user/password check; both ends need the same `user:password` line)",
+                    c.user,
+                    file.display()
+                ),
+                _ => anyhow::anyhow!(
+                    "{ep}: the plant's host closed the link {REFUSALS_TO_GIVE_UP} times \
+                     during the handshake: it asks for credentials (--link-auth) and this \
+                     node has none (--auth FILE, README \"Several hosts\")"
+                ),
+            });
         }
     }
     let ports = crate::base_ports::BasePorts::<ZenohBus>::open(&shell, &link)?;

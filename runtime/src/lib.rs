@@ -24,6 +24,7 @@ pub mod controller_ports;
 pub mod endpoint;
 pub mod live;
 pub mod lockstep_runner;
+pub mod log_watch;
 pub mod logging;
 pub mod machine_line;
 pub mod node;

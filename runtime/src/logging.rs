@@ -102,14 +102,22 @@ pub fn init(verbose: u8) {
         Some(Ok(t)) => t.clone(),
         _ => filter_directives(verbose)
             .parse::<Targets>()
-            .unwrap_or_else(|_| Targets::new().with_default(tracing::Level::INFO)),
+            .unwrap_or_else(|_| Targets::new().with_default(tracing::Level::INFO))
+            // For the watches only (crate::log_watch): not printed.
+            .with_targets(crate::log_watch::WATCHED_TARGETS.map(|t| (t, tracing::Level::DEBUG))),
     };
     tracing_subscriber::fmt()
+        // The builder's own filter is INFO: everything passes it, `filter` decides (`-v` showed
+        // no debug line while it was left at its default).
+        .with_max_level(tracing::Level::TRACE)
         .with_writer(BarAwareStderr)
         .with_ansi(colour())
         .with_target(false)
         .finish()
         .with(filter)
+        .with(crate::log_watch::WatchLayer {
+            user_filter: matches!(parsed, Some(Ok(_))),
+        })
         .init();
     if let (Some(v), Some(Err(e))) = (from_env, parsed) {
         tracing::warn!("RUST_LOG={v:?}: not a filter of `target=level` items ({e}); ignored");

@@ -21,6 +21,12 @@ pub fn temp_dir(tag: &str) -> PathBuf {
     d
 }
 
+/// Removes a run's folder and the scenario file a test wrote beside it (`out.toml`).
+pub fn remove_run(out: &Path) {
+    let _ = std::fs::remove_dir_all(out);
+    let _ = std::fs::remove_file(out.with_extension("toml"));
+}
+
 pub fn launcher() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_launcher"));
     c.current_dir(repo()).stdin(Stdio::null());
