@@ -15,7 +15,6 @@ mod scenario_args;
 mod sim_command;
 mod summary_text;
 mod sweep_command;
-mod verdict_text;
 mod view_args;
 
 use anyhow::Result;

@@ -26,7 +26,7 @@ pub fn run(dir: &std::path::Path) -> Result<ExitCode> {
     let title = std::fs::read_to_string(dir.join("summary.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .map(|v| crate::verdict_text::figure_title(&v))
+        .map(|v| sim::figure_title(&v))
         .unwrap_or_default();
     let mut written = report::render_run_titled(dir, &title)?;
     written.extend(report::render_tracking_titled(dir, &title)?);

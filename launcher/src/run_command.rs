@@ -1,14 +1,12 @@
 //! `launcher run`: the four node processes over iceoryx2, supervised.
 //!
 //! A run is: the checks before any process ([`prepare`]), the baseline loop beside the nodes
-//! ([`baseline`]), the nodes started and watched ([`supervisor`], [`nodes`]), everything
-//! stopped and cleaned up ([`stop`]), then the summary completed ([`summary`]) and the results
-//! shown ([`finish`], [`timing`]).
+//! (`runtime::baseline`), the nodes started and watched ([`supervisor`], [`processes`]),
+//! everything stopped and cleaned up ([`stop`]), then the summary completed ([`summary`]) and
+//! the results shown ([`finish`], [`timing`]; the tables are `runtime::timing_table` and
+//! `runtime::link_table`).
 
 mod args;
-mod baseline;
-mod link_summary;
-mod link_table;
 mod processes;
 pub mod remote_hosts;
 mod summary;
@@ -17,7 +15,7 @@ mod timing;
 
 use anyhow::{Context, Result};
 pub use args::RunArgs;
-use baseline::Baseline;
+use runtime::baseline::Baseline;
 use runtime::node::Mode;
 use runtime::rt_sched::{self, Permission, Placement, Policy};
 use runtime::signals;
@@ -187,21 +185,21 @@ fn finish(
     let json = serde_json::to_string_pretty(summary)?;
     std::fs::write(&summary_path, &json)
         .with_context(|| format!("{}: cannot write", summary_path.display()))?;
-    for line in timing::table(timing)
+    for line in runtime::timing_table::table(timing)
         .into_iter()
-        .chain(link_table::rows(timing))
+        .chain(runtime::link_table::rows(timing))
     {
         runtime::progress::eprint_line(&line);
     }
     if o.figures && summary["ticks"].as_u64().is_some_and(|t| t > 0) && plant_wrote {
-        let title = crate::verdict_text::figure_title(summary);
+        let title = sim::figure_title(summary);
         report::render_run_titled(out, &title)
             .with_context(|| format!("{}: drawing the figures", out.display()))?;
         report::render_tracking_titled(out, &title)
             .with_context(|| format!("{}: drawing the tracking figure", out.display()))?;
     }
     crate::summary_text::print(summary, &json, &summary_path);
-    let text = crate::verdict_text::verdict_text(summary);
+    let text = sim::verdict_text(summary);
     runtime::progress::eprint_line(&format!(
         "launcher: {}: {text}; files in {}",
         setup.name(),
@@ -214,7 +212,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
     let (setup, out, remove_resources) = prepare(o)?;
     let out = out.as_path();
     let perm = probe_realtime(o);
-    let baseline = Baseline::start(o, &setup, perm.as_ref());
+    let baseline = Baseline::start(o.mode, setup.t_m_s(), (o.rt, o.placement), perm.as_ref());
     let (tx, rx) = mpsc::channel();
     let supervision = runtime::supervision_port::SupervisionPort::open(o.prefix)?;
     let mut w = Watch {
@@ -259,7 +257,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode> {
     summary::complete(&mut summary, o, &timing, perm.as_ref());
     // For the figures (fig_pc.png says "PC off") and the reader.
     summary["pc_enabled"] = Value::Bool(setup.file().passivity.enabled);
-    link_summary::record(&mut summary, &timing);
+    runtime::link_summary::record(&mut summary, &timing);
     finish(o, &setup, out, &summary, &timing, plant_wrote)?;
     Ok(ExitCode::from(sim::exit_status(
         verdict_of(&summary),

@@ -84,7 +84,7 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
     )?;
     let value: serde_json::Value = serde_json::from_str(&json)?;
     if o.figures {
-        let title = crate::verdict_text::figure_title(&value);
+        let title = sim::figure_title(&value);
         report::render_run_titled(out, &title)
             .with_context(|| format!("{}: drawing the figures", out.display()))?;
         report::render_tracking_titled(out, &title)
@@ -94,7 +94,7 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
     eprintln!(
         "launcher: {}: {}; files in {}",
         setup.name(),
-        crate::verdict_text::verdict_text(&value),
+        sim::verdict_text(&value),
         out.display()
     );
     Ok(ExitCode::from(sim::exit_status(

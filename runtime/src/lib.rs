@@ -10,6 +10,9 @@
 //! the threads that serve a run beside its loops ([`background_threads`]), the launcher's
 //! supervision channel ([`supervision_port`]), and the live view ([`live`], its server behind
 //! the `live` feature). A transport is a plug-in of the runners (`transport::Transport`).
+//! What a run's loops measured, read back: the bare [`baseline`] loop beside the nodes (what the
+//! host gives), the timing and link tables ([`timing_table`], [`link_table`]) and the
+//! summary's `"link"` entry ([`link_summary`]).
 //!
 //! It must not know a control law beyond the unit interface: the arm, base and passivity
 //! ports live in `nodes`, the bridge's loops in `bridge_runner`, the robot emulator in
@@ -19,9 +22,12 @@
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 pub mod background_threads;
+pub mod baseline;
 pub mod controller_main;
 pub mod controller_ports;
 pub mod endpoint;
+pub mod link_summary;
+pub mod link_table;
 pub mod live;
 pub mod lockstep_runner;
 pub mod logging;
@@ -37,4 +43,5 @@ pub mod rt_sched;
 pub mod signals;
 pub mod state_input;
 pub mod supervision_port;
+pub mod timing_table;
 pub mod usage;

@@ -12,6 +12,9 @@
 //! * `schedule`: what a period produces ([`Tick`], [`TickMaker`]), the divergence [`guard`],
 //!   the summary's `"inputs"` entry ([`inputs_report`]).
 //! * `robot_side`: the robot's intake, watchdog and period record ([`RobotSide`]).
+//! * `verdict_text`, `summary_text`: a run's `summary.json` in words, the line that says how it
+//!   ended ([`verdict_text()`], [`figure_title`]) and the few lines a terminal shows
+//!   ([`short_summary`]).
 //!
 //! It must not know processes or shared memory: the node processes reuse its robot side and
 //! recorder (`runtime::plant_runner`), never the other way round.
@@ -34,7 +37,9 @@ mod run_files;
 mod schedule;
 mod summarize;
 mod summary;
+mod summary_text;
 mod tracking_summary;
+mod verdict_text;
 mod watched_writer;
 
 pub use error_envelope::{
@@ -57,4 +62,6 @@ pub use run_files::RunFiles;
 pub use schedule::{GuardTrip, HeldInputs, Outcome, Tick, TickMaker, guard, inputs_report};
 pub use summarize::summarize;
 pub use summary::{ErrorSummary, Summary, SummaryBuilder, Verdict};
+pub use summary_text::short_summary;
 pub use tracking_summary::{TRACKING_FROM_S, TrackingErrors, TrackingSummary};
+pub use verdict_text::{figure_title, verdict_text};

@@ -38,7 +38,7 @@ pub fn verdict_text(summary: &Value) -> String {
                 .unwrap_or_default();
             let stall = f["plant_stall_ms"]
                 .as_f64()
-                .map(|ms| format!(", {}", sim::stall_words(ms)))
+                .map(|ms| format!(", {}", crate::stall_words(ms)))
                 .unwrap_or_default();
             format!(
                 "failed: node {} {}{status}{}{stall}",

@@ -5,7 +5,7 @@
 use serde_json::{Value, json};
 
 /// Sets `summary["link"]` from the timing reports.
-pub(super) fn record(summary: &mut Value, timing: &serde_json::Map<String, Value>) {
+pub fn record(summary: &mut Value, timing: &serde_json::Map<String, Value>) {
     let Some(gw) = timing.get("base_link") else {
         return;
     };

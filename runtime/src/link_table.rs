@@ -45,7 +45,7 @@ fn direction(lines: &mut Vec<String>, to: &str, link: &Value) {
 }
 
 /// The rows, or none when no node ran across the link.
-pub(super) fn rows(timing: &serde_json::Map<String, Value>) -> Vec<String> {
+pub fn rows(timing: &serde_json::Map<String, Value>) -> Vec<String> {
     let Some(gw) = timing.get("base_link") else {
         return Vec::new();
     };

@@ -2,30 +2,35 @@
 //! cyclictest, under the scheduling a node of its rate would get. What the operating system
 //! gives, to compare the stack's timing figures with (the `baseline` row of the timing table).
 
-use super::RunOptions;
-use runtime::node::Mode;
-use runtime::rt_sched::{self, Permission, Plan, plan};
-use scenario::Setup;
+use crate::node::Mode;
+use crate::rt_sched::{self, Permission, Placement, Plan, Policy, plan};
 use serde_json::Value;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread::JoinHandle;
 
 /// The running baseline loop.
-pub(super) struct Baseline {
+pub struct Baseline {
     stop: Arc<AtomicBool>,
     thread: JoinHandle<Option<Value>>,
 }
 
 impl Baseline {
-    /// Starts the loop in real time; `None` in lock-step (no deadlines to measure).
-    pub(super) fn start(o: &RunOptions, setup: &Setup, perm: Option<&Permission>) -> Option<Self> {
-        if o.mode != Mode::Realtime {
+    /// Starts the loop of period `t_m_s` (s) in real time, scheduled as `rt` and `placement`
+    /// give a loop of that rate where `perm` permits; `None` in lock-step (no deadlines to
+    /// measure).
+    pub fn start(
+        mode: Mode,
+        t_m_s: f64,
+        (rt, placement): (Policy, Placement),
+        perm: Option<&Permission>,
+    ) -> Option<Self> {
+        if mode != Mode::Realtime {
             return None;
         }
         let stop = Arc::new(AtomicBool::new(false));
-        let period = (setup.t_m_s() * 1e9) as u64;
-        let plan = perm.map_or_else(Plan::default, |p| plan("baseline", o.rt, o.placement, p));
+        let period = (t_m_s * 1e9) as u64;
+        let plan = perm.map_or_else(Plan::default, |p| plan("baseline", rt, placement, p));
         let flag = stop.clone();
         let thread = std::thread::spawn(move || run_loop(period, &plan, &flag));
         Some(Self { stop, thread })
@@ -33,7 +38,7 @@ impl Baseline {
 
     /// Stops the loop; its timing statistics (`LoopStats` JSON with its `sched`), or `None`
     /// if it could not measure.
-    pub(super) fn stop(self) -> Option<Value> {
+    pub fn stop(self) -> Option<Value> {
         self.stop.store(true, Ordering::Relaxed);
         self.thread.join().ok().flatten()
     }
