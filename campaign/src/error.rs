@@ -27,6 +27,37 @@ pub enum CampaignError {
         path: PathBuf,
         error: std::io::Error,
     },
+    #[error("{path}: cannot read the folder")]
+    ReadDir {
+        path: PathBuf,
+        #[source]
+        error: std::io::Error,
+    },
+    #[error("{path}: cannot write")]
+    Write {
+        path: PathBuf,
+        #[source]
+        error: std::io::Error,
+    },
+    /// A folder to report on that holds no results: the user's mistake (the command line says
+    /// it as bad usage).
+    #[error("{dir}: no results.jsonl and no shard files")]
+    NoResults { dir: PathBuf },
+    /// A report's text (writing into a `String`, which does not fail).
+    #[error("formatting the report: {0}")]
+    Format(#[from] std::fmt::Error),
+    /// A sweep's cell whose scenario cannot be run (the scenario's error, as it says it).
+    #[error(transparent)]
+    Cell(Box<scenario::ScenarioError>),
+    /// A sweep's cell that ended in a verdict the map has no colour for.
+    #[error("{0}")]
+    Verdict(String),
+    /// A worker that panicked holding the results file.
+    #[error("results file lock poisoned")]
+    Poisoned,
+    /// A report's figure.
+    #[error(transparent)]
+    Figure(#[from] report::ReportError),
 }
 
 impl CampaignError {

@@ -100,6 +100,11 @@ pub fn row_of(
 }
 
 impl Row {
+    /// Diverged or failed: what the report counts as not held.
+    pub fn diverged(&self) -> bool {
+        self.verdict == "diverged" || self.verdict == "failed"
+    }
+
     /// The row without its wall time: what two runs of the same campaign share.
     pub fn without_wall(&self) -> Row {
         Row {

@@ -1,6 +1,6 @@
-//! `launcher campaign`: Monte Carlo campaigns (issue 26). The campaign file, the draws and the
-//! results file are the `campaign` crate's; this runs them on threads, shards, merges, reports
-//! and writes Slurm scripts.
+//! `launcher campaign`: Monte Carlo campaigns (issue 26). The campaign file, the draws, the
+//! results, the pool the runs go on, the report and the Slurm scripts are the `campaign`
+//! crate's; this parses the commands, shows the progress, submits and prints.
 
 mod merge;
 mod report;
@@ -56,6 +56,17 @@ pub enum CampaignCommand {
 pub(crate) fn load(file: &std::path::Path) -> Result<campaign::Campaign> {
     campaign::Campaign::load(file)
         .map_err(|e| anyhow::Error::new(runtime::usage::UsageError(e.to_string())))
+}
+
+/// A campaign error, said as bad usage (exit status 2) where it is the user's: a folder with
+/// no results.
+pub(crate) fn usage(e: campaign::CampaignError) -> anyhow::Error {
+    match e {
+        campaign::CampaignError::NoResults { .. } => {
+            anyhow::Error::new(runtime::usage::UsageError(e.to_string()))
+        }
+        e => e.into(),
+    }
 }
 
 pub fn campaign(a: &CampaignArgs) -> Result<ExitCode> {

@@ -1,12 +1,12 @@
 //! `launcher sweep`: a stability map. A grid of simulations over the base period `T_b` and a
-//! second parameter, with the passivity controller off and on, on all cores.
+//! second parameter, with the passivity controller off and on, on all cores (each cell is
+//! `campaign::cell`, on the campaign's pool).
 
-mod cell;
 mod grid;
 mod pool;
 
 use anyhow::{Context, Result};
-use cell::PcVariant;
+use campaign::PcVariant;
 use grid::Grid;
 use indicatif::{ProgressBar, ProgressStyle};
 use report::{SweepCell, SweepGrid};
@@ -20,13 +20,22 @@ use std::process::ExitCode;
 /// The most cells a map may have (each is one simulation, twice: PC off and on).
 pub const MAX_CELLS: usize = 4096;
 
-/// The second axis of the map.
+/// The second axis of the map (`campaign::YAxis`, as the flag names it).
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
 pub enum YAxis {
     /// Scale factor on the base damping gains `base.kd`.
     KdScale,
     /// Delay of the base command on its way to the plant (ms), `channels.base_to_plant.delay_s`.
     BaseDelay,
+}
+
+impl From<YAxis> for campaign::YAxis {
+    fn from(y: YAxis) -> Self {
+        match y {
+            YAxis::KdScale => campaign::YAxis::KdScale,
+            YAxis::BaseDelay => campaign::YAxis::BaseDelay,
+        }
+    }
 }
 
 #[derive(Clone, Debug, clap::Args)]
@@ -230,7 +239,11 @@ pub fn sweep(a: &SweepArgs) -> Result<ExitCode> {
     );
     let results = pool::run_all(tasks.len(), jobs, &bar, !terminal, |t| {
         let (i, pc) = tasks[t];
-        cell::cell(file, setup.path(), a.y, grid.at(i), pc)
+        // A cell's scenario error stays the scenario's (bad usage, exit status 2).
+        campaign::cell(file, setup.path(), a.y.into(), grid.at(i), pc).map_err(|e| match e {
+            campaign::CampaignError::Cell(e) => anyhow::Error::new(*e),
+            e => e.into(),
+        })
     });
     runtime::progress::clear(&bar);
     let cells = gather(results?, &tasks, &grid)?;

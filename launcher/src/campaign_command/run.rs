@@ -1,21 +1,22 @@
 //! `launcher campaign run FILE [--jobs N] [--shard K/M] [--out DIR]`: the runs of the campaign
-//! (or of one shard: the runs `i` with `i % M == K`) on `N` threads, in process and without
-//! recording (`sim::summarize`), each finished run appended to the results file and synced
-//! before the next is counted; a start on an existing file runs only what it lacks.
+//! (or of one shard: the runs `i` with `i % M == K`) on `N` threads (`campaign::Resume`: in
+//! process, without recording, each finished run appended to the results file and synced
+//! before the next is counted; a start on an existing file runs only what it lacks), with
+//! their progress.
 //!
 //! SIGINT/SIGTERM: no new run starts, the runs in flight finish and are written, the exit
 //! status is 128 + the signal. SIGKILL: the file holds every run finished until then, whole.
 
 use anyhow::{Context, Result, bail};
-use campaign::{Campaign, Header, ResultsFile, Row, Shard, row_of};
+use campaign::pool::Workers;
+use campaign::{Resume, Shard, Tally};
 use indicatif::{ProgressBar, ProgressStyle};
 use runtime::signals;
 use runtime::usage::UsageError;
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 /// Progress lines this often when stderr is not a terminal.
@@ -35,37 +36,8 @@ pub struct RunArgs {
     pub out: Option<PathBuf>,
 }
 
-/// The campaign file's path noted in the output folder, for `campaign report`'s commands.
-pub(super) const CAMPAIGN_NOTE: &str = "campaign.txt";
-
 fn all_cores() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
-}
-
-/// Counts kept while the runs go, for the bar and the lines.
-struct Tally {
-    done: AtomicU64,
-    converged: AtomicU64,
-}
-
-impl Tally {
-    fn add(&self, r: &Row) {
-        self.done.fetch_add(1, Ordering::Relaxed);
-        if r.verdict == "converged" {
-            self.converged.fetch_add(1, Ordering::Relaxed);
-        }
-    }
-
-    fn text(&self) -> String {
-        let (d, c) = (
-            self.done.load(Ordering::Relaxed),
-            self.converged.load(Ordering::Relaxed),
-        );
-        if d == 0 {
-            return "converged: none done yet".into();
-        }
-        format!("converged {c}/{d} ({:.1} %)", 100.0 * c as f64 / d as f64)
-    }
 }
 
 pub(super) fn run(a: &RunArgs) -> Result<ExitCode> {
@@ -86,20 +58,14 @@ pub(super) fn run(a: &RunArgs) -> Result<ExitCode> {
         .unwrap_or_else(|| PathBuf::from("out").join(format!("campaign-{}", c.file.name)));
     std::fs::create_dir_all(&out)
         .with_context(|| format!("--out {}: cannot create the folder", out.display()))?;
-    note_campaign(&out, &a.file)?;
+    campaign::results_dir::note_campaign(&out, &a.file)?;
     let path = out.join(campaign::results_file::file_name(shard));
-    let header = Header::of(&c, shard);
-    let (file, finished) = ResultsFile::open(&path, &header)?;
-    let tally = Tally {
-        done: AtomicU64::new(0),
-        converged: AtomicU64::new(0),
-    };
-    finished.iter().for_each(|r| tally.add(r));
-    let done: std::collections::HashSet<u64> = finished.iter().map(|r| r.run).collect();
-    let todo: Vec<u64> = (0..c.file.runs)
-        .filter(|&i| shard.is_none_or(|s| s.contains(i)) && !done.contains(&i))
-        .collect();
-    let total = done.len() + todo.len();
+    let resume = Resume::open(&c, shard, &path)?;
+    let tally = Tally::default();
+    resume.finished.iter().for_each(|r| tally.add(r));
+    let done = resume.finished.len();
+    let todo = resume.todo.len();
+    let total = done + todo;
     tracing::info!(
         "campaign {}: {} runs{}, {} done before, {} to run on {jobs} threads, into {}",
         c.file.name,
@@ -108,61 +74,40 @@ pub(super) fn run(a: &RunArgs) -> Result<ExitCode> {
             " (shard {}/{})",
             s.index, s.count
         )),
-        done.len(),
-        todo.len(),
+        done,
+        todo,
         path.display()
     );
     signals::install().context("installing the SIGINT/SIGTERM handler")?;
     let terminal = std::io::stderr().is_terminal();
-    let bar = progress_bar(total as u64, done.len() as u64, terminal);
-    let file = Mutex::new(file);
-    let next = AtomicUsize::new(0);
-    let busy = AtomicUsize::new(jobs);
-    let failure: Mutex<Option<anyhow::Error>> = Mutex::new(None);
+    let bar = progress_bar(total as u64, done as u64, terminal);
     let start = Instant::now();
     let ran = AtomicU64::new(0);
-    std::thread::scope(|scope| {
-        for _ in 0..jobs {
-            scope.spawn(|| {
-                while !signals::stopped() && failure.lock().is_ok_and(|f| f.is_none()) {
-                    let k = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(&i) = todo.get(k) else { break };
-                    match one_run(&c, i).and_then(|row| {
-                        let mut f = file
-                            .lock()
-                            .map_err(|_| anyhow::anyhow!("results file lock poisoned"))?;
-                        f.append(&row)?;
-                        Ok(row)
-                    }) {
-                        Ok(row) => {
-                            tally.add(&row);
-                            ran.fetch_add(1, Ordering::Relaxed);
-                            bar.set_message(tally.text());
-                            bar.inc(1);
-                        }
-                        Err(e) => {
-                            if let Ok(mut f) = failure.lock() {
-                                f.get_or_insert(e);
-                            }
-                        }
-                    }
-                }
-                busy.fetch_sub(1, Ordering::Relaxed);
-            });
-        }
-        if !terminal {
-            progress_lines(&busy, &tally, total as u64, &ran, todo.len() as u64, start);
-        }
-    });
+    let result = resume.run(
+        &c,
+        jobs,
+        || !signals::stopped(),
+        |row| {
+            tally.add(row);
+            ran.fetch_add(1, Ordering::Relaxed);
+            bar.set_message(tally.text());
+            bar.inc(1);
+        },
+        |workers| {
+            if !terminal {
+                progress_lines(workers, &tally, total as u64, &ran, todo as u64, start);
+            }
+        },
+    );
     runtime::progress::clear(&bar);
-    if let Some(e) = failure.into_inner().ok().flatten() {
-        return Err(e.context(format!(
+    if let Err(e) = result {
+        return Err(anyhow::Error::new(e).context(format!(
             "campaign {}: a run failed; the finished runs are in {}",
             c.file.name,
             path.display()
         )));
     }
-    let finished_now = tally.done.load(Ordering::Relaxed);
+    let finished_now = tally.done();
     eprintln!(
         "launcher: campaign {}: {finished_now} of {total} runs done, {}; {:.1} s; results in {}",
         c.file.name,
@@ -178,27 +123,6 @@ pub(super) fn run(a: &RunArgs) -> Result<ExitCode> {
         }
         _ => ExitCode::SUCCESS,
     })
-}
-
-/// Run `i`: drawn, simulated in process without recording, judged.
-fn one_run(c: &Campaign, i: u64) -> Result<Row> {
-    let r = c.run_scenario(i)?;
-    let start = Instant::now();
-    let s = sim::summarize(&r.setup);
-    let wall = start.elapsed().as_secs_f64();
-    Ok(row_of(i, r.values, r.redraws, &s, r.setup.verdict(), wall))
-}
-
-/// `DIR/campaign.txt`: the campaign file as given (written once, atomically).
-fn note_campaign(out: &Path, file: &Path) -> Result<()> {
-    let note = out.join(CAMPAIGN_NOTE);
-    if note.exists() {
-        return Ok(());
-    }
-    let tmp = out.join(format!("{CAMPAIGN_NOTE}.{}", std::process::id()));
-    std::fs::write(&tmp, format!("{}\n", file.display()))
-        .and_then(|()| std::fs::rename(&tmp, &note))
-        .with_context(|| format!("{}: cannot write", note.display()))
 }
 
 fn progress_bar(total: u64, done: u64, terminal: bool) -> ProgressBar {
@@ -221,7 +145,7 @@ fn progress_bar(total: u64, done: u64, terminal: bool) -> ProgressBar {
 /// Without a terminal: a line every few seconds with the counts, the success rate and the
 /// time left at the rate of this session's runs.
 fn progress_lines(
-    busy: &AtomicUsize,
+    workers: &Workers,
     tally: &Tally,
     total: u64,
     ran: &AtomicU64,
@@ -229,7 +153,7 @@ fn progress_lines(
     start: Instant,
 ) {
     let mut last = Instant::now();
-    while busy.load(Ordering::Relaxed) > 0 {
+    while workers.busy() {
         std::thread::sleep(Duration::from_millis(50));
         if last.elapsed() >= PROGRESS_LINE_EVERY {
             last = Instant::now();
@@ -245,7 +169,7 @@ fn progress_lines(
             };
             tracing::info!(
                 "campaign: {}/{total} runs, {}, {t:.0} s elapsed, {eta}",
-                tally.done.load(Ordering::Relaxed),
+                tally.done(),
                 tally.text()
             );
         }

@@ -1,6 +1,6 @@
-//! `launcher campaign slurm FILE --tasks M`: a Slurm job array of M tasks, task K running shard
-//! K/M (`campaign run --shard K/M`), and a merge job (`campaign merge`, then `campaign report`)
-//! that starts after every task ended well (`--dependency=afterok`). The scripts name the
+//! `launcher campaign slurm FILE --tasks M`: the scripts of a Slurm job array of M tasks and of
+//! its merge job (`campaign::SlurmScripts`) written, and with `--submit` submitted, the merge
+//! job to start after every task ended well (`--dependency=afterok`). The scripts name the
 //! launcher, the campaign and the output folder by absolute path: on a cluster all three must
 //! be on a file system every node sees (docs/campaigns.md, "On a cluster").
 
@@ -39,11 +39,6 @@ fn absolute(p: &Path) -> Result<PathBuf> {
     std::fs::canonicalize(p).with_context(|| format!("{}: cannot resolve", p.display()))
 }
 
-/// A path as one shell word.
-fn quote(p: &Path) -> String {
-    format!("'{}'", p.display().to_string().replace('\'', r"'\''"))
-}
-
 pub(super) fn slurm(a: &SlurmArgs) -> Result<ExitCode> {
     let c = super::load(&a.file)?;
     if a.tasks == 0 || a.tasks > c.file.runs {
@@ -67,52 +62,18 @@ pub(super) fn slurm(a: &SlurmArgs) -> Result<ExitCode> {
         Some(l) => absolute(l)?,
         None => std::env::current_exe().context("finding this launcher")?,
     };
-    let mut common = String::new();
-    if let Some(p) = &a.partition {
-        common += &format!("#SBATCH --partition={p}\n");
-    }
-    if let Some(t) = &a.time {
-        common += &format!("#SBATCH --time={t}\n");
-    }
-    let array = format!(
-        "#!/bin/bash\n\
-         # Campaign `{name}`: {runs} runs as {m} array tasks, task K runs shard K/{m}.\n\
-         # Written by `launcher campaign slurm`; a task killed or requeued resumes its shard.\n\
-         #SBATCH --job-name=campaign-{name}\n\
-         #SBATCH --array=0-{last}\n\
-         #SBATCH --cpus-per-task={cpus}\n\
-         #SBATCH --output={out_dir}/slurm-%A_%a.out\n\
-         {common}\
-         set -euo pipefail\n\
-         exec {launcher} campaign run {file} --shard \"${{SLURM_ARRAY_TASK_ID}}/{m}\" --jobs {cpus} --out {outq}\n",
-        name = c.file.name,
-        runs = c.file.runs,
-        m = a.tasks,
-        last = a.tasks - 1,
-        cpus = a.cpus_per_task,
-        out_dir = out.display(),
-        launcher = quote(&launcher),
-        file = quote(&file),
-        outq = quote(&out),
-    );
-    let merge = format!(
-        "#!/bin/bash\n\
-         # Campaign `{name}`: joins the {m} shards' results (after the whole array ended well),\n\
-         # then writes the report. Written by `launcher campaign slurm`.\n\
-         #SBATCH --job-name=campaign-{name}-merge\n\
-         #SBATCH --cpus-per-task=1\n\
-         #SBATCH --output={out_dir}/slurm-merge-%j.out\n\
-         {common}\
-         set -euo pipefail\n\
-         {launcher} campaign merge {outq} --force\n\
-         {launcher} campaign report {outq} --campaign {file} > /dev/null\n",
-        name = c.file.name,
-        m = a.tasks,
-        out_dir = out.display(),
-        launcher = quote(&launcher),
-        file = quote(&file),
-        outq = quote(&out),
-    );
+    let scripts = campaign::SlurmScripts {
+        name: &c.file.name,
+        runs: c.file.runs,
+        tasks: a.tasks,
+        cpus_per_task: a.cpus_per_task,
+        partition: a.partition.as_deref(),
+        time: a.time.as_deref(),
+        launcher: &launcher,
+        file: &file,
+        out: &out,
+    };
+    let (array, merge) = (scripts.array(), scripts.merge());
     let array_path = out.join("campaign.sbatch");
     let merge_path = out.join("merge.sbatch");
     for (p, text) in [(&array_path, &array), (&merge_path, &merge)] {

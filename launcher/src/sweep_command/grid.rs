@@ -1,9 +1,9 @@
 //! The grid of a map: log-spaced `T_b` values (multiples of `t_m_s`) by linear y values, each
 //! checked to make a valid scenario before anything runs (a usage error naming the flag).
 
-use super::cell::{PcVariant, cell_file};
 use super::{MAX_CELLS, SweepArgs, YAxis};
 use anyhow::{Result, bail};
+use campaign::{PcVariant, cell_file};
 use runtime::usage::UsageError;
 use scenario::Setup;
 
@@ -46,12 +46,18 @@ pub(super) fn grid(a: &SweepArgs, setup: &Setup) -> Result<Grid> {
     };
     // Every x and every y of the grid makes a valid scenario (the error names the flag).
     for &x in &xs {
-        Setup::new(cell_file(file, a.y, x, ys[0], PcVariant::On), setup.path())
-            .map_err(|e| e.blame_flag(format!("--tb-min/--tb-max: T_b = {x} s")))?;
+        Setup::new(
+            cell_file(file, a.y.into(), x, ys[0], PcVariant::On),
+            setup.path(),
+        )
+        .map_err(|e| e.blame_flag(format!("--tb-min/--tb-max: T_b = {x} s")))?;
     }
     for &y in &ys {
-        Setup::new(cell_file(file, a.y, xs[0], y, PcVariant::On), setup.path())
-            .map_err(|e| e.blame_flag(format!("--y-min/--y-max: {y_label} = {y}")))?;
+        Setup::new(
+            cell_file(file, a.y.into(), xs[0], y, PcVariant::On),
+            setup.path(),
+        )
+        .map_err(|e| e.blame_flag(format!("--y-min/--y-max: {y_label} = {y}")))?;
     }
     Ok(Grid { xs, ys, y_label })
 }

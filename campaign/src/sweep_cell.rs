@@ -1,15 +1,24 @@
-//! One cell of a map: the scenario with `T_b` and the y parameter set and the passivity
-//! controller as the map asks, simulated on virtual time in this process and judged.
+//! One cell of a sweep's map (a stability map over `T_b` and a second parameter): the scenario
+//! with `T_b` and the y parameter set and the passivity controller as the map asks, simulated
+//! on virtual time in this process and judged.
 
-use super::YAxis;
-use anyhow::{Result, bail};
+use crate::CampaignError;
 use report::{SweepCell, Verdict};
 use scenario::{ScenarioFile, Setup};
 use std::path::Path;
 
+/// The second axis of the map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum YAxis {
+    /// Scale factor on the base damping gains `base.kd`.
+    KdScale,
+    /// Delay of the base command on its way to the plant (ms), `channels.base_to_plant.delay_s`.
+    BaseDelay,
+}
+
 /// How a cell runs the passivity controller.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum PcVariant {
+pub enum PcVariant {
     Off,
     /// As the scenario configures it.
     On,
@@ -18,13 +27,7 @@ pub(super) enum PcVariant {
 }
 
 /// The scenario of one cell: `T_b = x`, the y parameter, the PC on or off.
-pub(super) fn cell_file(
-    base: &ScenarioFile,
-    axis: YAxis,
-    x: f64,
-    y: f64,
-    pc: PcVariant,
-) -> ScenarioFile {
+pub fn cell_file(base: &ScenarioFile, axis: YAxis, x: f64, y: f64, pc: PcVariant) -> ScenarioFile {
     let mut f = base.clone();
     f.t_b_s = x;
     f.passivity.enabled = pc != PcVariant::Off;
@@ -63,14 +66,15 @@ fn worst_ratio(
 }
 
 /// One cell: run the scenario with `T_b = x` and the y parameter, judge it.
-pub(super) fn cell(
+pub fn cell(
     base: &ScenarioFile,
     path: &Path,
     axis: YAxis,
     (x, y): (f64, f64),
     pc: PcVariant,
-) -> Result<SweepCell> {
-    let setup = Setup::new(cell_file(base, axis, x, y, pc), path)?;
+) -> Result<SweepCell, CampaignError> {
+    let setup = Setup::new(cell_file(base, axis, x, y, pc), path)
+        .map_err(|e| CampaignError::Cell(Box::new(e)))?;
     let s = sim::summarize(&setup);
     let rule = setup.verdict();
     Ok(SweepCell {
@@ -85,7 +89,11 @@ pub(super) fn cell(
             // A cell runs to its end on virtual time in this process (an interrupted sweep
             // lets the cells in flight finish); a latched input would be a failed cell, which
             // the map has no colour for: said, not drawn as something else.
-            other => bail!("sweep cell T_b = {x} s, y = {y}: verdict {other:?}"),
+            other => {
+                return Err(CampaignError::Verdict(format!(
+                    "sweep cell T_b = {x} s, y = {y}: verdict {other:?}"
+                )));
+            }
         }),
         settled_error_ratio: worst_ratio(&s, rule, |e| [e.settled_pos, e.settled_rot]),
         max_error_ratio: worst_ratio(&s, rule, |e| [Some(e.max_pos), Some(e.max_rot)]),
