@@ -7,7 +7,6 @@
 //! * `launcher campaign run|show|merge|report|slurm`: Monte Carlo campaigns.
 
 mod campaign_command;
-mod out_dir;
 mod provenance;
 mod report_command;
 mod run_command;

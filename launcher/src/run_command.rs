@@ -116,7 +116,8 @@ fn prepare(o: &RunOptions) -> Result<(Setup, PathBuf, impl FnOnce() + use<>)> {
             e.detail
         ))
     })?;
-    let out = crate::out_dir::prepare(o.out, setup.name(), o.force, &crate::out_dir::RUN_FILES)?;
+    let out =
+        runtime::out_dir::prepare(o.out, setup.name(), o.force, &runtime::out_dir::RUN_FILES)?;
     let removed = transport::cleanup_stale(&config)?;
     if removed > 0 {
         tracing::warn!(

@@ -1,8 +1,8 @@
 //! `launcher sim`: one scenario in one process, recorded.
 
-use crate::out_dir;
 use anyhow::{Context, Result};
 use runtime::live::view::LiveView;
+use runtime::out_dir;
 use scenario::{Overrides, Setup};
 use serde_json::Value;
 use sim::{Failure, RunEnd, RunFiles};

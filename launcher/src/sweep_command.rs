@@ -8,7 +8,6 @@ mod pool;
 use anyhow::{Context, Result};
 use campaign::PcVariant;
 use grid::Grid;
-use indicatif::{ProgressBar, ProgressStyle};
 use report::{SweepCell, SweepGrid};
 use runtime::signals;
 use scenario::{Overrides, Setup};
@@ -136,22 +135,6 @@ fn tasks(cells: usize, budget: bool) -> Vec<(usize, PcVariant)> {
         .collect()
 }
 
-/// The sweep's progress bar on a terminal; hidden elsewhere (progress lines instead).
-fn progress_bar(runs: usize, terminal: bool) -> ProgressBar {
-    if !terminal {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(runs as u64);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} runs, {elapsed} elapsed, about {eta} left",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    runtime::progress::show(&bar);
-    bar
-}
-
 /// The cells of every map in run order (each map's cells row-major, the maps in the order of
 /// `variants`), the ones a signal left undone as not run; the first failed cell's error.
 fn gather(
@@ -220,17 +203,22 @@ pub fn sweep(a: &SweepArgs) -> Result<ExitCode> {
     let file = setup.file();
     let grid = grid::grid(a, &setup)?;
     let n = grid.len();
-    let dir = crate::out_dir::prepare(
+    let dir = runtime::out_dir::prepare(
         a.out.as_deref(),
         &format!("{}-sweep", file.name),
         a.force,
-        &crate::out_dir::SWEEP_FILES,
+        &runtime::out_dir::SWEEP_FILES,
     )?;
     signals::install().context("installing the SIGINT/SIGTERM handler")?;
     let jobs = a.jobs.unwrap_or_else(all_cores).max(1);
     let tasks = tasks(n, a.budget);
     let terminal = std::io::stderr().is_terminal();
-    let bar = progress_bar(tasks.len(), terminal);
+    let bar = runtime::progress::count_bar(
+        tasks.len() as u64,
+        0,
+        "{bar:40} {pos}/{len} runs, {elapsed} elapsed, about {eta} left",
+        terminal,
+    );
     tracing::info!(
         "sweep of {}: {n} cells, {} runs on {jobs} threads, into {}",
         file.name,

@@ -10,7 +10,8 @@
 //! the threads that serve a run beside its loops ([`background_threads`]), the launcher's
 //! supervision channel ([`supervision_port`]), and the live view ([`live`], its server behind
 //! the `live` feature). A transport is a plug-in of the runners (`transport::Transport`).
-//! What a run's loops measured, read back: the bare [`baseline`] loop beside the nodes (what the
+//! A run's output folder, never mixed with an earlier run's ([`out_dir`]). What a run's loops
+//! measured, read back: the bare [`baseline`] loop beside the nodes (what the
 //! host gives), the timing and link tables ([`timing_table`], [`link_table`]) and the
 //! summary's `"link"` entry ([`link_summary`]).
 //!
@@ -33,6 +34,7 @@ pub mod lockstep_runner;
 pub mod logging;
 pub mod machine_line;
 pub mod node;
+pub mod out_dir;
 pub mod pace;
 pub mod plant_handover;
 pub mod plant_inputs;

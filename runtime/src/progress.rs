@@ -1,7 +1,9 @@
 //! The progress bar of `launcher run`: simulated time, fed by the plant's `progress K` lines
 //! (one every [`PROGRESS_EVERY`] periods, so the loops do no per-period I/O for it). The bar
 //! shown is registered here, so that log lines (ours and the nodes', forwarded) are written
-//! around it ([`suspend`]) instead of through it.
+//! around it ([`suspend`]) instead of through it. The runs of a campaign or a sweep count on a
+//! bar of their own ([`count_bar`]), or, without a terminal, in a line every few seconds
+//! ([`lines_while`]).
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
@@ -102,5 +104,33 @@ mod tests {
         assert!(!update(&bar, 1e-3, "progress x"));
         assert_eq!(progress_line(3000).as_deref(), Some("progress 3000"));
         assert_eq!(progress_line(3001), None);
+    }
+}
+
+/// A bar of `total` runs, `done` of them before this start, drawn from `template`; hidden when
+/// stderr is not a `terminal`.
+pub fn count_bar(total: u64, done: u64, template: &str, terminal: bool) -> ProgressBar {
+    if !terminal {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(total);
+    bar.set_position(done);
+    bar.reset_eta();
+    bar.set_style(
+        ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    show(&bar);
+    bar
+}
+
+/// Without a terminal: `say()` (a progress line) every `every` while `busy()`.
+pub fn lines_while(busy: impl Fn() -> bool, every: std::time::Duration, say: impl Fn()) {
+    let mut last = std::time::Instant::now();
+    while busy() {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        if last.elapsed() >= every {
+            last = std::time::Instant::now();
+            say();
+        }
     }
 }

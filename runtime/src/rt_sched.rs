@@ -404,6 +404,32 @@ pub fn host() -> serde_json::Value {
     })
 }
 
+/// The `"scheduling"` entry of a run's `summary.json`: what was asked (`realtime`: a run on
+/// deadlines; lock-step schedules nothing), what was permitted, the host.
+pub fn report(
+    realtime: bool,
+    policy: Policy,
+    placement: Placement,
+    perm: Option<&Permission>,
+) -> serde_json::Value {
+    let policy = match (realtime, policy) {
+        (false, _) | (_, Policy::Off) => "off".to_string(),
+        (_, Policy::RateMonotonic) => "rate_monotonic".to_string(),
+        (_, Policy::Uniform(p)) => format!("uniform_{p}"),
+    };
+    serde_json::json!({
+        "policy": policy,
+        "placement": match placement {
+            Placement::FastLast => "fast_last",
+            Placement::Free => "free",
+        },
+        "max_priority": perm.map(|p| p.max_priority),
+        "mlock_permitted": perm.map(|p| p.mlock),
+        "missing": perm.map(|p| p.missing.clone()).unwrap_or_default(),
+        "host": host(),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

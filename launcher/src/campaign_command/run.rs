@@ -10,7 +10,6 @@
 use anyhow::{Context, Result, bail};
 use campaign::pool::Workers;
 use campaign::{Resume, Shard, Tally};
-use indicatif::{ProgressBar, ProgressStyle};
 use runtime::signals;
 use runtime::usage::UsageError;
 use std::io::IsTerminal;
@@ -80,7 +79,12 @@ pub(super) fn run(a: &RunArgs) -> Result<ExitCode> {
     );
     signals::install().context("installing the SIGINT/SIGTERM handler")?;
     let terminal = std::io::stderr().is_terminal();
-    let bar = progress_bar(total as u64, done as u64, terminal);
+    let bar = runtime::progress::count_bar(
+        total as u64,
+        done as u64,
+        "{bar:40} {pos}/{len} runs, {msg}, {elapsed} elapsed, about {eta} left",
+        terminal,
+    );
     let start = Instant::now();
     let ran = AtomicU64::new(0);
     let result = resume.run(
@@ -125,23 +129,6 @@ pub(super) fn run(a: &RunArgs) -> Result<ExitCode> {
     })
 }
 
-fn progress_bar(total: u64, done: u64, terminal: bool) -> ProgressBar {
-    if !terminal {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(total);
-    bar.set_position(done);
-    bar.reset_eta();
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} runs, {msg}, {elapsed} elapsed, about {eta} left",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    runtime::progress::show(&bar);
-    bar
-}
-
 /// Without a terminal: a line every few seconds with the counts, the success rate and the
 /// time left at the rate of this session's runs.
 fn progress_lines(
@@ -152,11 +139,10 @@ fn progress_lines(
     todo: u64,
     start: Instant,
 ) {
-    let mut last = Instant::now();
-    while workers.busy() {
-        std::thread::sleep(Duration::from_millis(50));
-        if last.elapsed() >= PROGRESS_LINE_EVERY {
-            last = Instant::now();
+    runtime::progress::lines_while(
+        || workers.busy(),
+        PROGRESS_LINE_EVERY,
+        || {
             let n = ran.load(Ordering::Relaxed);
             let t = start.elapsed().as_secs_f64();
             let eta = if n > 0 {
@@ -172,6 +158,6 @@ fn progress_lines(
                 tally.done(),
                 tally.text()
             );
-        }
-    }
+        },
+    );
 }

@@ -7,7 +7,7 @@ use super::RunOptions;
 use super::processes;
 use super::supervisor::Supervised;
 use runtime::node::Mode;
-use runtime::rt_sched::{self, Permission, Placement, Policy};
+use runtime::rt_sched::{self, Permission};
 use scenario::Setup;
 use serde_json::{Value, json};
 use std::path::Path;
@@ -156,7 +156,10 @@ pub(super) fn complete(
     if let Some(obj) = summary.as_object_mut() {
         obj.insert("mode".into(), json!(format!("{:?}", o.mode).to_lowercase()));
         obj.insert("timing".into(), Value::Object(timing.clone()));
-        obj.insert("scheduling".into(), scheduling_report(o, perm));
+        obj.insert(
+            "scheduling".into(),
+            rt_sched::report(o.mode == Mode::Realtime, o.rt, o.placement, perm),
+        );
         // The plant's `live` entry (with `--live`); not live otherwise, or if it wrote none.
         obj.entry("live").or_insert(Value::Null);
         obj.insert(
@@ -181,25 +184,5 @@ fn invocation_flags(o: &RunOptions) -> Value {
         "force": o.force,
         "pace": o.pace,
         "live": o.live.map(|a| a.to_string()),
-    })
-}
-
-/// The `"scheduling"` entry of `summary.json`: what was asked, what was permitted, the host.
-fn scheduling_report(o: &RunOptions, perm: Option<&Permission>) -> Value {
-    let policy = match (o.mode, o.rt) {
-        (Mode::Lockstep, _) | (_, Policy::Off) => "off".to_string(),
-        (_, Policy::RateMonotonic) => "rate_monotonic".to_string(),
-        (_, Policy::Uniform(p)) => format!("uniform_{p}"),
-    };
-    json!({
-        "policy": policy,
-        "placement": match o.placement {
-            Placement::FastLast => "fast_last",
-            Placement::Free => "free",
-        },
-        "max_priority": perm.map(|p| p.max_priority),
-        "mlock_permitted": perm.map(|p| p.mlock),
-        "missing": perm.map(|p| p.missing.clone()).unwrap_or_default(),
-        "host": rt_sched::host(),
     })
 }

@@ -51,16 +51,15 @@ pub(super) fn run_all<T: Send>(
 
 /// Without a terminal: a progress line every few seconds until no worker is busy.
 fn progress_lines(workers: &Workers, done: &AtomicUsize, runs: usize, start: Instant) {
-    let mut last = Instant::now();
-    while workers.busy() {
-        std::thread::sleep(Duration::from_millis(50));
-        if last.elapsed() >= PROGRESS_LINE_EVERY {
-            last = Instant::now();
+    runtime::progress::lines_while(
+        || workers.busy(),
+        PROGRESS_LINE_EVERY,
+        || {
             tracing::info!(
                 "sweep: {}/{runs} runs, {:.0} s elapsed",
                 done.load(Ordering::Relaxed),
                 start.elapsed().as_secs_f64()
-            );
-        }
-    }
+            )
+        },
+    );
 }

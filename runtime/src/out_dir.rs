@@ -2,8 +2,8 @@
 //! folder given with `--out` that holds files of an earlier run is refused unless `--force`,
 //! which removes those files (and nothing else) first.
 
+use crate::usage::UsageError;
 use anyhow::{Context, Result};
-use runtime::usage::UsageError;
 use std::path::{Path, PathBuf};
 
 /// Every file `launcher sim`, `run` and `sweep` write into an output folder.
