@@ -6,7 +6,8 @@
 //! ([`Campaign::run_scenario`]). Results go, one row per finished run, to an append-only file
 //! that survives a crash ([`results_file`], in the output folder [`results_dir`]). The runs go
 //! on the threads of a [`pool`] ([`Resume`]: what a start still has to do), which a sweep's
-//! cells share ([`cell`]: one cell of a stability map, simulated and judged). A report ([`CampaignReport`]) is its tables and figures, from the statistics
+//! cells share ([`cell`]: one cell of a stability map, simulated and judged; [`SweepMaps`]: the
+//! maps, `sweep.json`). A report ([`CampaignReport`]) is its tables and figures, from the statistics
 //! here ([`wilson`], [`quantile`], [`spearman`]), drawn by the `report` crate; a cluster runs
 //! the shards from the scripts of [`SlurmScripts`].
 //!
@@ -37,6 +38,7 @@ mod sensitivity;
 mod slurm_script;
 pub mod spearman;
 mod sweep_cell;
+mod sweep_maps;
 mod tally;
 pub mod wilson;
 mod worst_runs;
@@ -52,4 +54,5 @@ pub use row::{Row, row_of};
 pub use run_scenario::RunScenario;
 pub use slurm_script::SlurmScripts;
 pub use sweep_cell::{PcVariant, YAxis, cell, cell_file};
+pub use sweep_maps::{SweepMaps, gather, sweep_tasks};
 pub use tally::Tally;

@@ -6,12 +6,9 @@ mod grid;
 mod pool;
 
 use anyhow::{Context, Result};
-use campaign::PcVariant;
-use grid::Grid;
-use report::{SweepCell, SweepGrid};
+use campaign::{SweepMaps, gather, sweep_tasks};
 use runtime::signals;
 use scenario::{Overrides, Setup};
-use serde::Serialize;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -94,27 +91,6 @@ impl SweepArgs {
     }
 }
 
-/// `sweep.json`.
-#[derive(Serialize)]
-struct SweepOutput {
-    scenario: String,
-    /// `true` when a signal stopped the sweep: cells not run have `verdict: null`.
-    partial: bool,
-    /// Runs done, of all runs of both maps.
-    runs_done: usize,
-    runs_total: usize,
-    x_label: String,
-    y_label: String,
-    x: Vec<f64>,
-    y: Vec<f64>,
-    /// The order of the cell lists (each cell also carries its own `x` and `y`).
-    order: &'static str,
-    pc_off: Vec<SweepCell>,
-    pc_on: Vec<SweepCell>,
-    /// With `--budget`: the PC on the spring budget; `null` when not run.
-    pc_budget: Option<Vec<SweepCell>>,
-}
-
 /// The threads that may run at once here; 1 where that is not known.
 fn all_cores() -> usize {
     std::thread::available_parallelism()
@@ -122,63 +98,9 @@ fn all_cores() -> usize {
         .unwrap_or(1)
 }
 
-/// The runs, `(cell, PC variant)`: every cell PC off, then PC on, then (with `--budget`) on
-/// the spring budget.
-fn tasks(cells: usize, budget: bool) -> Vec<(usize, PcVariant)> {
-    let mut variants = vec![PcVariant::Off, PcVariant::On];
-    if budget {
-        variants.push(PcVariant::Budget);
-    }
-    variants
-        .into_iter()
-        .flat_map(|pc| (0..cells).map(move |i| (i, pc)))
-        .collect()
-}
-
-/// The cells of every map in run order (each map's cells row-major, the maps in the order of
-/// `variants`), the ones a signal left undone as not run; the first failed cell's error.
-fn gather(
-    results: Vec<Option<Result<SweepCell>>>,
-    tasks: &[(usize, PcVariant)],
-    grid: &Grid,
-) -> Result<Vec<SweepCell>> {
-    let mut cells = Vec::with_capacity(results.len());
-    for (t, r) in results.into_iter().enumerate() {
-        let (x, y) = grid.at(tasks[t].0);
-        cells.push(match r {
-            Some(r) => r?,
-            None => SweepCell::not_run(x, y),
-        });
-    }
-    Ok(cells)
-}
-
 /// Each map drawn (`sweep_pc_*.png`, the partial ones said so in the title), its path printed.
-fn draw_maps(dir: &Path, name: &str, out: &SweepOutput, note: &str, shared: bool) -> Result<()> {
-    let mut maps = vec![
-        ("sweep_pc_off.png", &out.pc_off, "passivity controller off"),
-        ("sweep_pc_on.png", &out.pc_on, "passivity controller on"),
-    ];
-    if let Some(cells) = &out.pc_budget {
-        maps.push((
-            "sweep_pc_budget.png",
-            cells,
-            "passivity controller on, spring budget",
-        ));
-    }
-    let grids: Vec<(&str, SweepGrid, &str)> = maps
-        .into_iter()
-        .map(|(file, cells, title)| {
-            let grid = SweepGrid {
-                x_label: out.x_label.clone(),
-                y_label: out.y_label.clone(),
-                x: out.x.clone(),
-                y: out.y.clone(),
-                cells: cells.clone(),
-            };
-            (file, grid, title)
-        })
-        .collect();
+fn draw_maps(dir: &Path, name: &str, out: &SweepMaps, note: &str, shared: bool) -> Result<()> {
+    let grids = out.grids();
     let range = shared
         .then(|| report::shared_error_range(grids.iter().map(|(_, g, _)| g)))
         .flatten();
@@ -211,7 +133,7 @@ pub fn sweep(a: &SweepArgs) -> Result<ExitCode> {
     )?;
     signals::install().context("installing the SIGINT/SIGTERM handler")?;
     let jobs = a.jobs.unwrap_or_else(all_cores).max(1);
-    let tasks = tasks(n, a.budget);
+    let tasks = sweep_tasks(n, a.budget);
     let terminal = std::io::stderr().is_terminal();
     let bar = runtime::progress::count_bar(
         tasks.len() as u64,
@@ -234,7 +156,7 @@ pub fn sweep(a: &SweepArgs) -> Result<ExitCode> {
         })
     });
     runtime::progress::clear(&bar);
-    let cells = gather(results?, &tasks, &grid)?;
+    let cells = gather(results?, &tasks, |i| grid.at(i))?;
     let runs_done = cells.iter().filter(|c| c.verdict.is_some()).count();
     let partial = runs_done < tasks.len();
     if partial {
@@ -243,7 +165,7 @@ pub fn sweep(a: &SweepArgs) -> Result<ExitCode> {
             tasks.len()
         );
     }
-    let out = SweepOutput {
+    let out = SweepMaps {
         scenario: file.name.clone(),
         partial,
         runs_done,
