@@ -90,23 +90,6 @@ pub fn update(bar: &ProgressBar, t_m_s: f64, line: &str) -> bool {
     true
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn progress_lines_move_the_bar_and_others_pass() {
-        let bar = ProgressBar::hidden();
-        bar.set_length(5000);
-        assert!(update(&bar, 1e-3, "progress 2000"));
-        assert_eq!(bar.position(), 2000);
-        assert!(!update(&bar, 1e-3, "timing {}"));
-        assert!(!update(&bar, 1e-3, "progress x"));
-        assert_eq!(progress_line(3000).as_deref(), Some("progress 3000"));
-        assert_eq!(progress_line(3001), None);
-    }
-}
-
 /// A bar of `total` runs, `done` of them before this start, drawn from `template`; hidden when
 /// stderr is not a `terminal`.
 pub fn count_bar(total: u64, done: u64, template: &str, terminal: bool) -> ProgressBar {
@@ -132,5 +115,22 @@ pub fn lines_while(busy: impl Fn() -> bool, every: std::time::Duration, say: imp
             last = std::time::Instant::now();
             say();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn progress_lines_move_the_bar_and_others_pass() {
+        let bar = ProgressBar::hidden();
+        bar.set_length(5000);
+        assert!(update(&bar, 1e-3, "progress 2000"));
+        assert_eq!(bar.position(), 2000);
+        assert!(!update(&bar, 1e-3, "timing {}"));
+        assert!(!update(&bar, 1e-3, "progress x"));
+        assert_eq!(progress_line(3000).as_deref(), Some("progress 3000"));
+        assert_eq!(progress_line(3001), None);
     }
 }
