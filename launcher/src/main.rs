@@ -7,7 +7,6 @@
 //! * `launcher campaign run|show|merge|report|slurm`: Monte Carlo campaigns.
 
 mod campaign_command;
-mod out_dir;
 mod provenance;
 mod report_command;
 mod run_command;
@@ -15,7 +14,6 @@ mod scenario_args;
 mod sim_command;
 mod summary_text;
 mod sweep_command;
-mod verdict_text;
 mod view_args;
 
 use anyhow::Result;
