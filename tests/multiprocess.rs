@@ -202,3 +202,34 @@ fn realtime_run_with_the_arm_and_observer_woken_by_the_state() {
     remove_run(&out);
     let _ = std::fs::remove_file(&scenario);
 }
+
+/// `-v` shows this project's debug lines (each node's "ready"), and only with it: the log
+/// builder's own INFO filter once hid them whatever the flag said.
+#[test]
+fn verbose_shows_the_debug_lines_and_the_default_does_not() {
+    let _machine = beside_others();
+    let scenario = "scenarios/paper_passivity.toml";
+    for verbose in [false, true] {
+        let (out, p) = (temp_dir(&format!("verb{verbose}")), prefix("vb"));
+        let mut c = launcher();
+        c.env_remove("RUST_LOG");
+        if verbose {
+            c.arg("-v");
+        }
+        run_args(&mut c, scenario, "lockstep", &out, &p);
+        let r = c.args(["--duration", "0.2"]).output().expect("run");
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert!(r.status.success(), "{err}");
+        let debug_lines = err
+            .lines()
+            .filter(|l| l.contains("DEBUG") && l.contains("ready"))
+            .count();
+        if verbose {
+            assert!(debug_lines >= 4, "a ready line per node: {err}");
+        } else {
+            assert_eq!(debug_lines, 0, "{err}");
+        }
+        assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
+        remove_run(&out);
+    }
+}
