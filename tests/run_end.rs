@@ -662,6 +662,7 @@ fn a_log_line_after_a_bar_frame_without_its_clearing_is_seen_as_torn() {
 /// warnings. Needs root and `unshare`; says so and passes vacuously elsewhere.
 #[test]
 fn a_full_disk_is_one_error_naming_the_file_not_a_flood() {
+    const MARK: &str = "--- the folder ---";
     let dir = temp_dir("full");
     std::fs::create_dir_all(&dir).unwrap();
     let probe = std::process::Command::new("unshare")
@@ -678,8 +679,9 @@ fn a_full_disk_is_one_error_naming_the_file_not_a_flood() {
     for cmd in ["sim", "run"] {
         let p = prefix(&format!("full{cmd}"));
         let script = format!(
-            "mount -t tmpfs -o size=300k tmpfs {d} && exec {l} {cmd} \
-             scenarios/paper_passivity.toml --duration 5 --no-figures --out {d}/o {extra}",
+            "mount -t tmpfs -o size=300k tmpfs {d} && {{ {l} {cmd} \
+             scenarios/paper_passivity.toml --duration 5 --no-figures --out {d}/o {extra}; \
+             rc=$?; echo; echo {MARK}; cat {d}/o/summary.json; ls -A {d}/o; exit $rc; }}",
             d = dir.display(),
             l = env!("CARGO_BIN_EXE_launcher"),
             extra = if cmd == "run" {
@@ -701,7 +703,14 @@ fn a_full_disk_is_one_error_naming_the_file_not_a_flood() {
             e.contains(&format!("{}/o/recording.", dir.display())),
             "{cmd}: the error names no file: {e}"
         );
-        assert!(e.lines().count() < 12, "{cmd}: a flood of lines: {e}");
+        // No flood: a few lines (the run's own, the error, the timing table), none repeated.
+        assert!(e.lines().count() < 25, "{cmd}: a flood of lines: {e}");
+        let mut said = std::collections::BTreeMap::<&str, usize>::new();
+        for l in e.lines() {
+            // Without the time stamp.
+            *said.entry(l.get(28..).unwrap_or(l)).or_default() += 1;
+        }
+        assert!(said.values().all(|&n| n <= 2), "{cmd}: repeated lines: {e}");
         assert!(
             e.matches("error logging message").count() <= 1,
             "{cmd}: {e}"
@@ -711,6 +720,29 @@ fn a_full_disk_is_one_error_naming_the_file_not_a_flood() {
             live_nodes(&p).is_empty() && leftovers(&p).is_empty(),
             "{cmd}: left behind"
         );
+        // The summary still says how the run ended (its room was set aside at the start),
+        // and the room is given back. The tmpfs lives only in the namespace: the script
+        // printed what it held.
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        let (_, held) = stdout.split_once(MARK).expect("the script's listing");
+        let end = held.rfind('}').map_or(0, |i| i + 1);
+        let summary: serde_json::Value =
+            serde_json::from_str(&held[..end]).unwrap_or_else(|e| panic!("{cmd}: {e}: {held}"));
+        assert_eq!(summary["verdict"], "failed", "{cmd}: {summary}");
+        // `sim` says why; `run` says which node (the plant's error names the file above).
+        let failure = &summary["failure"];
+        let why = failure["reason"].as_str().unwrap_or("");
+        match cmd {
+            "sim" => assert!(
+                failure["node"] == "recorder" && why.contains("No space left on device"),
+                "{cmd}: {summary}"
+            ),
+            _ => assert!(
+                failure["node"] == "plant" && why == "exited",
+                "{cmd}: {summary}"
+            ),
+        }
+        assert!(!held[end..].contains(".summary-room"), "{cmd}: {held}");
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -184,6 +184,7 @@ fn finish(
 ) -> Result<()> {
     let summary_path = out.join("summary.json");
     let json = serde_json::to_string_pretty(summary)?;
+    sim::summary_room::give_back(out);
     std::fs::write(&summary_path, &json)
         .with_context(|| format!("{}: cannot write", summary_path.display()))?;
     for line in runtime::timing_table::table(timing)

@@ -52,21 +52,45 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
     // flushed, MCAP indexed, summary of the periods run), as `launcher run` does.
     runtime::signals::install().context("installing the SIGINT/SIGTERM handler")?;
     let start = Instant::now();
-    let outcome = sim::run_until(&setup, runtime::signals::stopped, |tick| {
-        files.add(tick)?;
-        if let Some(p) = &mut pacer {
-            p.wait_until(tick.state.t_s);
-        }
-        Ok::<(), std::io::Error>(())
-    })?;
+    // A recording that cannot be written (a full disk) ends the run at that period; the
+    // summary says so (sim::summary_room keeps its room), then the error names the file.
+    let mut recording_error: Option<std::io::Error> = None;
+    let failed = std::cell::Cell::new(false);
+    let outcome = sim::run_until(
+        &setup,
+        || runtime::signals::stopped() || failed.get(),
+        |tick| {
+            if let Err(e) = files.add(tick) {
+                failed.set(true);
+                recording_error.get_or_insert(e);
+                return Ok(());
+            }
+            if let Some(p) = &mut pacer {
+                p.wait_until(tick.state.t_s);
+            }
+            Ok::<(), std::io::Error>(())
+        },
+    )?;
     let wall = start.elapsed().as_secs_f64();
     // The stream's last periods reach the viewer before the server stops.
     if let Some(l) = &mut live {
         l.note_threads(&files);
     }
-    files.finish_mcap()?;
+    if let Err(e) = files.finish_mcap() {
+        recording_error.get_or_insert(e);
+    }
     let live = live.map_or(Value::Null, LiveView::stop);
-    let end = run_end(&outcome, &files);
+    let mut end = run_end(&outcome, &files);
+    if let Some(e) = &recording_error {
+        end.interrupted = None;
+        end.failure.get_or_insert(Failure {
+            node: "recorder".into(),
+            reason: format!("cannot write the recording: {e}"),
+            t_s: None,
+            status: None,
+            plant_stall_ms: None,
+        });
+    }
     let inputs = sim::inputs_report(&outcome.safe_events, &outcome.channels);
     let invocation = invocation(o);
     let (summary, json) = files.finish(
@@ -82,6 +106,9 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
             ("pc_enabled", Value::Bool(setup.file().passivity.enabled)),
         ],
     )?;
+    if let Some(e) = recording_error {
+        return Err(e.into());
+    }
     let value: serde_json::Value = serde_json::from_str(&json)?;
     if o.figures {
         let title = sim::figure_title(&value);

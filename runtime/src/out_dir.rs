@@ -7,7 +7,9 @@ use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 
 /// Every file `launcher sim`, `run` and `sweep` write into an output folder.
-pub const RUN_FILES: [&str; 6] = [
+pub const RUN_FILES: [&str; 7] = [
+    // The summary's room while a run goes on (`sim::summary_room`), left by a killed run.
+    sim::summary_room::ROOM_FILE,
     "recording.csv",
     "recording.mcap",
     "summary.json",

@@ -37,6 +37,7 @@ mod run_files;
 mod schedule;
 mod summarize;
 mod summary;
+pub mod summary_room;
 mod summary_text;
 mod tracking_summary;
 mod verdict_text;

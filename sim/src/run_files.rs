@@ -35,6 +35,8 @@ impl RunFiles {
     /// [`RunFiles::stream_context`]) even when the scenario records no MCAP file, for a live view.
     pub fn create_streaming(dir: &Path, setup: &Setup, stream: bool) -> std::io::Result<Self> {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
+        let room = dir.join(crate::summary_room::ROOM_FILE);
+        crate::summary_room::set_aside(dir).map_err(io(&room))?;
         let csv = dir.join("recording.csv");
         let file = File::create(&csv).map_err(io(&csv))?;
         let recorder = CsvRecorder::new(
@@ -134,10 +136,24 @@ impl RunFiles {
         extra: impl IntoIterator<Item = (&'a str, serde_json::Value)>,
     ) -> std::io::Result<(Summary, String)> {
         let csv = self.dir.join("recording.csv");
-        self.recorder.finish().map_err(io(&csv))?;
+        // A recording that cannot be finished (a full disk) still gets its summary, which
+        // says so; the error follows it.
+        let mut recording = self.recorder.finish().map(drop).map_err(io(&csv));
         if let Some(m) = self.mcap {
-            m.finish()
-                .map_err(mcap_io(&self.dir.join("recording.mcap")))?;
+            let mcap = m
+                .finish()
+                .map_err(mcap_io(&self.dir.join("recording.mcap")));
+            recording = recording.and(mcap);
+        }
+        let mut end: RunEnd = end.into();
+        if let (Err(e), None) = (&recording, &end.failure) {
+            end.failure = Some(crate::Failure {
+                node: "recorder".into(),
+                reason: format!("cannot write the recording: {e}"),
+                t_s: None,
+                status: None,
+                plant_stall_ms: None,
+            });
         }
         let summary = self
             .summary
@@ -150,7 +166,9 @@ impl RunFiles {
         }
         let json = serde_json::to_string_pretty(&value).map_err(std::io::Error::other)?;
         let path = self.dir.join("summary.json");
+        crate::summary_room::give_back(&self.dir);
         std::fs::write(&path, &json).map_err(io(&path))?;
+        recording?;
         Ok((summary, json))
     }
 }

@@ -51,6 +51,9 @@ pub(super) fn record_start_failure(summary: &mut Value, path: &Path, e: &anyhow:
             "plant_stall_ms": null,
         });
     }
+    if let Some(dir) = path.parent() {
+        sim::summary_room::give_back(dir);
+    }
     let _ = serde_json::to_string_pretty(&summary).map(|j| std::fs::write(path, j));
 }
 
