@@ -3,7 +3,7 @@
 
 use crate::kinematics::{gravity_pass, velocity_pass};
 use crate::spatial::{Force, Motion};
-use crate::{Configuration, Data, Model};
+use crate::{Configuration, Data, JointKind, Model};
 use nalgebra::{DVector, Vector3};
 
 /// Generalized acceleration produced by the generalized force `gen_force = [F_b; tau]` at
@@ -45,7 +45,7 @@ fn bias_pass(model: &Model, data: &mut Data, nu: &DVector<f64>, gen_force: &DVec
         }
         data.f[i] = pa;
         data.c_acc[i] = if body.parent.is_some() {
-            v.cross_motion(&Motion::new(body.axis * nu[5 + i], Vector3::zeros()))
+            v.cross_motion(&body.joint_motion(nu[5 + i]))
         } else {
             Motion::zero()
         };
@@ -66,9 +66,19 @@ fn articulated_pass(model: &Model, data: &mut Data, gen_force: &DVector<f64>) {
         let body = &model.bodies[i];
         let s = &body.axis;
         let ia = data.ia[i];
-        let u_vec = ia.fixed_columns::<3>(0) * s;
-        let d = s.dot(&u_vec.fixed_rows::<3>(0));
-        let u = gen_force[5 + i] - s.dot(&data.f[i].angular);
+        // `S` picks the angular (revolute) or linear (prismatic) half: `U = I^A S` is those
+        // three columns times the axis, `D` and `S^T p^A` the same half of `U` and `p^A`.
+        let (u_vec, d) = match body.kind {
+            JointKind::Revolute => {
+                let u_vec = ia.fixed_columns::<3>(0) * s;
+                (u_vec, s.dot(&u_vec.fixed_rows::<3>(0)))
+            }
+            JointKind::Prismatic => {
+                let u_vec = ia.fixed_columns::<3>(3) * s;
+                (u_vec, s.dot(&u_vec.fixed_rows::<3>(3)))
+            }
+        };
+        let u = gen_force[5 + i] - body.project(&data.f[i]);
         data.u_vec[i] = u_vec;
         data.d[i] = d;
         data.u[i] = u;
@@ -101,7 +111,7 @@ fn acceleration_pass(model: &Model, data: &mut Data) {
         let a = data.li_m[i].inv_act_motion(&data.a[parent]) + data.c_acc[i];
         let ddq = (data.u[i] - data.u_vec[i].dot(&a.to_vector())) / data.d[i];
         let mut a = a;
-        a.angular += body.axis * ddq;
+        body.add_joint_motion(&mut a, ddq);
         data.a[i] = a;
         data.ddq[5 + i] = ddq;
     }

@@ -2,7 +2,7 @@
 
 use crate::kinematics::joint_transform_into;
 use crate::spatial::{Force, Inertia, Se3};
-use crate::{AxisKind, Body, Configuration, Data, Model};
+use crate::{AxisKind, Body, Configuration, Data, JointKind, Model};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// Mass matrix `H` (symmetric, `nv x nv`) at `cfg`, into `data.h`, in the world convention
@@ -127,9 +127,9 @@ impl Sweep<'_> {
     /// (body `p`).
     #[inline(always)]
     fn put(hs: &mut [f64], nv: usize, parent: &Body, p: usize, i: usize, f: &Force) {
-        let v = match parent.axis_kind {
-            AxisKind::Coordinate { index, sign } => sign * f.angular[index],
-            AxisKind::General => parent.axis.dot(&f.angular),
+        let v = match (parent.kind, parent.axis_kind) {
+            (JointKind::Revolute, AxisKind::Coordinate { index, sign }) => sign * f.angular[index],
+            _ => parent.project(f),
         };
         let cp = 5 + p;
         hs[(5 + i) * nv + cp] = v;
@@ -178,8 +178,8 @@ impl Sweep<'_> {
         }
     }
 
-    /// Any other revolute joint: `Y_j S_j` is the first three columns of the spatial inertia
-    /// times the axis. Below the base, the forces are carried to the parent; at the base, they
+    /// Any other joint: `Y_j S_j` is the first (revolute) or last (prismatic) three columns of
+    /// the spatial inertia times the axis. Below the base, the forces are carried to the parent; at the base, they
     /// give the base rows, rotated to world in the same transform.
     #[inline(always)]
     fn general_joint(&mut self, step: Step<'_>) {
@@ -194,8 +194,12 @@ impl Sweep<'_> {
         let (nv, cj, p) = (self.nv, 5 + cols.j, cols.p);
         let hs = &mut *self.hs;
         let s = &body.axis;
-        let fj = Force::new(yj.io * s, s.cross(&yj.h));
-        hs[cj * nv + cj] = s.dot(&fj.angular);
+        // `Y_j S_j`: for a rotation `[io s; s x h]`, for a translation `[h x s; m s]`.
+        let fj = match body.kind {
+            JointKind::Revolute => Force::new(yj.io * s, s.cross(&yj.h)),
+            JointKind::Prismatic => Force::new(yj.h.cross(s), s * yj.mass),
+        };
+        hs[cj * nv + cj] = body.project(&fj);
         cols.fcrb[0] = fj;
         add_transformed(x, yj, yp);
         if p == 0 {
@@ -260,6 +264,9 @@ struct Plane {
 }
 
 fn plane(body: &Body) -> Option<Plane> {
+    if body.kind != JointKind::Revolute {
+        return None;
+    }
     match body.axis_kind {
         AxisKind::Coordinate { index, sign } if body.placement_is_translation => Some(Plane {
             k: index,
@@ -436,7 +443,7 @@ mod tests {
 
     /// A branched tree that takes every path: joints on the base (identity and rotated
     /// placements), general and coordinate axes, shifts along one axis or any, a fixed joint
-    /// with a rotation in between, and body numbers that are not depth-first.
+    /// with a rotation in between, and siblings with subtrees of their own.
     const TREE: &str = r#"<robot name="tree">
       <link name="base"><inertial><origin xyz="0.1 0 -0.05"/><mass value="20"/>
         <inertia ixx="2" ixy="0.1" ixz="0" iyy="3" iyz="0.2" izz="4"/></inertial></link>
@@ -482,14 +489,14 @@ mod tests {
         let model = Model::from_urdf_str(TREE, &opts).expect("tree loads");
         let parents: Vec<_> = model.bodies.iter().map(|b| b.parent.unwrap_or(0)).collect();
 
-        // Siblings are numbered before their subtrees: the subtree of 1 is {1, 7}.
-        assert_eq!(parents, [0, 0, 0, 2, 2, 4, 3, 1]);
+        // Depth-first preorder, children in file order: a c f d g b h.
+        assert_eq!(parents, [0, 0, 1, 2, 1, 4, 0, 6]);
         let flags: Vec<_> = model
             .bodies
             .iter()
             .map(|b| b.placement_is_translation)
             .collect();
-        assert_eq!(flags, [true, false, true, true, true, false, true, true]);
+        assert_eq!(flags, [true, true, true, false, true, true, false, true]);
         let nv = model.nv();
         let mut data = Data::new(&model);
         for k in 0..5 {

@@ -22,7 +22,7 @@ pub enum ModelError {
         link: String,
     },
     #[error(
-        "{path}: joint `{joint}` has type `{kind}`; only revolute, continuous and fixed joints are supported below the floating base"
+        "{path}: joint `{joint}` has type `{kind}`; only revolute, continuous, prismatic and fixed joints are supported below the floating base"
     )]
     UnsupportedJoint {
         path: PathBuf,

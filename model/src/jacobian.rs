@@ -2,7 +2,7 @@
 
 use crate::kinematics::forward_kinematics;
 use crate::spatial::skew;
-use crate::{Configuration, Data, Model};
+use crate::{Configuration, Data, JointKind, Model};
 use nalgebra::{DVector, Matrix3, Matrix6, Vector6};
 
 /// Computes `J_b` (6x6) and `J_m` (6 x nj) of eq. (2) into `data.jb`, `data.jm`, and the
@@ -10,8 +10,9 @@ use nalgebra::{DVector, Matrix3, Matrix6, Vector6};
 ///
 /// Both map to the end-effector twist `[v_ee; omega_ee]` in world (velocity of the
 /// end-effector frame origin). With `r = p_ee - p_b`, `J_b = [[I, -[r]x], [0, I]]`; column `j`
-/// of `J_m` is `[z_j x (p_ee - p_j); z_j]` for the joints between the base and the end
-/// effector and zero for the others (`z_j` the world joint axis, `p_j` a point on it).
+/// of `J_m` is `[z_j x (p_ee - p_j); z_j]` for a revolute joint between the base and the end
+/// effector, `[z_j; 0]` for a prismatic one, and zero for the others (`z_j` the world joint
+/// axis, `p_j` a point on it).
 pub fn jacobians(model: &Model, data: &mut Data, cfg: &Configuration) {
     forward_kinematics(model, data, cfg);
     let p_ee = data.ee.translation;
@@ -24,9 +25,17 @@ pub fn jacobians(model: &Model, data: &mut Data, cfg: &Configuration) {
         let mut col = data.jm.column_mut(j);
         if model.supports(b, ee_body) {
             let z = data.o_m[b].rotation * model.bodies[b].axis;
-            let lin = z.cross(&(p_ee - data.o_m[b].translation));
-            col.fixed_rows_mut::<3>(0).copy_from(&lin);
-            col.fixed_rows_mut::<3>(3).copy_from(&z);
+            match model.bodies[b].kind {
+                JointKind::Revolute => {
+                    let lin = z.cross(&(p_ee - data.o_m[b].translation));
+                    col.fixed_rows_mut::<3>(0).copy_from(&lin);
+                    col.fixed_rows_mut::<3>(3).copy_from(&z);
+                }
+                JointKind::Prismatic => {
+                    col.fixed_rows_mut::<3>(0).copy_from(&z);
+                    col.fixed_rows_mut::<3>(3).fill(0.0);
+                }
+            }
         } else {
             col.fill(0.0);
         }

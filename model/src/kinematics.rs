@@ -1,17 +1,21 @@
 //! Forward kinematics: body poses in world and body twists.
 
 use crate::spatial::{Motion, Se3};
-use crate::{AxisKind, Body, Configuration, Data, Model};
-use nalgebra::{DVector, Matrix3};
+use crate::{AxisKind, Body, Configuration, Data, JointKind, Model};
+use nalgebra::{DVector, Matrix3, Vector3};
 
-/// Pose of a body in its parent for joint angle `qi`: the URDF placement followed by a rotation
-/// of `qi` about the joint axis.
+/// Pose of a body in its parent at joint coordinate `qi`: the URDF placement followed by a
+/// rotation of `qi` (rad) about the joint axis, or for a prismatic joint a translation of `qi`
+/// (m) along it.
 ///
 /// Most URDF axes are a coordinate axis; then the rotation only mixes two columns of the
 /// placement (12 flops instead of Rodrigues' formula and a 3x3 product).
 #[inline]
 pub fn joint_transform(body: &Body, qi: f64) -> Se3 {
     let a = &body.placement.rotation;
+    if body.kind == JointKind::Prismatic {
+        return Se3::new(*a, body.placement.translation + a * (body.axis * qi));
+    }
     let rotation = match body.axis_kind {
         AxisKind::Coordinate { index, sign } => {
             let (s, c) = (qi * sign).sin_cos();
@@ -25,14 +29,26 @@ pub fn joint_transform(body: &Body, qi: f64) -> Se3 {
             r.set_column(k2, &c2);
             r
         }
-        AxisKind::General => {
-            let (s, c) = qi.sin_cos();
-            let k = &body.axis;
-            let kx = crate::spatial::skew(k);
-            a * (Matrix3::identity() * c + kx * s + (k * k.transpose()) * (1.0 - c))
-        }
+        AxisKind::General => a * axis_rotation(&body.axis, qi),
     };
     Se3::new(rotation, body.placement.translation)
+}
+
+/// The rotation by `angle` (rad) about the unit vector `k` (Rodrigues' formula).
+#[inline]
+fn axis_rotation(k: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    let kx = crate::spatial::skew(k);
+    Matrix3::identity() * c + kx * s + (k * k.transpose()) * (1.0 - c)
+}
+
+/// The motion of a joint alone (no placement) at coordinate `qi`: a rotation about `axis` or
+/// a translation along it. The URDF reader locks joints with it.
+pub fn joint_motion_transform(kind: JointKind, axis: &Vector3<f64>, qi: f64) -> Se3 {
+    match kind {
+        JointKind::Revolute => Se3::new(axis_rotation(axis, qi), Vector3::zeros()),
+        JointKind::Prismatic => Se3::new(Matrix3::identity(), axis * qi),
+    }
 }
 
 /// [`joint_transform`] written in place (same arithmetic): copying a returned `Se3` into the
@@ -40,6 +56,11 @@ pub fn joint_transform(body: &Body, qi: f64) -> Se3 {
 #[inline]
 pub fn joint_transform_into(body: &Body, qi: f64, out: &mut Se3) {
     let a = &body.placement.rotation;
+    if body.kind == JointKind::Prismatic {
+        out.rotation = *a;
+        out.translation = body.placement.translation + a * (body.axis * qi);
+        return;
+    }
     out.translation = body.placement.translation;
     match body.axis_kind {
         AxisKind::Coordinate { index, sign } => {
@@ -99,7 +120,7 @@ pub fn velocity_pass(model: &Model, data: &mut Data, cfg: &Configuration, nu: &D
         let parent = body.parent.unwrap_or(0);
         joint_transform_into(body, cfg.q[i - 1], &mut data.li_m[i]);
         let mut v = data.li_m[i].inv_act_motion(&data.v[parent]);
-        v.angular += body.axis * nu[5 + i];
+        body.add_joint_motion(&mut v, nu[5 + i]);
         data.v[i] = v;
     }
 }

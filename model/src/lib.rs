@@ -34,7 +34,7 @@ pub use error::ModelError;
 pub use from_message::state_from_message;
 pub use jacobian::{ee_twist, jacobians};
 pub use kinematics::forward_kinematics;
-pub use model::{AxisKind, Body, Frame, Model};
+pub use model::{AxisKind, Body, Frame, JointKind, Model};
 pub use momentum::{center_of_mass, momentum};
 pub use rnea::{nonlinear_effects, rnea};
 pub use urdf::{BASE_LINK, BaseSpec, MOUNT_JOINT, ModelOptions, MountPose, PAPER_LINK_4};

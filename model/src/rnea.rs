@@ -32,10 +32,10 @@ pub fn rnea<'a>(
     );
     for (i, body) in model.bodies.iter().enumerate() {
         if let Some(parent) = body.parent {
-            let s_dq = Motion::new(body.axis * nu[5 + i], Vector3::zeros());
+            let s_dq = body.joint_motion(nu[5 + i]);
             let mut a =
                 data.li_m[i].inv_act_motion(&data.a[parent]) + data.v[i].cross_motion(&s_dq);
-            a.angular += body.axis * nu_dot[5 + i];
+            body.add_joint_motion(&mut a, nu_dot[5 + i]);
             data.a[i] = a;
         }
         let inertia = &body.inertia;
@@ -48,7 +48,7 @@ pub fn rnea<'a>(
     }
     for i in (1..model.bodies.len()).rev() {
         let body = &model.bodies[i];
-        data.tau[5 + i] = body.axis.dot(&data.f[i].angular);
+        data.tau[5 + i] = body.project(&data.f[i]);
         let parent = body.parent.unwrap_or(0);
         let fp = data.li_m[i].act_force(&data.f[i]);
         data.f[parent] += fp;

@@ -2,8 +2,10 @@
 //!
 //! The URDF root link is the floating base. A root named anything may also be a massless
 //! `world` link joined to the real base by a `floating` joint, as some tools write it. Below the
-//! base, joints must be `revolute`, `continuous` or `fixed`; links behind fixed joints are merged
-//! into the moving body they hang from and stay reachable as frames. The base frame is moved to
+//! base, joints must be `revolute`, `continuous`, `prismatic` or `fixed`; links behind fixed
+//! joints (and behind the joints [`ModelOptions::locked_joints`] holds) are merged into the
+//! moving body they hang from and stay reachable as frames. A `<mimic>` element is not read:
+//! a mimic joint is a joint of its own (as Pinocchio's URDF reader loads it by default). The base frame is moved to
 //! the centre of mass of the base (with everything fixed to it), per [`crate::conventions`].
 
 mod base_frame;
@@ -18,7 +20,7 @@ use crate::spatial::Se3;
 use crate::{Model, ModelError};
 use base_frame::move_base_to_com;
 use bodies::walk;
-use document::{Pose, Robot};
+use document::{JointType, Pose, Robot};
 use end_effector::end_effector_frame;
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
@@ -39,6 +41,12 @@ pub struct ModelOptions {
     /// accepted link is logged as a warning. Every other link with mass must have a positive
     /// definite inertia that satisfies the inequality.
     pub accept_nonphysical_inertia: Vec<String>,
+    /// Joints held at a position (rad, or m for a prismatic joint) and merged as fixed joints
+    /// are: `(URDF joint name, position)`. Pinocchio's `buildReducedModel` does the same. For
+    /// the parts of a robot that the controllers should not see as joints, such as a gripper's
+    /// fingers (the Franka Panda's two prismatic ones). Each must be a revolute, continuous or
+    /// prismatic joint of the file, at a position within its limits.
+    pub locked_joints: Vec<(String, f64)>,
 }
 
 impl ModelOptions {
@@ -111,10 +119,37 @@ fn pose(path: &Path, element: &'static str, name: &str, p: &Pose) -> Result<Se3,
 fn build(robot: &Robot, path: PathBuf, options: &ModelOptions) -> Result<Model, ModelError> {
     let path = path.as_path();
     let tree = Tree::of(robot, path)?;
+    for (name, _) in &options.locked_joints {
+        match robot.joints.iter().find(|j| &j.name == name) {
+            None => {
+                return Err(bad(
+                    path,
+                    "joint",
+                    name,
+                    "named in `locked_joints`, but the file has no such joint",
+                ));
+            }
+            Some(j)
+                if !matches!(
+                    j.kind,
+                    JointType::Revolute | JointType::Continuous | JointType::Prismatic
+                ) =>
+            {
+                return Err(bad(
+                    path,
+                    "joint",
+                    name,
+                    format!(
+                        "named in `locked_joints`, but it is a `{}` joint (only revolute, continuous and prismatic joints can be locked)",
+                        j.kind.as_str()
+                    ),
+                ));
+            }
+            Some(_) => {}
+        }
+    }
     let mut walked = walk(robot, &tree, path, options)?;
-    // The stack visits in depth-first preorder, but pushes of siblings can interleave body
-    // indices with their subtrees only in valid (parent-first) order, since a body is created
-    // when its joint is expanded from an already-created parent.
+    // The walk numbers bodies in depth-first preorder (parents first, each subtree contiguous).
     if let Some(li) = (0..robot.links.len()).find(|&i| !walked.visited[i] && i != tree.root) {
         return Err(ModelError::Disconnected {
             path: path.to_path_buf(),

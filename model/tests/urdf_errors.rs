@@ -159,17 +159,42 @@ fn loop_without_root() {
 }
 
 #[test]
-fn prismatic_joint_is_unsupported() {
+fn planar_joint_is_unsupported() {
     let msg = message(load(&format!(
         "{}{}{}",
         link("base"),
         link("a"),
-        joint("slide", "prismatic", "base", "a", "0 0 1")
+        joint("slide", "planar", "base", "a", "0 0 1")
     )));
     assert!(
-        msg.contains("`slide`") && msg.contains("prismatic"),
+        msg.contains("`slide`") && msg.contains("type `planar`"),
         "{msg}"
     );
+}
+
+#[test]
+fn prismatic_joint_loads_with_its_limits_in_metres() {
+    let m = load(&format!(
+        "{}{}{}",
+        link("base"),
+        link("a"),
+        joint("slide", "prismatic", "base", "a", "0 0 2")
+    ))
+    .expect("loads");
+    assert_eq!(m.bodies[1].kind, model::JointKind::Prismatic);
+    assert_eq!(m.bodies[1].axis, nalgebra::Vector3::z());
+    assert_eq!(m.joint_limits, [(-1.0, 1.0)]);
+}
+
+#[test]
+fn prismatic_joint_with_zero_axis_is_named() {
+    let msg = message(load(&format!(
+        "{}{}{}",
+        link("base"),
+        link("a"),
+        joint("slide", "prismatic", "base", "a", "0 0 0")
+    )));
+    assert!(msg.contains("`slide`") && msg.contains("axis"), "{msg}");
 }
 
 #[test]

@@ -1,13 +1,15 @@
 //! The moving bodies of a URDF tree: a depth-first walk from the floating base that starts a
-//! body at each revolute or continuous joint and merges the links behind fixed joints into the
-//! body they hang from (their inertias summed, each link kept as a [`Frame`]).
+//! body at each revolute, continuous or prismatic joint and merges the links behind fixed
+//! joints, and behind joints the options lock, into the body they hang from (their inertias
+//! summed, each link kept as a [`Frame`]).
 
 use super::document::{Joint, JointType, Robot};
 use super::link_inertia::link_inertia;
 use super::tree::Tree;
 use super::{bad, finite3, pose};
+use crate::kinematics::joint_motion_transform;
 use crate::spatial::{Inertia, Se3};
-use crate::{AxisKind, Body, Frame, ModelError, ModelOptions};
+use crate::{AxisKind, Body, Frame, JointKind, ModelError, ModelOptions};
 use nalgebra::Vector3;
 use std::path::Path;
 
@@ -38,6 +40,7 @@ pub(super) fn walk(
             parent: None,
             placement: Se3::identity(),
             axis: Vector3::z(),
+            kind: JointKind::Revolute,
             axis_kind: AxisKind::General,
             placement_is_translation: true,
             inertia: Inertia::zero(),
@@ -51,10 +54,20 @@ pub(super) fn walk(
         nonphysical_inertia: Vec::new(),
         visited: vec![false; robot.links.len()],
     };
-    // Depth-first, so bodies come parents first. Entries: (link, body, link pose in body,
-    // the URDF parent link's name).
-    let mut stack = vec![(tree.base_link, 0usize, Se3::identity(), String::new())];
-    while let Some((li, bi, x_link, parent_link)) = stack.pop() {
+    // Depth-first preorder, children in file order (Pinocchio's joint order), so bodies come
+    // parents first. Entries: (link, body it hangs from, link pose in that body, the URDF
+    // parent link's name, the moving joint that leads to it, if any). A moving joint's body is
+    // made when its link is reached, so that a joint's whole subtree is numbered before its
+    // next sibling.
+    let mut stack = vec![(tree.base_link, 0usize, Se3::identity(), String::new(), None)];
+    while let Some((li, parent_body, x, parent_link, moving)) = stack.pop() {
+        let (bi, x_link) = match moving {
+            Some(j) => {
+                out.add_moving(path, &robot.joints[j], parent_body, x)?;
+                (out.bodies.len() - 1, Se3::identity())
+            }
+            None => (parent_body, x),
+        };
         out.visited[li] = true;
         let link = &robot.links[li];
         let inertia = link_inertia(
@@ -75,14 +88,24 @@ pub(super) fn walk(
             let joint = &robot.joints[j];
             let child = tree.link_index[joint.child.as_str()];
             let x_joint = x_link * pose(path, "joint", &joint.name, &joint.origin)?;
-            match joint.kind {
-                JointType::Fixed => stack.push((child, bi, x_joint, joint.parent.clone())),
-                JointType::Revolute | JointType::Continuous => {
-                    out.add_moving(path, joint, bi, x_joint)?;
-                    let body = out.bodies.len() - 1;
-                    stack.push((child, body, Se3::identity(), joint.parent.clone()));
+            let locked = options
+                .locked_joints
+                .iter()
+                .find(|(name, _)| name == &joint.name);
+            let parent = joint.parent.clone();
+            match (joint.kind, locked) {
+                (JointType::Fixed, _) => stack.push((child, bi, x_joint, parent, None)),
+                (
+                    JointType::Revolute | JointType::Continuous | JointType::Prismatic,
+                    Some(lock),
+                ) => {
+                    let x_locked = x_joint * locked_motion(path, joint, lock.1)?;
+                    stack.push((child, bi, x_locked, parent, None));
                 }
-                other => {
+                (JointType::Revolute | JointType::Continuous | JointType::Prismatic, None) => {
+                    stack.push((child, bi, x_joint, parent, Some(j)));
+                }
+                (other, _) => {
                     return Err(ModelError::UnsupportedJoint {
                         path: path.to_path_buf(),
                         joint: joint.name.clone(),
@@ -96,8 +119,8 @@ pub(super) fn walk(
 }
 
 impl Bodies {
-    /// A body behind the revolute or continuous `joint`, child of body `parent`, its joint
-    /// frame at `placement` in the parent's frame; with the joint's limits.
+    /// A body behind the revolute, continuous or prismatic `joint`, child of body `parent`, its
+    /// joint frame at `placement` in the parent's frame; with the joint's limits.
     fn add_moving(
         &mut self,
         path: &Path,
@@ -105,16 +128,7 @@ impl Bodies {
         parent: usize,
         placement: Se3,
     ) -> Result<(), ModelError> {
-        let a = joint.axis;
-        let axis = Vector3::from(a);
-        let n = axis.norm();
-        if !finite3(&a) || n < 1e-12 {
-            return Err(ModelError::BadAxis {
-                path: path.to_path_buf(),
-                joint: joint.name.clone(),
-                axis: a,
-            });
-        }
+        let axis = unit_axis(path, joint)?;
         self.effort_limits
             .push(rate_limit(path, &joint.name, "effort", joint.limit.effort)?);
         self.velocity_limits.push(rate_limit(
@@ -132,8 +146,9 @@ impl Bodies {
             name: joint.child.clone(),
             parent: Some(parent),
             placement,
-            axis: axis / n,
-            axis_kind: AxisKind::of(&(axis / n)),
+            axis,
+            kind: joint_kind(joint.kind),
+            axis_kind: AxisKind::of(&axis),
             placement_is_translation: false,
             inertia: Inertia::zero(),
             joint_name: joint.name.clone(),
@@ -156,4 +171,52 @@ pub(super) fn rate_limit(path: &Path, joint: &str, key: &str, v: f64) -> Result<
         ));
     }
     Ok(if v == 0.0 { f64::INFINITY } else { v })
+}
+
+/// The model's kind of a movable URDF joint.
+fn joint_kind(t: JointType) -> JointKind {
+    if t == JointType::Prismatic {
+        JointKind::Prismatic
+    } else {
+        JointKind::Revolute
+    }
+}
+
+/// The joint's `<axis>`, normalized; a zero or non-finite axis is an error naming the joint.
+fn unit_axis(path: &Path, joint: &Joint) -> Result<Vector3<f64>, ModelError> {
+    let a = joint.axis;
+    let axis = Vector3::from(a);
+    let n = axis.norm();
+    if !finite3(&a) || n < 1e-12 {
+        return Err(ModelError::BadAxis {
+            path: path.to_path_buf(),
+            joint: joint.name.clone(),
+            axis: a,
+        });
+    }
+    Ok(axis / n)
+}
+
+/// The motion of `joint` held at `position` (rad, or m for a prismatic joint), to be merged
+/// like a fixed joint's; the position must be finite and within the joint's `<limit>` (a
+/// continuous joint has none).
+fn locked_motion(path: &Path, joint: &Joint, position: f64) -> Result<Se3, ModelError> {
+    let axis = unit_axis(path, joint)?;
+    let limited = joint.kind != JointType::Continuous;
+    let (lo, hi) = (joint.limit.lower, joint.limit.upper);
+    if !position.is_finite() || (limited && !(lo <= position && position <= hi)) {
+        return Err(bad(
+            path,
+            "joint",
+            &joint.name,
+            format!(
+                "locked at {position}, outside its limits [{lo}, {hi}] (a locked joint is held at a position it can reach)"
+            ),
+        ));
+    }
+    Ok(joint_motion_transform(
+        joint_kind(joint.kind),
+        &axis,
+        position,
+    ))
 }
