@@ -125,12 +125,13 @@ fn a_start_pose_of_the_wrong_length_names_the_key_and_the_count() {
 }
 
 #[test]
-fn a_prismatic_joint_is_refused_by_name() {
-    // The Panda's fingers are prismatic; the model does not support that joint type yet.
+fn the_panda_loads_with_its_prismatic_fingers_as_joints() {
+    // 7 revolute joints and the two prismatic fingers, in the file's order (model/tests/prismatic.rs
+    // checks their dynamics; this only that a scenario loads the robot).
     let text = scenario(&robots().join("panda/panda.urdf"), "panda_hand", &[0.0; 9]);
-    let Err(err) = setup(&text) else {
-        panic!("accepted")
-    };
-    let err = err.to_string();
-    assert!(err.contains("prismatic"), "{err}");
+    let setup = setup(&text).unwrap_or_else(|e| panic!("{e}"));
+    let model = setup.model();
+    assert_eq!(model.nj(), 9);
+    assert_eq!(model.bodies[8].joint_name, "panda_finger_joint1");
+    assert_eq!(model.bodies[8].kind, model::JointKind::Prismatic);
 }
