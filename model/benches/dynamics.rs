@@ -1,5 +1,10 @@
 //! Speed of the algorithms on the paper's 13-dof satellite + LWR, for comparison with
-//! Pinocchio's figures on the same structure (README, "Speed").
+//! Pinocchio's figures on the same structure (README, "Speed"); and ABA as robots grow
+//! (`aba_by_size`: serial chains of 6, 7, 14 and 28 joints and every robot of `robots/`, with a
+//! table of ns per joint at the end, docs/your_robot.md "Cost as robots grow").
+
+#[path = "robots.rs"]
+mod robots;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use model::{
@@ -71,5 +76,45 @@ fn bench(c: &mut Criterion) {
     });
 }
 
+/// Measurement samples per robot of `aba_by_size`; the table averages over them.
+const SIZE_SAMPLES: usize = 50;
+
+fn by_size(c: &mut Criterion) {
+    let mut group = c.benchmark_group("aba_by_size");
+    let mut rows = Vec::new();
+    for robot in robots::robots() {
+        let model = &robot.model;
+        let mut data = Data::new(model);
+        let (cfg, nu, f) = robots::state(model);
+        let samples = robots::Samples::default();
+        group.bench_function(robot.name.as_str(), |b| {
+            samples.time(b, || {
+                black_box(aba(model, &mut data, black_box(&cfg), &nu, &f)[0]);
+            })
+        });
+        rows.push((robot.name.clone(), model.nj(), samples));
+    }
+    group.finish();
+    let measured: Vec<_> = rows
+        .iter()
+        .filter(|(_, _, s)| s.calls() >= SIZE_SAMPLES)
+        .map(|(n, nj, s)| (n.clone(), *nj, s.mean_ns(SIZE_SAMPLES)))
+        .collect();
+    if !measured.is_empty() {
+        println!(
+            "\nABA by robot size (mean of criterion's {SIZE_SAMPLES} samples):\n{}",
+            robots::table("ABA", &measured)
+        );
+    }
+}
+
 criterion_group!(benches, bench);
-criterion_main!(benches);
+criterion_group! {
+    name = sizes;
+    config = Criterion::default()
+        .sample_size(SIZE_SAMPLES)
+        .warm_up_time(std::time::Duration::from_secs(1))
+        .measurement_time(std::time::Duration::from_secs(2));
+    targets = by_size
+}
+criterion_main!(benches, sizes);

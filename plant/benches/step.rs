@@ -1,4 +1,10 @@
-//! One RK4 plant step (four ABA calls and the configuration updates) on the paper's robot.
+//! One RK4 plant step (four ABA calls and the configuration updates) on the paper's robot; and
+//! as robots grow (`rk4_by_size`: serial chains of 6, 7, 14 and 28 joints and every robot of
+//! `robots/`, with a table of ns per joint at the end, docs/your_robot.md "Cost as robots
+//! grow").
+
+#[path = "../../model/benches/robots.rs"]
+mod robots;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use model::{Data, Model, ModelOptions};
@@ -30,5 +36,54 @@ fn bench(c: &mut Criterion) {
     });
 }
 
+/// Measurement samples per robot of `rk4_by_size`; the table averages over them.
+const SIZE_SAMPLES: usize = 50;
+
+fn by_size(c: &mut Criterion) {
+    let mut group = c.benchmark_group("rk4_by_size");
+    let mut rows = Vec::new();
+    for robot in robots::robots() {
+        let model = &robot.model;
+        let mut data = Data::new(model);
+        let mut rk = Rk4::new(model);
+        let (cfg, nu, f) = robots::state(model);
+        let mut s = RobotState::rest(model);
+        s.cfg = cfg;
+        s.nu = nu;
+        let start = s.clone();
+        let samples = robots::Samples::default();
+        group.bench_function(robot.name.as_str(), |b| {
+            samples.time(b, || {
+                // Restart now and then so that the state stays where it was measured.
+                if s.cfg.q[0].abs() > 10.0 {
+                    s.copy_from(&start);
+                }
+                rk.step(model, &mut data, &mut s, black_box(&f), 1e-3);
+            })
+        });
+        rows.push((robot.name.clone(), model.nj(), samples));
+    }
+    group.finish();
+    let measured: Vec<_> = rows
+        .iter()
+        .filter(|(_, _, s)| s.calls() >= SIZE_SAMPLES)
+        .map(|(n, nj, s)| (n.clone(), *nj, s.mean_ns(SIZE_SAMPLES)))
+        .collect();
+    if !measured.is_empty() {
+        println!(
+            "\nOne RK4 step by robot size (mean of criterion's {SIZE_SAMPLES} samples):\n{}",
+            robots::table("RK4 step", &measured)
+        );
+    }
+}
+
 criterion_group!(benches, bench);
-criterion_main!(benches);
+criterion_group! {
+    name = sizes;
+    config = Criterion::default()
+        .sample_size(SIZE_SAMPLES)
+        .warm_up_time(std::time::Duration::from_secs(1))
+        .measurement_time(std::time::Duration::from_secs(2));
+    targets = by_size
+}
+criterion_main!(benches, sizes);
