@@ -32,6 +32,12 @@ pub struct ScenarioFile {
     /// list `lwr_link_4`, whose Table I inertia is such (README, "Scenario files").
     #[serde(default)]
     pub accept_nonphysical_inertia: Vec<String>,
+    /// Joints of the URDF held at zero (rad, or m for a prismatic joint) and merged as fixed
+    /// joints (`model::ModelOptions::locked_joints`): parts the controllers should not see as
+    /// joints, such as the Franka Panda's two prismatic fingers. None by default: every
+    /// revolute, continuous and prismatic joint of the URDF is a joint of the robot.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub locked_joints: Vec<String>,
     /// `[[model.link]]`: mass, centre of mass and inertia of bodies set on top of the URDF's
     /// (`crate::ModelOverrides`); none by default.
     #[serde(default, skip_serializing_if = "crate::ModelOverrides::is_empty")]

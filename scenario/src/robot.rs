@@ -1,5 +1,6 @@
 //! The scenario's robot: its URDF (`robot`, relative to the scenario file) loaded with the
-//! scenario's end effector and accepted inertias, with as many joints as the messages carry.
+//! scenario's end effector, accepted inertias and locked joints, with as many joints as the
+//! messages carry.
 
 use crate::{FieldError, ScenarioError, ScenarioFile};
 use messages::MAX_JOINTS;
@@ -13,6 +14,11 @@ pub(crate) fn load_robot(file: &ScenarioFile, path: &Path) -> Result<Model, Scen
     let options = ModelOptions {
         ee_link: file.ee_link.clone(),
         accept_nonphysical_inertia: file.accept_nonphysical_inertia.clone(),
+        locked_joints: file
+            .locked_joints
+            .iter()
+            .map(|name| (name.clone(), 0.0))
+            .collect(),
         ..Default::default()
     };
     let model = match &file.mount {

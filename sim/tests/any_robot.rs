@@ -135,3 +135,33 @@ fn the_panda_loads_with_its_prismatic_fingers_as_joints() {
     assert_eq!(model.bodies[8].joint_name, "panda_finger_joint1");
     assert_eq!(model.bodies[8].kind, model::JointKind::Prismatic);
 }
+
+/// The Panda scenario with `locked_joints = [the two fingers]`: a 7-joint arm (the fingers'
+/// mass on the hand), one simulated second with the PC on, as the other arms above.
+#[test]
+fn the_panda_with_its_fingers_locked_runs_as_a_seven_joint_arm() {
+    let q = [0.0, -0.5, 0.0, -2.0, 0.0, 1.6, 0.8];
+    let text = scenario(&robots().join("panda/panda.urdf"), "panda_hand_tcp", &q).replace(
+        "ee_link = ",
+        "locked_joints = [\"panda_finger_joint1\", \"panda_finger_joint2\"]\nee_link = ",
+    );
+    let panda = setup(&text).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(panda.model().nj(), 7);
+    let outcome = sim::run(&panda, |t| {
+        assert_eq!(t.state.joints(), 7);
+        Ok::<(), std::convert::Infallible>(())
+    })
+    .expect("run");
+    assert!(outcome.trip.is_none(), "{:?}", outcome.trip);
+    assert_eq!(outcome.ticks, 1000);
+    // A name that is not a joint of the file is refused naming the file and the joint.
+    let bad = text.replace("panda_finger_joint2", "panda_finger_joint3");
+    let Err(err) = setup(&bad) else {
+        panic!("accepted")
+    };
+    let err = err.to_string();
+    assert!(
+        err.contains("panda.urdf") && err.contains("`panda_finger_joint3`"),
+        "{err}"
+    );
+}
