@@ -189,7 +189,7 @@ fn worst_error(case: &Value, perturb: bool) -> (f64, String) {
         check(
             "J_b",
             data.jb.as_slice(),
-            &DMatrix::from(j_ref.columns(0, 6)).as_slice().to_vec(),
+            DMatrix::from(j_ref.columns(0, 6)).as_slice(),
         );
         check(
             "J_m",
