@@ -86,3 +86,128 @@ fn the_nonphysical_inertia_hint_names_the_flag_once() {
     assert!(!err.contains("`accept_nonphysical_inertia`"), "{err}");
     assert_eq!(err.matches("triangle inequality").count(), 1, "{err}");
 }
+
+/// `plant dynamics` with `ARGS`, one empty state line (the model's zero state) in; the answer.
+fn answer(args: &[&str]) -> (i32, Option<serde_json::Value>, String) {
+    let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_plant"))
+        .arg("dynamics")
+        .args(args)
+        .current_dir(&repo)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn plant");
+    child
+        .stdin
+        .take()
+        .expect("stdin")
+        .write_all(b"{}\n")
+        .expect("write");
+    let out = child.wait_with_output().expect("wait");
+    let line = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .next()
+        .map(str::to_owned);
+    (
+        out.status.code().unwrap_or(-1),
+        line.map(|l| serde_json::from_str(&l).expect("json")),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// An arm mounted on a rigid-body base from the flags is the model the library composes (the
+/// scenario's `[mount]`): the same mass matrix; a locked joint is no joint.
+#[test]
+fn a_mounted_arm_and_locked_joints_load_as_a_scenario_composes_them() {
+    let (code, v, err) = answer(&[
+        "--model",
+        "robots/public/ur5/ur5_robot.urdf",
+        "--ee-link",
+        "tool0",
+        "--base-mass",
+        "150",
+        "--base-inertia",
+        "38,20,23",
+        "--mount-xyz",
+        "0,0,0.5",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v = v.expect("an answer");
+    let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let m = model::Model::from_composition(
+        &model::BaseSpec::Body {
+            mass_kg: 150.0,
+            inertia_kgm2: [38.0, 0.0, 0.0, 20.0, 0.0, 23.0],
+            com_m: [0.0; 3],
+        },
+        &repo.join("robots/public/ur5/ur5_robot.urdf"),
+        &model::MountPose {
+            xyz_m: [0.0, 0.0, 0.5],
+            rpy_rad: [0.0; 3],
+        },
+        &model::ModelOptions {
+            ee_link: Some("tool0".into()),
+            ..Default::default()
+        },
+    )
+    .expect("compose");
+    let nv = 6 + m.nj();
+    let h = v["H"].as_array().expect("H");
+    assert_eq!(h.len(), nv * nv);
+    // Total mass on the diagonal's first entry: the base and every link of the arm.
+    let total: f64 = m.bodies.iter().map(|b| b.inertia.mass).sum();
+    assert!(
+        (h[0].as_f64().expect("H00") - total).abs() < 1e-9 * total,
+        "{}",
+        h[0]
+    );
+    assert!(total > 150.0 + 10.0, "the arm's links count: {total}");
+
+    let panda = [
+        "--model",
+        "robots/public/panda/panda.urdf",
+        "--ee-link",
+        "panda_hand",
+    ];
+    let (code, v, err) = answer(&panda);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(v.expect("answer")["ddq"].as_array().expect("ddq").len(), 9);
+    let mut locked = panda.to_vec();
+    locked.extend([
+        "--lock-joint",
+        "panda_finger_joint1",
+        "--lock-joint",
+        "panda_finger_joint2",
+    ]);
+    let (code, v, err) = answer(&locked);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(v.expect("answer")["ddq"].as_array().expect("ddq").len(), 7);
+}
+
+#[test]
+fn a_mount_without_a_base_is_refused_naming_the_flags() {
+    let (code, v, err) = answer(&[
+        "--model",
+        "robots/public/ur5/ur5_robot.urdf",
+        "--mount-xyz",
+        "0,0,0.5",
+    ]);
+    assert_ne!(code, 0);
+    assert!(v.is_none());
+    assert!(
+        err.contains("--mount-xyz") && err.contains("--base-mass"),
+        "{err}"
+    );
+    let (code, _, err) = answer(&[
+        "--model",
+        "robots/public/ur5/ur5_robot.urdf",
+        "--base-mass",
+        "150",
+        "--base-inertia",
+        "38,20",
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--base-inertia"), "{err}");
+}
