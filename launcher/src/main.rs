@@ -5,8 +5,10 @@
 //! * `launcher report DIR`: redraws the figures of a recording.
 //! * `launcher sweep SCENARIO`: a stability map over `T_b` and the base damping or a delay.
 //! * `launcher campaign run|show|merge|report|slurm`: Monte Carlo campaigns.
+//! * `launcher init ROBOT.urdf --ee LINK ...`: a scenario for that robot, then `sim` on it.
 
 mod campaign_command;
+mod init_command;
 mod out_dir;
 mod provenance;
 mod report_command;
@@ -64,6 +66,8 @@ enum Command {
     /// Monte Carlo campaigns: show a run's scenario, run (sharded, resumable), merge, report,
     /// Slurm job arrays.
     Campaign(campaign_command::CampaignArgs),
+    /// Write a scenario for a robot (start pose, arm and base gains, the PC) and run it in sim.
+    Init(Box<init_command::InitArgs>),
     /// Run one node on this computer, over the Zenoh link to the plant's host (README,
     /// "Several hosts"): `launcher node base_ctrl SCENARIO --connect tcp/ADDR:PORT`.
     #[cfg(feature = "zenoh")]
@@ -110,6 +114,7 @@ fn run(command: Command) -> Result<ExitCode> {
         Command::Sweep(args) => sweep_command::sweep(&args),
         Command::Campaign(args) => campaign_command::campaign(&args),
         Command::Report { dir } => report_command::run(&dir),
+        Command::Init(args) => init_command::init(&args),
         #[cfg(feature = "zenoh")]
         Command::Node(args) => nodes::remote_node::remote_node(&args).map(|()| ExitCode::SUCCESS),
     }

@@ -1,0 +1,259 @@
+//! `launcher init ROBOT.urdf --ee LINK ...`: writes a scenario for that robot
+//! (`robot_init::generate`) and runs it as `launcher sim` does (`sim_command::sim`).
+
+use anyhow::Result;
+use robot_init::{ArmFrequencies, BaseInput, InitError, InitRequest, Regime, RobotSource};
+use runtime::usage::UsageError;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Clone, Debug, clap::Args)]
+pub struct InitArgs {
+    /// The arm's URDF; with no base flags, a URDF whose root link is the floating base.
+    pub robot: PathBuf,
+    /// The end-effector link (a link of the URDF).
+    #[arg(long, value_name = "LINK")]
+    pub ee: String,
+    /// The base as one rigid body: its mass (kg), with --base-inertia.
+    #[arg(long, value_name = "KG", allow_negative_numbers = true)]
+    pub base_mass: Option<f64>,
+    /// The base's principal inertia about its centre of mass (kg m^2), in the base frame.
+    #[arg(long, value_name = "IXX,IYY,IZZ", allow_negative_numbers = true)]
+    pub base_inertia: Option<String>,
+    /// The base's centre of mass in the base frame (m); default the origin.
+    #[arg(long, value_name = "X,Y,Z", allow_negative_numbers = true)]
+    pub base_com: Option<String>,
+    /// The base as a URDF of its own (its root link floats), in place of --base-mass.
+    #[arg(long, value_name = "FILE")]
+    pub base_urdf: Option<PathBuf>,
+    /// The link of --base-urdf the arm is mounted on (default its root link).
+    #[arg(long, value_name = "LINK")]
+    pub base_link: Option<String>,
+    /// The arm's root link in the base frame (m); default the paper's LWR mount, 0.25,0,0.
+    #[arg(long, value_name = "X,Y,Z", allow_negative_numbers = true)]
+    pub mount_xyz: Option<String>,
+    /// Roll, pitch, yaw of the arm's root link about fixed x, y, z (rad); default the paper's
+    /// LWR mount, 0,1.5707963267948966,0 (the arm pointing along the base's +x).
+    #[arg(long, value_name = "R,P,Y", allow_negative_numbers = true)]
+    pub mount_rpy: Option<String>,
+    /// A link whose inertia no rigid body has, loaded anyway (repeatable).
+    #[arg(long, value_name = "LINK")]
+    pub accept_nonphysical_inertia: Vec<String>,
+    /// The scenario file to write; default `<ROBOT's file stem>.toml` here.
+    #[arg(long, short, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Overwrite the scenario file (and, with --sim-out, the run's files there).
+    #[arg(long)]
+    pub force: bool,
+    /// Write the robot's path absolute, not relative to the scenario's folder.
+    #[arg(long)]
+    pub absolute_paths: bool,
+    /// The arm controller's period T_m (s).
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 0.001,
+        allow_negative_numbers = true
+    )]
+    pub t_m: f64,
+    /// The base controller's period T_b (s) that its gains are made for.
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 0.5,
+        allow_negative_numbers = true
+    )]
+    pub t_b: f64,
+    /// single-rate (T_b = T_m, PC off), multi-rate (PC off) or multi-rate-pc.
+    #[arg(long, default_value = "multi-rate-pc", value_parser = clap::builder::PossibleValuesParser::new(Regime::NAMES))]
+    pub regime: String,
+    /// Natural frequency of the arm's translation (rad/s): kp = wn^2 Lambda_ii.
+    #[arg(long, value_name = "RAD_S", default_value_t = robot_init::DEFAULT_WN_LINEAR, allow_negative_numbers = true)]
+    pub arm_wn_linear: f64,
+    /// Natural frequency of the arm's rotation (rad/s).
+    #[arg(long, value_name = "RAD_S", default_value_t = robot_init::DEFAULT_WN_ANGULAR, allow_negative_numbers = true)]
+    pub arm_wn_angular: f64,
+    /// The scenario's simulated time (s).
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 60.0,
+        allow_negative_numbers = true
+    )]
+    pub duration: f64,
+    /// Write the scenario only; do not run it.
+    #[arg(long)]
+    pub no_sim: bool,
+    /// The run's output folder, as `launcher sim --out`.
+    #[arg(long, value_name = "DIR")]
+    pub sim_out: Option<PathBuf>,
+    /// Skip drawing the run's figures.
+    #[arg(long)]
+    pub no_figures: bool,
+}
+
+/// `A,B,C` as three finite numbers, or an error naming the flag.
+fn triple(flag: &str, v: &str) -> Result<[f64; 3], UsageError> {
+    let parts: Vec<Result<f64, _>> = v.split(',').map(|p| p.trim().parse::<f64>()).collect();
+    match parts.as_slice() {
+        [Ok(a), Ok(b), Ok(c)] if [a, b, c].iter().all(|x| x.is_finite()) => Ok([*a, *b, *c]),
+        _ => Err(UsageError(format!(
+            "{flag} {v}: three finite numbers separated by commas are needed"
+        ))),
+    }
+}
+
+impl InitArgs {
+    fn base(&self) -> Result<BaseInput, UsageError> {
+        match (&self.base_urdf, self.base_mass, &self.base_inertia) {
+            (None, None, None) => {
+                for (flag, given) in [
+                    ("--base-com", self.base_com.is_some()),
+                    ("--base-link", self.base_link.is_some()),
+                    ("--mount-xyz", self.mount_xyz.is_some()),
+                    ("--mount-rpy", self.mount_rpy.is_some()),
+                ] {
+                    if given {
+                        return Err(UsageError(format!(
+                            "{flag}: only with a base (--base-mass and --base-inertia, or \
+                             --base-urdf); without one, ROBOT's root link is the floating base"
+                        )));
+                    }
+                }
+                Ok(BaseInput::InUrdf)
+            }
+            (None, Some(mass_kg), Some(i)) => {
+                if self.base_link.is_some() {
+                    return Err(UsageError(
+                        "--base-link: names a link of --base-urdf; a base given by its mass is one body"
+                            .into(),
+                    ));
+                }
+                Ok(BaseInput::Body {
+                    mass_kg,
+                    inertia_kgm2: triple("--base-inertia", i)?,
+                    com_m: self
+                        .base_com
+                        .as_deref()
+                        .map_or(Ok([0.0; 3]), |c| triple("--base-com", c))?,
+                })
+            }
+            (Some(path), None, None) => {
+                if self.base_com.is_some() {
+                    return Err(UsageError(
+                        "--base-com: only with --base-mass (a URDF base has its own)".into(),
+                    ));
+                }
+                Ok(BaseInput::Urdf {
+                    path: path.clone(),
+                    link: self.base_link.clone(),
+                })
+            }
+            (Some(_), _, _) => Err(UsageError(
+                "--base-urdf: give either --base-urdf or --base-mass and --base-inertia, not both"
+                    .into(),
+            )),
+            (None, _, _) => Err(UsageError(
+                "--base-mass and --base-inertia go together (or give --base-urdf)".into(),
+            )),
+        }
+    }
+
+    fn request(&self) -> Result<InitRequest, UsageError> {
+        let mount = model_mount(
+            self.mount_xyz
+                .as_deref()
+                .map_or(Ok([0.25, 0.0, 0.0]), |v| triple("--mount-xyz", v))?,
+            self.mount_rpy
+                .as_deref()
+                .map_or(Ok([0.0, std::f64::consts::FRAC_PI_2, 0.0]), |v| {
+                    triple("--mount-rpy", v)
+                })?,
+        );
+        let output = self.output.clone().unwrap_or_else(|| {
+            let stem = self.robot.file_stem().unwrap_or_default();
+            PathBuf::from(stem).with_extension("toml")
+        });
+        let command_line = std::iter::once("launcher".to_string())
+            .chain(std::env::args().skip(1))
+            .collect::<Vec<_>>()
+            .join(" ");
+        Ok(InitRequest {
+            source: RobotSource {
+                urdf: self.robot.clone(),
+                ee_link: self.ee.clone(),
+                base: self.base()?,
+                mount,
+                accept_nonphysical_inertia: self.accept_nonphysical_inertia.clone(),
+            },
+            output,
+            force: self.force,
+            absolute_paths: self.absolute_paths,
+            t_m_s: self.t_m,
+            t_b_s: self.t_b,
+            regime: Regime::parse(&self.regime).unwrap_or_default(),
+            wn: ArmFrequencies {
+                linear: self.arm_wn_linear,
+                angular: self.arm_wn_angular,
+            },
+            duration_s: self.duration,
+            command_line,
+        })
+    }
+}
+
+fn model_mount(xyz_m: [f64; 3], rpy_rad: [f64; 3]) -> robot_init::MountPose {
+    robot_init::MountPose { xyz_m, rpy_rad }
+}
+
+/// Writes the scenario, says what it chose, and runs it (unless `--no-sim`).
+pub fn init(args: &InitArgs) -> Result<ExitCode> {
+    let req = args.request()?;
+    let made = robot_init::generate(&req).map_err(|e| match e {
+        InitError::Argument { .. } | InitError::Robot { .. } => {
+            anyhow::Error::new(UsageError(e.to_string()))
+        }
+        other => anyhow::Error::new(other),
+    })?;
+    let p = &made.plan;
+    let a = &made.analysis;
+    let margin = |m: Option<usize>| match m {
+        None => "unstable without added delay".to_string(),
+        Some(d) if d == a.limit => format!(">= {} ms", d as f64 * p.t_m_s * 1e3),
+        Some(d) => format!("{} ms", d as f64 * p.t_m_s * 1e3),
+    };
+    eprintln!(
+        "launcher: init: {}: start pose q = {:?} rad, manipulability w = {:.6}",
+        made.path.display(),
+        p.start.q_rad,
+        p.start.manipulability
+    );
+    eprintln!(
+        "launcher: init: arm kp {:?}, damping ratio 1; delay margin {} (base under its PD), {} (base floating)",
+        p.arm_kp,
+        margin(a.margin_base_controlled),
+        margin(a.margin_base_floating)
+    );
+    eprintln!(
+        "launcher: init: base ({} kg, diag {:?} kg m^2) kp {:?} kd {:?}; regime {}",
+        p.base.mass_kg,
+        p.base.inertia_kgm2,
+        p.base_gains.kp,
+        p.base_gains.kd,
+        p.regime.name()
+    );
+    if args.no_sim {
+        return Ok(ExitCode::SUCCESS);
+    }
+    crate::sim_command::sim(&crate::sim_command::SimOptions {
+        scenario: &made.path,
+        out: args.sim_out.as_deref(),
+        force: args.force,
+        figures: !args.no_figures,
+        overrides: scenario::Overrides::default(),
+        view: crate::view_args::View {
+            live: None,
+            pace: None,
+        },
+    })
+}
