@@ -198,3 +198,34 @@ fn bad_input_names_the_argument_and_exits_2() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A scenario `launcher init` wrote runs in lock-step (four processes over iceoryx2) as in
+/// `sim`, byte for byte: a 6-joint arm with continuous joints on the composed base, the PC on.
+#[test]
+fn a_written_scenario_in_lockstep_is_sim() {
+    let _machine = beside_others();
+    let scenario = "scenarios/robots/kinova.toml";
+    let (sim_out, run_out, p) = (
+        temp_dir("init-kinova-sim"),
+        temp_dir("init-kinova-lock"),
+        prefix("ik"),
+    );
+    let s = launcher()
+        .args(["sim", scenario, "--no-figures", "--duration", "3", "--out"])
+        .arg(&sim_out)
+        .output()
+        .unwrap();
+    assert!(s.status.success(), "{}", stderr(&s));
+    let mut c = launcher();
+    run_args(&mut c, scenario, "lockstep", &run_out, &p);
+    let r = c.args(["--duration", "3"]).output().unwrap();
+    assert!(r.status.success(), "{}", stderr(&r));
+    let a = std::fs::read(sim_out.join("recording.csv")).unwrap();
+    let b = std::fs::read(run_out.join("recording.csv")).unwrap();
+    assert!(a.len() > 100_000, "{} bytes", a.len());
+    assert!(a == b, "{scenario}: the lock-step recording differs from sim's");
+    assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
+    assert!(live_nodes(&p).is_empty());
+    let _ = std::fs::remove_dir_all(&sim_out);
+    let _ = std::fs::remove_dir_all(&run_out);
+}
