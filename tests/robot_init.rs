@@ -223,7 +223,10 @@ fn a_written_scenario_in_lockstep_is_sim() {
     let a = std::fs::read(sim_out.join("recording.csv")).unwrap();
     let b = std::fs::read(run_out.join("recording.csv")).unwrap();
     assert!(a.len() > 100_000, "{} bytes", a.len());
-    assert!(a == b, "{scenario}: the lock-step recording differs from sim's");
+    assert!(
+        a == b,
+        "{scenario}: the lock-step recording differs from sim's"
+    );
     assert!(leftovers(&p).is_empty(), "{:?}", leftovers(&p));
     assert!(live_nodes(&p).is_empty());
     let _ = std::fs::remove_dir_all(&sim_out);
