@@ -11,7 +11,7 @@ pub enum InitError {
     #[error("{arg}: {error}")]
     Robot {
         arg: String,
-        error: model::ModelError,
+        error: Box<model::ModelError>,
     },
     /// No start pose with a regular operational-space inertia was found.
     #[error("no start pose found: {0}")]
@@ -20,7 +20,7 @@ pub enum InitError {
     #[error("the scenario written to {path} does not load: {error}")]
     Scenario {
         path: PathBuf,
-        error: scenario::ScenarioError,
+        error: Box<scenario::ScenarioError>,
     },
     #[error("{path}: cannot write the scenario: {message}")]
     Write { path: PathBuf, message: String },

@@ -150,7 +150,7 @@ pub fn generate(req: &InitRequest) -> Result<Generated, InitError> {
     // The file as `launcher sim` reads it (with the checks that need the file).
     Setup::load(&req.output).map_err(|error| InitError::Scenario {
         path: req.output.clone(),
-        error,
+        error: Box::new(error),
     })?;
     Ok(Generated {
         path: req.output.clone(),
@@ -163,7 +163,7 @@ pub fn generate(req: &InitRequest) -> Result<Generated, InitError> {
 fn load(text: &str, path: &Path) -> Result<Setup, InitError> {
     let err = |error| InitError::Scenario {
         path: path.to_path_buf(),
-        error,
+        error: Box::new(error),
     };
     let file = ScenarioFile::parse(text, path).map_err(err)?;
     Setup::new(file, path).map_err(err)

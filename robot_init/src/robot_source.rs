@@ -68,7 +68,10 @@ impl RobotSource {
                 model::ModelError::UnknownEndEffector { .. } => format!("--ee {}", self.ee_link),
                 _ => "ROBOT".to_string(),
             };
-            InitError::Robot { arg, error }
+            InitError::Robot {
+                arg,
+                error: Box::new(error),
+            }
         })?;
         if !(1..=messages_capacity()).contains(&model.nj()) {
             return Err(InitError::argument(

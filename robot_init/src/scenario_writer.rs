@@ -229,7 +229,7 @@ pub fn scenario_text(p: &ScenarioPlan) -> String {
     comment(
         &mut s,
         &format!(
-            "m = {} kg, I = diag({}, {}, {}) kg m^2 (the base with the links fixed to it), T_b = {} s.",
+            "m = {:.4} kg, I = diag({:.4}, {:.4}, {:.4}) kg m^2 (the base with the links fixed to it), T_b = {} s.",
             p.base.mass_kg,
             p.base.inertia_kgm2[0],
             p.base.inertia_kgm2[1],

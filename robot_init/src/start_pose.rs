@@ -24,7 +24,7 @@ pub const MARGIN: f64 = 0.1;
 /// Random samples before the refinement.
 pub const SAMPLES: usize = 2000;
 /// The seed of the samples.
-pub const SEED: u64 = 0x5eed_25;
+pub const SEED: u64 = 0x005e_ed25;
 /// The refinement stops when its step is below this (rad).
 pub const MIN_STEP_RAD: f64 = 1e-4;
 
