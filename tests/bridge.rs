@@ -10,7 +10,7 @@ use std::path::Path;
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 use support::bridge_kit::{final_errors, free_ports, launcher_in, node_pids, scenario, sim};
-use support::{leftovers, prefix, temp_dir};
+use support::{leftovers, prefix, remove_run, temp_dir};
 
 /// One run of this file at a time: each is a set of real-time processes, and on two cores a
 /// second set starting beside it (or the 60 s test's simulation) stalls its loops by several

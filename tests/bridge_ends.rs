@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 use support::bridge_kit::{
     free_ports, launcher_in, node_pids, scenario, scenario_at, start_emulator, stop_emulator,
 };
-use support::{leftovers, prefix, repo, temp_dir};
+use support::{leftovers, prefix, remove_run, repo, temp_dir};
 
 /// One run of this file at a time (see `bridge.rs`).
 fn machine() -> std::sync::MutexGuard<'static, ()> {
