@@ -75,7 +75,7 @@ fn init_on_ur5_writes_a_scenario_that_converges_with_the_pc() {
 fn the_committed_fixture_scenarios_are_what_init_writes() {
     let dir = temp_dir("init-committed");
     std::fs::create_dir_all(&dir).unwrap();
-    for name in ["ur5", "kinova", "xarm7"] {
+    for name in ["ur5", "kinova", "xarm7", "panda"] {
         let committed = repo().join(format!("scenarios/robots/{name}.toml"));
         let text = std::fs::read_to_string(&committed).unwrap();
         let command = text

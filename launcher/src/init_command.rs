@@ -39,6 +39,10 @@ pub struct InitArgs {
     /// A link whose inertia no rigid body has, loaded anyway (repeatable).
     #[arg(long, value_name = "LINK")]
     pub accept_nonphysical_inertia: Vec<String>,
+    /// A joint held at zero and merged as a fixed joint, written as `locked_joints`
+    /// (repeatable; a gripper's fingers, e.g. the Panda's `panda_finger_joint1` and `2`).
+    #[arg(long = "lock-joint", value_name = "JOINT")]
+    pub lock_joint: Vec<String>,
     /// The scenario file to write; default `<ROBOT's file stem>.toml` here.
     #[arg(long, short, value_name = "FILE")]
     pub output: Option<PathBuf>,
@@ -185,6 +189,7 @@ impl InitArgs {
                 base: self.base()?,
                 mount,
                 accept_nonphysical_inertia: self.accept_nonphysical_inertia.clone(),
+                locked_joints: self.lock_joint.clone(),
             },
             output,
             force: self.force,

@@ -112,6 +112,7 @@ pub fn generate(req: &InitRequest) -> Result<Generated, InitError> {
         ee_link: req.source.ee_link.clone(),
         mount,
         accept_nonphysical_inertia: req.source.accept_nonphysical_inertia.clone(),
+        locked_joints: req.source.locked_joints.clone(),
         t_m_s: req.t_m_s,
         t_b_s: req.t_b_s,
         regime: req.regime,

@@ -19,6 +19,8 @@ pub struct RobotSource {
     pub mount: MountPose,
     /// Links whose inertia is loaded although no rigid body has it (`accept_nonphysical_inertia`).
     pub accept_nonphysical_inertia: Vec<String>,
+    /// Joints held at zero and merged as fixed ones (`locked_joints`, `--lock-joint`).
+    pub locked_joints: Vec<String>,
 }
 
 /// The base as the dynamics see it: body 0 of the model, the base with every link fixed to it
@@ -41,6 +43,11 @@ impl RobotSource {
         let options = ModelOptions {
             ee_link: Some(self.ee_link.clone()),
             accept_nonphysical_inertia: self.accept_nonphysical_inertia.clone(),
+            locked_joints: self
+                .locked_joints
+                .iter()
+                .map(|j| (j.clone(), 0.0))
+                .collect(),
             ..Default::default()
         };
         let spec = match &self.base {

@@ -46,6 +46,7 @@ pub struct ScenarioPlan {
     /// `None`: the URDF's root link is the floating base.
     pub mount: Option<(MountTable, model::MountPose)>,
     pub accept_nonphysical_inertia: Vec<String>,
+    pub locked_joints: Vec<String>,
     pub t_m_s: f64,
     /// The slow period the base gains are made for.
     pub t_b_s: f64,
@@ -264,6 +265,14 @@ pub fn scenario_text(p: &ScenarioPlan) -> String {
             .map(|n| toml_string(n))
             .collect();
         let _ = writeln!(s, "accept_nonphysical_inertia = [{}]", names.join(", "));
+    }
+    if !p.locked_joints.is_empty() {
+        let names: Vec<String> = p.locked_joints.iter().map(|n| toml_string(n)).collect();
+        let _ = writeln!(
+            s,
+            "# Held at zero and merged as fixed joints: not joints of the robot."
+        );
+        let _ = writeln!(s, "locked_joints = [{}]", names.join(", "));
     }
     if let Some((table, pose)) = &p.mount {
         let _ = writeln!(s, "\n[mount]");

@@ -43,6 +43,7 @@ fn the_paper_robot_gets_the_paper_base_gains() {
             base: BaseInput::InUrdf,
             mount: MountPose::default(),
             accept_nonphysical_inertia: vec!["lwr_link_4".into()],
+            locked_joints: vec![],
         },
         dir.join("lwr.toml"),
     ))
@@ -91,6 +92,7 @@ fn a_start_pose_is_inside_the_limits_and_the_same_every_time() {
                 rpy_rad: [0.0, std::f64::consts::FRAC_PI_2, 0.0],
             },
             accept_nonphysical_inertia: vec![],
+            locked_joints: vec![],
         };
         let model = source.load().unwrap();
         let a = start_pose(&model);
@@ -128,6 +130,7 @@ fn an_existing_file_is_kept_without_force() {
             base: BaseInput::InUrdf,
             mount: MountPose::default(),
             accept_nonphysical_inertia: vec![],
+            locked_joints: vec![],
         },
         out.clone(),
     ))
