@@ -99,12 +99,8 @@ fn answer(args: &[&str]) -> (i32, Option<serde_json::Value>, String) {
         .stderr(Stdio::piped())
         .spawn()
         .expect("spawn plant");
-    child
-        .stdin
-        .take()
-        .expect("stdin")
-        .write_all(b"{}\n")
-        .expect("write");
+    // A refused command line exits before it reads: the pipe may be closed already.
+    let _ = child.stdin.take().expect("stdin").write_all(b"{}\n");
     let out = child.wait_with_output().expect("wait");
     let line = String::from_utf8_lossy(&out.stdout)
         .lines()
