@@ -21,6 +21,7 @@
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+pub mod decimated_channels;
 mod error_envelope;
 mod in_process;
 mod mantissa_rounding;

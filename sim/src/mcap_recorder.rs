@@ -12,6 +12,7 @@
 //! reader must not take them for the exact values, which `recording.csv` holds.
 
 use crate::Tick;
+use crate::decimated_channels::{decimated_channels, is_decimated};
 use crate::mantissa_rounding::max_relative_error;
 use crate::recording_channels::{CHANNELS, ChannelContext, foxglove_schema, sim_nanos};
 use crate::watched_writer::{FirstError, WatchedWriter};
@@ -54,6 +55,11 @@ pub struct McapRecorder<W: Write + Seek + Send + 'static> {
     /// The file's first write error.
     failed: FirstError,
     channels: Vec<Arc<RawChannel>>,
+    /// Per channel of [`CHANNELS`], its decimated twin for the live view, if it has one
+    /// (`crate::decimated_channels`; not in the file).
+    decimated: Vec<Option<Arc<RawChannel>>>,
+    /// Recorded periods per decimated message.
+    decimated_step: u64,
     channel_context: ChannelContext,
     every: u64,
     /// Periods recorded so far (a channel's own `every` counts these).
@@ -80,8 +86,11 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
         let failed = FirstError::default();
         let file = match out {
             Some(w) => {
+                // The live view's decimated channels stay out of the file: it is what it was
+                // without them, byte for byte.
                 let file = context
                     .mcap_writer_with_options(options)
+                    .channel_filter_fn(|c| !is_decimated(c.topic()))
                     .create(WatchedWriter::new(w, failed.clone()))?;
                 file.write_metadata(
                     PRECISION_METADATA,
@@ -101,11 +110,28 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
                     .build_raw()
             })
             .collect::<Result<Vec<_>, _>>()?;
+        // Created after the full-rate channels, so that theirs keep their ids.
+        let mut decimated = vec![None; CHANNELS.len()];
+        if channel_context.decimated_step().is_some() {
+            for (topic, c) in decimated_channels() {
+                let raw = ChannelBuilder::new(topic)
+                    .context(&context)
+                    .message_encoding("protobuf")
+                    .schema(foxglove_schema(c))
+                    .build_raw()?;
+                if let Some(i) = CHANNELS.iter().position(|x| x.topic == c.topic) {
+                    decimated[i] = Some(raw);
+                }
+            }
+        }
+        let decimated_step = channel_context.decimated_step().unwrap_or(1);
         Ok(Self {
             context,
             file,
             failed,
             channels,
+            decimated,
+            decimated_step,
             channel_context,
             every: u64::from(every.max(1)),
             recorded: 0,
@@ -130,7 +156,8 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
         let log_time = Some(sim_nanos(t.state.t_s));
         let n = self.recorded;
         self.recorded += 1;
-        for (c, raw) in CHANNELS.iter().zip(&self.channels) {
+        let decimate = n.is_multiple_of(self.decimated_step);
+        for ((c, raw), twin) in CHANNELS.iter().zip(&self.channels).zip(&self.decimated) {
             if !n.is_multiple_of(c.every) {
                 continue;
             }
@@ -140,6 +167,9 @@ impl<W: Write + Seek + Send + 'static> McapRecorder<W> {
             }
             (c.write)(t, &self.channel_context, &mut self.buf);
             raw.log_with_meta(&self.buf, PartialMetadata { log_time });
+            if let (true, Some(twin)) = (decimate, twin) {
+                twin.log_with_meta(&self.buf, PartialMetadata { log_time });
+            }
         }
     }
 

@@ -69,6 +69,9 @@ pub struct ChannelContext {
     /// `[end effector, base]`.
     references: [Reference; 2],
     mantissa_bits: u32,
+    /// The live view's decimated channels, one message every this many recorded periods
+    /// (`crate::decimated_channels`); `None`: none (no live view).
+    decimated_step: Option<u64>,
 }
 
 impl ChannelContext {
@@ -85,7 +88,19 @@ impl ChannelContext {
             fixed,
             references: [ee, base],
             mantissa_bits,
+            decimated_step: None,
         }
+    }
+
+    /// With the live view's decimated channels, every `step`-th recorded period.
+    pub fn with_decimated(mut self, step: u64) -> Self {
+        self.decimated_step = Some(step.max(1));
+        self
+    }
+
+    /// The decimated channels' step (recorded periods), if they are logged.
+    pub fn decimated_step(&self) -> Option<u64> {
+        self.decimated_step
     }
 
     /// Mantissa bits every double of the channels keeps (52: all).

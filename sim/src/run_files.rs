@@ -58,6 +58,15 @@ impl RunFiles {
                 setup.base_reference().clone(),
                 setup.record().mcap_mantissa_bits,
             );
+            // A live view gets the plot panels' channels decimated too.
+            let channels = if stream {
+                channels.with_decimated(crate::decimated_channels::decimation_step(
+                    setup.t_m_s(),
+                    setup.record().every,
+                ))
+            } else {
+                channels
+            };
             Some(McapThread::start(file, setup.record().every, channels).map_err(mcap_io(&path))?)
         } else {
             None

@@ -56,3 +56,39 @@ fn every_path_of_the_layout_is_a_field_of_the_recording() {
     let urdf = &layout["configById"]["3D!robot"]["layers"]["urdf"]["url"];
     assert_eq!(urdf, "package://satbot/robot.urdf");
 }
+
+/// `foxglove/satbot_live_layout.json` is the file's layout with every plot path on the live
+/// view's decimated twin of its channel (`/decimated/errors.base_pos[0]` for
+/// `/errors.base_pos[0]`), and nothing else changed, so the two cannot drift apart.
+#[test]
+fn the_live_layout_is_the_file_layout_on_the_decimated_channels() {
+    let read = |name: &str| -> serde_json::Value {
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../foxglove")
+            .join(name);
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap()
+    };
+    let (file, mut live) = (read("satbot_layout.json"), read("satbot_live_layout.json"));
+    let mut paths = 0;
+    for (id, panel) in live["configById"].as_object_mut().unwrap() {
+        let Some(ps) = panel.get_mut("paths").and_then(|p| p.as_array_mut()) else {
+            continue;
+        };
+        for p in ps {
+            let value = p["value"].as_str().unwrap();
+            let (topic, _) = value.split_once('.').unwrap();
+            assert!(
+                sim::decimated_channels::is_decimated(topic),
+                "{id}: {value} is not on a decimated channel"
+            );
+            let full = value
+                .strip_prefix(sim::decimated_channels::DECIMATED_PREFIX)
+                .unwrap()
+                .to_string();
+            p["value"] = full.into();
+            paths += 1;
+        }
+    }
+    assert!(paths > 0);
+    assert_eq!(live, file, "the live layout differs beyond its plot paths");
+}
