@@ -31,11 +31,16 @@ const STALL: Duration = Duration::from_secs(5);
 const SUBPROTOCOL: &str = "foxglove.sdk.v1";
 
 fn sim_args(out: &std::path::Path) -> Vec<String> {
+    sim_args_for(out, DURATION_S)
+}
+
+/// `launcher sim` of the paper scenario for `duration_s`, paced to real time.
+fn sim_args_for(out: &std::path::Path, duration_s: f64) -> Vec<String> {
     [
         "sim",
         "scenarios/paper_passivity.toml",
         "--duration",
-        &DURATION_S.to_string(),
+        &duration_s.to_string(),
         "--pace",
         "1.0",
         "--no-figures",
@@ -196,7 +201,19 @@ fn period_of(t_ns: u64) -> u64 {
 
 /// `cmd` started with `--live` on a free port; the address it serves, read from its stderr
 /// (`launcher: live at ws://ADDR`), the rest of which is read to the end by a thread.
-fn spawn_live(mut cmd: std::process::Command) -> (std::process::Child, SocketAddr) {
+fn spawn_live(cmd: std::process::Command) -> (std::process::Child, SocketAddr) {
+    let (child, addr, _rest) = spawn_live_logged(cmd);
+    (child, addr)
+}
+
+/// [`spawn_live`], and the rest of its stderr, once it has ended.
+fn spawn_live_logged(
+    mut cmd: std::process::Command,
+) -> (
+    std::process::Child,
+    SocketAddr,
+    std::thread::JoinHandle<String>,
+) {
     let mut child = cmd
         .args(["--live", "127.0.0.1:0"])
         .stdout(Stdio::null())
@@ -211,8 +228,12 @@ fn spawn_live(mut cmd: std::process::Command) -> (std::process::Child, SocketAdd
             break rest.split_whitespace().next().unwrap().parse().unwrap();
         }
     };
-    std::thread::spawn(move || std::io::copy(&mut stderr, &mut std::io::sink()));
-    (child, addr)
+    let rest = std::thread::spawn(move || {
+        let mut s = String::new();
+        let _ = std::io::Read::read_to_string(&mut stderr, &mut s);
+        s
+    });
+    (child, addr, rest)
 }
 
 #[test]
@@ -231,7 +252,13 @@ fn a_live_viewer_gets_every_channel_and_a_stalled_one_does_not_slow_the_run() {
     let channels = subscribe_all(&mut ws);
     let mut topics: Vec<&str> = channels.values().map(|c| c.topic.as_str()).collect();
     topics.sort();
+    // The file's channels, and the live view's decimated ones.
+    let decimated: Vec<String> = sim::decimated_channels::decimated_channels()
+        .into_iter()
+        .map(|(t, _)| t)
+        .collect();
     let mut want = sim::mcap_topics();
+    want.extend(decimated.iter().map(String::as_str));
     want.sort();
     assert_eq!(topics, want);
     // One decoded message of every channel.
@@ -616,6 +643,175 @@ fn a_bridge_run_is_served_live_by_the_bridge_node() {
             .iter()
             .all(|t| t["policy"] == "other")
     );
+    assert!(leftovers(&p).is_empty() && live_nodes(&p).is_empty());
+    remove_run(&out);
+}
+
+/// A viewer that connects `after` the server is up, subscribes to every channel and reads to
+/// the end: per topic, the messages it got and the period of the first.
+fn late_viewer(addr: SocketAddr, after: Duration) -> BTreeMap<String, (u64, u64)> {
+    std::thread::sleep(after);
+    let mut ws = connect(addr);
+    let channels = subscribe_all(&mut ws);
+    let mut got: BTreeMap<String, (u64, u64)> = BTreeMap::new();
+    while let Ok(m) = ws.read() {
+        if let Message::Binary(b) = m
+            && let Some((sub, t, payload)) = message_data(&b)
+        {
+            let ch = &channels[&sub];
+            decode(ch, payload);
+            got.entry(ch.topic.clone()).or_insert((0, period_of(t))).0 += 1;
+        }
+    }
+    got
+}
+
+const WAIT_RUN_S: f64 = 2.0;
+
+/// `--live-wait`: a viewer that connects 1 s after the server is up and subscribes gets the
+/// run from its first period (log time 0) on; the run waited for it, as `live.wait` says, and
+/// the log says so. Its decimated channels are advertised and hold one message every 20 ms of
+/// the run (duration x 50 Hz), the full-rate ones every period.
+#[test]
+fn with_live_wait_a_late_viewer_gets_the_run_from_its_first_period() {
+    let _machine = beside_others();
+    let out = temp_dir("live-wait");
+    let mut cmd = launcher();
+    cmd.args(sim_args_for(&out, WAIT_RUN_S))
+        .args(["--live-wait", "30"]);
+    let (mut child, addr, log) = spawn_live_logged(cmd);
+    let got = late_viewer(addr, Duration::from_secs(1));
+    let status = child.wait().unwrap();
+    let log = log.join().unwrap();
+    assert!(status.success(), "{status}: {log}");
+    let s = summary(&out);
+    let l = &s["live"];
+    eprintln!("viewer got {got:?}; live {l}");
+    assert!(
+        log.contains("waiting up to 30 s for a viewer at ws://"),
+        "{log}"
+    );
+    assert!(log.contains("starting the run"), "{log}");
+    let w = &l["wait"];
+    assert_eq!(w["viewer_at_first_period"], true, "{w}");
+    assert_eq!(w["limit_s"], 30.0);
+    let waited = w["waited_s"].as_f64().unwrap();
+    assert!((1.0..30.0).contains(&waited), "waited {waited} s");
+    assert_eq!(l["dropped"], 0, "{l}");
+    let ticks = s["ticks"].as_u64().unwrap();
+    assert_eq!(ticks, (WAIT_RUN_S * 1000.0) as u64);
+    for topic in ["/plant/state", "/errors", "/passivity/command"] {
+        assert_eq!(
+            got[topic],
+            (ticks, 0),
+            "{topic}: every period from the first"
+        );
+        let d = format!("/decimated{topic}");
+        let want = (WAIT_RUN_S * sim::decimated_channels::DECIMATED_HZ) as u64;
+        assert_eq!(got[&d], (want, 0), "{d}: duration x 50 Hz from the first");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// `--live-wait` with no viewer: the run starts once the wait is over, with a warning, and
+/// `live.wait` says no viewer was there; without `--live-wait`, `live.wait` is null.
+#[test]
+fn with_live_wait_and_no_viewer_the_run_starts_unwatched_after_the_wait() {
+    let out = temp_dir("live-wait-none");
+    let r = launcher()
+        .args(sim_args_for(&out, 0.2))
+        .args(["--live", "127.0.0.1:0", "--live-wait", "0.5"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(r.status.success(), "{err}");
+    assert!(
+        err.contains("no viewer subscribed within 0.5 s; the run starts unwatched"),
+        "{err}"
+    );
+    let w = &summary(&out)["live"]["wait"];
+    assert_eq!(w["viewer_at_first_period"], false, "{w}");
+    assert!(w["waited_s"].as_f64().unwrap() >= 0.5, "{w}");
+    let r = launcher()
+        .args(sim_args_for(&out, 0.2))
+        .args(["--live", "127.0.0.1:0", "--force"])
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let l = &summary(&out)["live"];
+    assert!(l.is_object() && l["wait"].is_null(), "no wait asked: {l}");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// `--live-wait` without `--live`, or not a positive number of seconds: a usage error naming
+/// the flag, exit status 2, before anything starts (sim and run).
+#[test]
+fn a_bad_live_wait_is_refused_naming_the_flag() {
+    let cases: [(&[&str], &str); 5] = [
+        (&["--live-wait", "5"], "only with --live"),
+        (&["--live", "127.0.0.1:0", "--live-wait", "0"], "positive"),
+        (&["--live", "127.0.0.1:0", "--live-wait", "-1"], "positive"),
+        (&["--live", "127.0.0.1:0", "--live-wait", "nan"], "positive"),
+        (&["--live", "127.0.0.1:0", "--live-wait", "inf"], "positive"),
+    ];
+    for (flags, says) in cases {
+        let out = temp_dir("live-wait-bad");
+        let r = launcher()
+            .args(sim_args_for(&out, 0.2))
+            .args(flags)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "sim {flags:?}: {err}");
+        assert!(err.contains("--live-wait") && err.contains(says), "{err}");
+        assert!(!out.exists(), "sim {flags:?}: an output folder was made");
+        let p = prefix("lvw");
+        let mut c = launcher();
+        run_args(
+            &mut c,
+            "scenarios/paper_passivity.toml",
+            "lockstep",
+            &out,
+            &p,
+        );
+        let r = c.args(flags).output().unwrap();
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "run {flags:?}: {err}");
+        assert!(err.contains("--live-wait") && err.contains(says), "{err}");
+        assert!(!out.exists(), "run {flags:?}: an output folder was made");
+        assert!(leftovers(&p).is_empty() && live_nodes(&p).is_empty());
+    }
+}
+
+/// `launcher run --live --live-wait` (lock-step): the plant node waits for the viewer before
+/// its first period, the controllers meanwhile waiting for their wake-ups, and the viewer
+/// that came 1 s late gets every period from the first.
+#[test]
+fn a_run_waits_in_the_plant_node_for_its_first_viewer() {
+    let _machine = beside_others();
+    let out = temp_dir("run-live-wait");
+    let p = prefix("lvrw");
+    let mut c = launcher();
+    run_args(
+        &mut c,
+        "scenarios/paper_passivity.toml",
+        "lockstep",
+        &out,
+        &p,
+    );
+    c.args(["--duration", "1", "--pace", "1", "--live-wait", "30"]);
+    let (mut child, addr, log) = spawn_live_logged(c);
+    let got = late_viewer(addr, Duration::from_secs(1));
+    let status = child.wait().unwrap();
+    let log = log.join().unwrap();
+    assert!(status.success(), "{status}: {log}");
+    assert!(log.contains("waiting up to 30 s for a viewer"), "{log}");
+    let s = summary(&out);
+    let w = &s["live"]["wait"];
+    assert_eq!(w["viewer_at_first_period"], true, "{w}");
+    assert!(w["waited_s"].as_f64().unwrap() >= 1.0, "{w}");
+    assert_eq!(got["/plant/state"], (s["ticks"].as_u64().unwrap(), 0));
+    assert_eq!(got["/decimated/plant/state"], (50, 0));
     assert!(leftovers(&p).is_empty() && live_nodes(&p).is_empty());
     remove_run(&out);
 }

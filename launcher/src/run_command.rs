@@ -60,6 +60,8 @@ pub struct RunOptions<'a> {
     pub pace: Option<f64>,
     /// `--live`: the plant serves the run to Foxglove on this address.
     pub live: Option<std::net::SocketAddr>,
+    /// `--live-wait` (s): the plant (or bridge) waits for a viewer before its first period.
+    pub live_wait: Option<f64>,
     /// The base controller on another host (`--host`), if placed there.
     pub remote_base: Option<remote_hosts::RemoteBase<'a>>,
 }

@@ -44,6 +44,9 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
             )
         })?;
     let mut live = start_live(&o.view, &files, &setup)?;
+    if let (Some(l), Some(limit)) = (&mut live, o.view.live_wait) {
+        l.wait_for_viewer(limit);
+    }
     let mut pacer = o.view.pace.map(runtime::pace::Pacer::new);
     let span = tracing::info_span!("sim", node = "launcher", scenario = %setup.name());
     let _guard = span.enter();
@@ -136,6 +139,7 @@ fn invocation(o: &SimOptions) -> Value {
             "force": o.force,
             "live": o.view.live.map(|a| a.to_string()),
             "pace": o.view.pace,
+            "live_wait_s": o.view.live_wait,
         }),
     )
 }

@@ -48,6 +48,7 @@ fn shell_of(a: &RemoteNodeArgs) -> Result<NodeShell> {
         // Pacing is the plant's, on the first host.
         pace: None,
         live: None,
+        live_wait: None,
     };
     let overrides = scenario::Overrides {
         impair: a.impair.clone(),

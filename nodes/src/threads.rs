@@ -38,6 +38,7 @@ pub fn shell(
             duration: None,
             pace: None,
             live: None,
+            live_wait: None,
         },
         setup: scenario::Setup::load_with_overrides(&scenario, &overrides)?,
         stop: stop.clone(),

@@ -59,6 +59,10 @@ pub struct NodeArgs {
     /// The plant: serve the run live to Foxglove on this address (`launcher run --live`).
     #[arg(long, value_name = "ADDR:PORT")]
     pub live: Option<std::net::SocketAddr>,
+    /// With `--live`: wait up to this many seconds for a viewer to subscribe before the first
+    /// period (`launcher run --live-wait`).
+    #[arg(long, value_name = "SECONDS", requires = "live")]
+    pub live_wait: Option<f64>,
 }
 
 /// A node's start: arguments, logging, the scenario, and the stop flag that SIGINT and SIGTERM

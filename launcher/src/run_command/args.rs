@@ -63,6 +63,8 @@ pub struct RunArgs {
     #[arg(long, value_name = "ADDR:PORT", num_args = 0..=1,
           default_missing_value = runtime::live::view::DEFAULT_ADDR)]
     pub live: Option<String>,
+    #[command(flatten)]
+    pub live_wait: crate::view_args::LiveWaitArg,
     /// A node on another computer, over the Zenoh link, and the endpoint this host listens on
     /// for it: `base_ctrl=tcp/ADDR:PORT` (README, "Several hosts"; needs `--features zenoh`).
     #[arg(long, value_name = "NODE=ENDPOINT")]
@@ -112,6 +114,7 @@ impl RunArgs {
                 )));
             }
         }
+        self.live_wait.check(self.live.is_some())?;
         self.live_addr()?;
         let remote = super::remote_hosts::parse(&self.host)?;
         if remote.is_some() && self.plant == PlantSide::Bridge {
@@ -220,6 +223,7 @@ impl RunArgs {
             robot: self.robot,
             pace: self.pace,
             live: self.live_addr().ok().flatten(),
+            live_wait: self.live_wait.check(self.live.is_some()).ok().flatten(),
             remote_base: super::remote_hosts::parse(&self.host)
                 .ok()
                 .flatten()

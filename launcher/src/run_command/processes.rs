@@ -151,6 +151,9 @@ fn node_command(bin: &str, o: &RunOptions, out: &Path) -> Result<Command> {
     });
     if let (Some(live), "plant_node" | "bridge_node") = (o.live, bin) {
         cmd.arg("--live").arg(live.to_string());
+        if let Some(w) = o.live_wait {
+            cmd.arg("--live-wait").arg(w.to_string());
+        }
     }
     if let (Some(robot), "bridge_node") = (o.robot, bin) {
         cmd.arg("--robot").arg(robot.to_string());

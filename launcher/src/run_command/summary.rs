@@ -184,5 +184,6 @@ fn invocation_flags(o: &RunOptions) -> Value {
         "force": o.force,
         "pace": o.pace,
         "live": o.live.map(|a| a.to_string()),
+        "live_wait_s": o.live_wait,
     })
 }

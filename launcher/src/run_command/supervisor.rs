@@ -93,9 +93,11 @@ fn start_nodes(
         w.nodes.push(running);
         processes::forward(name, stdout, w.tx.clone(), (w.bar.clone(), setup.t_m_s()));
         w.logs.push(processes::forward_stderr(stderr));
-        // The gateway is ready once the remote node connected.
-        let within = match (bin, remote) {
-            ("gateway_node", Some(r)) => READY_WITHIN + Duration::from_secs_f64(r.peer_wait_s),
+        // The gateway is ready once the remote node connected; the node that writes the
+        // recording, with `--live-wait`, once a viewer came or the wait ran out.
+        let within = match (bin, remote, o.live_wait) {
+            ("gateway_node", Some(r), _) => READY_WITHIN + Duration::from_secs_f64(r.peer_wait_s),
+            ("plant_node" | "bridge_node", _, Some(w)) => READY_WITHIN + Duration::from_secs_f64(w),
             _ => READY_WITHIN,
         };
         if let Some(early) = await_ready(name, w, within)? {

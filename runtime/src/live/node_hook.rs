@@ -33,8 +33,13 @@ pub fn create_files(shell: &NodeShell) -> Result<(RunFiles, Option<LiveView>)> {
         return Ok((files, None));
     };
     let urdf = crate::live::view::urdf_of(&shell.setup);
-    let live = LiveView::start(&context, addr, urdf, beside)?;
+    let mut live = LiveView::start(&context, addr, urdf, beside)?;
     println!("live {}", live.addr());
+    // `--live-wait`: before the loop's first period (and before this node reports ready,
+    // so the launcher's readiness limit for it includes the wait).
+    if let Some(limit) = shell.args.live_wait {
+        live.wait_for_viewer(limit);
+    }
     Ok((files, Some(live)))
 }
 

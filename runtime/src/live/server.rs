@@ -86,6 +86,33 @@ impl Sink for LastLogged {
     }
 }
 
+/// Counts the viewers' subscriptions as the SDK's server takes them (`on_subscribe` comes
+/// after the subscription is in place: a message logged from then on goes to that viewer), so
+/// that `--live-wait` can start the run once a viewer is there to see its first period.
+#[derive(Default)]
+struct Subscriptions {
+    count: Mutex<u64>,
+    changed: std::sync::Condvar,
+}
+
+impl foxglove::websocket::ServerListener for Subscriptions {
+    fn on_subscribe(
+        &self,
+        _client: foxglove::websocket::Client,
+        _channel: foxglove::websocket::ChannelView,
+    ) {
+        *lock(&self.count) += 1;
+        self.changed.notify_all();
+    }
+}
+
+/// What `--live-wait` did, for `summary.json`'s `live.wait`.
+struct Waited {
+    limit_s: f64,
+    waited_s: f64,
+    viewer: bool,
+}
+
 /// How long the end waits for the viewers' connections to have had the stream's last messages.
 const FLUSH_LIMIT: Duration = Duration::from_secs(2);
 
@@ -99,6 +126,9 @@ pub struct LiveView {
     addr: SocketAddr,
     threads: Option<Value>,
     writer_waits: Option<u64>,
+    subscriptions: Arc<Subscriptions>,
+    /// `--live-wait`: what the wait for the first viewer did (None: no wait asked).
+    waited: Option<Waited>,
 }
 
 impl LiveView {
@@ -123,8 +153,10 @@ impl LiveView {
             .enable_all()
             .build()
             .context("--live: starting the server's thread")?;
+        let subscriptions = Arc::new(Subscriptions::default());
         let server = WebSocketServer::new()
             .name("satbot")
+            .listener(subscriptions.clone())
             .capabilities([Capability::Time])
             .context(context)
             .bind(Ipv4Addr::LOCALHOST.to_string(), 0)
@@ -154,7 +186,50 @@ impl LiveView {
             addr,
             threads: None,
             writer_waits: None,
+            subscriptions,
+            waited: None,
         })
+    }
+
+    /// `--live-wait`: blocks until a viewer has subscribed to a channel, or `limit_s` has
+    /// passed (then warns that the run goes unwatched); says both in the log. Call before
+    /// the run's first period: the channels are advertised already, and a subscription the
+    /// server has taken gets every message logged after it.
+    pub fn wait_for_viewer(&mut self, limit_s: f64) {
+        let limit = Duration::from_secs_f64(limit_s);
+        tracing::info!(
+            "waiting up to {limit_s} s for a viewer at ws://{} (Foxglove: Open connection)",
+            self.addr
+        );
+        let t0 = std::time::Instant::now();
+        let mut n = lock(&self.subscriptions.count);
+        while *n == 0 {
+            let Some(left) = limit.checked_sub(t0.elapsed()) else {
+                break;
+            };
+            if left.is_zero() || crate::signals::stopped() {
+                break;
+            }
+            // Woken by a subscription; at most every 0.1 s to see a stop signal.
+            n = self
+                .subscriptions
+                .changed
+                .wait_timeout(n, left.min(Duration::from_millis(100)))
+                .map_or_else(|e| e.into_inner().0, |r| r.0);
+        }
+        let viewer = *n > 0;
+        drop(n);
+        let waited_s = t0.elapsed().as_secs_f64();
+        if viewer {
+            tracing::info!("a viewer subscribed after {waited_s:.2} s; starting the run");
+        } else {
+            tracing::warn!("no viewer subscribed within {limit_s} s; the run starts unwatched");
+        }
+        self.waited = Some(Waited {
+            limit_s,
+            waited_s,
+            viewer,
+        });
     }
 
     /// The address it listens on (with the port it got).
@@ -215,6 +290,13 @@ impl LiveView {
             // Hand-overs of 128 periods at which the run's loop found the writer behind and
             // waited for it (the one way a viewer could reach the loop): 0 is the claim.
             "writer_waits": self.writer_waits,
+            // `--live-wait`: how long the run waited before its first period for a viewer to
+            // subscribe, and whether one had (null: no wait was asked).
+            "wait": self.waited.as_ref().map(|w| json!({
+                "limit_s": w.limit_s,
+                "waited_s": w.waited_s,
+                "viewer_at_first_period": w.viewer,
+            })),
         })
     }
 }

@@ -44,6 +44,10 @@ impl LiveView {
         match *self {}
     }
 
+    pub fn wait_for_viewer(&mut self, _limit_s: f64) {
+        match *self {}
+    }
+
     pub fn note_threads(&mut self, _files: &sim::RunFiles) {
         match *self {}
     }
