@@ -44,9 +44,6 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
             )
         })?;
     let mut live = start_live(&o.view, &files, &setup)?;
-    if let (Some(l), Some(limit)) = (&mut live, o.view.live_wait) {
-        l.wait_for_viewer(limit);
-    }
     let mut pacer = o.view.pace.map(runtime::pace::Pacer::new);
     let span = tracing::info_span!("sim", node = "launcher", scenario = %setup.name());
     let _guard = span.enter();
@@ -54,6 +51,11 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
     // SIGINT or SIGTERM ends the run before the next period with its files finished (CSV
     // flushed, MCAP indexed, summary of the periods run), as `launcher run` does.
     runtime::signals::install().context("installing the SIGINT/SIGTERM handler")?;
+    // `--live-wait`: the first period waits for a viewer (a signal meanwhile ends the wait, and
+    // the run stops before its first period).
+    if let (Some(l), Some(limit)) = (&mut live, o.view.live_wait) {
+        l.wait_for_viewer(limit);
+    }
     let start = Instant::now();
     let outcome = sim::run_until(&setup, runtime::signals::stopped, |tick| {
         files.add(tick)?;
