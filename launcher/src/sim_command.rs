@@ -44,7 +44,6 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
             )
         })?;
     let mut live = start_live(&o.view, &files, &setup)?;
-    let mut pacer = o.view.pace.map(runtime::pace::Pacer::new);
     let span = tracing::info_span!("sim", node = "launcher", scenario = %setup.name());
     let _guard = span.enter();
     tracing::info!(ticks = setup.ticks(), ratio = setup.ratio(), out = %out.display(), "running");
@@ -56,6 +55,8 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
     if let (Some(l), Some(limit)) = (&mut live, o.view.live_wait) {
         l.wait_for_viewer(limit);
     }
+    // Paced from here: the first period's deadline is now, not before the wait.
+    let mut pacer = o.view.pace.map(runtime::pace::Pacer::new);
     let start = Instant::now();
     let outcome = sim::run_until(&setup, runtime::signals::stopped, |tick| {
         files.add(tick)?;
