@@ -44,13 +44,19 @@ pub fn sim(o: &SimOptions) -> Result<ExitCode> {
             )
         })?;
     let mut live = start_live(&o.view, &files, &setup)?;
-    let mut pacer = o.view.pace.map(runtime::pace::Pacer::new);
     let span = tracing::info_span!("sim", node = "launcher", scenario = %setup.name());
     let _guard = span.enter();
     tracing::info!(ticks = setup.ticks(), ratio = setup.ratio(), out = %out.display(), "running");
     // SIGINT or SIGTERM ends the run before the next period with its files finished (CSV
     // flushed, MCAP indexed, summary of the periods run), as `launcher run` does.
     runtime::signals::install().context("installing the SIGINT/SIGTERM handler")?;
+    // `--live-wait`: the first period waits for a viewer (a signal meanwhile ends the wait, and
+    // the run stops before its first period).
+    if let (Some(l), Some(limit)) = (&mut live, o.view.live_wait) {
+        l.wait_for_viewer(limit);
+    }
+    // Paced from here: the first period's deadline is now, not before the wait.
+    let mut pacer = o.view.pace.map(runtime::pace::Pacer::new);
     let start = Instant::now();
     // A recording that cannot be written (a full disk) ends the run at that period; the
     // summary says so (sim::summary_room keeps its room), then the error names the file.
@@ -163,6 +169,7 @@ fn invocation(o: &SimOptions) -> Value {
             "force": o.force,
             "live": o.view.live.map(|a| a.to_string()),
             "pace": o.view.pace,
+            "live_wait_s": o.view.live_wait,
         }),
     )
 }
