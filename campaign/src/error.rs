@@ -49,6 +49,9 @@ pub enum CampaignError {
     /// A sweep's cell whose scenario cannot be run (the scenario's error, as it says it).
     #[error(transparent)]
     Cell(Box<scenario::ScenarioError>),
+    /// A sweep's flags that make no grid (the command line says it as bad usage).
+    #[error("{0}")]
+    Usage(String),
     /// A sweep's cell that ended in a verdict the map has no colour for.
     #[error("{0}")]
     Verdict(String),

@@ -6,14 +6,15 @@
 //! ([`Campaign::run_scenario`]). Results go, one row per finished run, to an append-only file
 //! that survives a crash ([`results_file`], in the output folder [`results_dir`]). The runs go
 //! on the threads of a [`pool`] ([`Resume`]: what a start still has to do), which a sweep's
-//! cells share ([`cell`]: one cell of a stability map, simulated and judged; [`SweepMaps`]: the
-//! maps, `sweep.json`). A report ([`CampaignReport`]) is its tables and figures, from the statistics
+//! cells share ([`sweep_grid`]: a map's grid, its errors naming the sweep's flags; [`cell`]: one
+//! cell of it, simulated and judged; [`SweepMaps`]: the maps, `sweep.json`). A report ([`CampaignReport`]) is its tables and figures, from the statistics
 //! here ([`wilson`], [`quantile`], [`spearman`]), drawn by the `report` crate; a cluster runs
 //! the shards from the scripts of [`SlurmScripts`].
 //!
 //! It must not know processes or the command line (it starts none and parses none: the
 //! launcher parses the arguments, shows the progress and submits the scripts, which name its
-//! commands as text), nor read a clock but to say how long a run took.
+//! commands as text, as a sweep grid's errors name its flags), nor read a clock but to say how
+//! long a run took.
 
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
@@ -38,6 +39,7 @@ mod sensitivity;
 mod slurm_script;
 pub mod spearman;
 mod sweep_cell;
+mod sweep_grid;
 mod sweep_maps;
 mod tally;
 pub mod wilson;
@@ -54,5 +56,6 @@ pub use row::{Row, row_of};
 pub use run_scenario::RunScenario;
 pub use slurm_script::SlurmScripts;
 pub use sweep_cell::{PcVariant, YAxis, cell, cell_file};
+pub use sweep_grid::{Grid, GridSpec, MAX_CELLS, sweep_grid};
 pub use sweep_maps::{SweepMaps, gather, sweep_tasks};
 pub use tally::Tally;

@@ -2,7 +2,7 @@
 //! (`robot_init::generate`) and runs it as `launcher sim` does (`sim_command::sim`).
 
 use anyhow::Result;
-use robot_init::{ArmFrequencies, BaseInput, InitError, InitRequest, Regime, RobotSource};
+use robot_init::{ArmFrequencies, BaseFlags, InitError, InitRequest, Regime, RobotSource};
 use runtime::usage::UsageError;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -96,84 +96,24 @@ pub struct InitArgs {
     pub no_figures: bool,
 }
 
-/// `A,B,C` as three finite numbers, or an error naming the flag.
-fn triple(flag: &str, v: &str) -> Result<[f64; 3], UsageError> {
-    let parts: Vec<Result<f64, _>> = v.split(',').map(|p| p.trim().parse::<f64>()).collect();
-    match parts.as_slice() {
-        [Ok(a), Ok(b), Ok(c)] if [a, b, c].iter().all(|x| x.is_finite()) => Ok([*a, *b, *c]),
-        _ => Err(UsageError(format!(
-            "{flag} {v}: three finite numbers separated by commas are needed"
-        ))),
-    }
-}
-
 impl InitArgs {
-    fn base(&self) -> Result<BaseInput, UsageError> {
-        match (&self.base_urdf, self.base_mass, &self.base_inertia) {
-            (None, None, None) => {
-                for (flag, given) in [
-                    ("--base-com", self.base_com.is_some()),
-                    ("--base-link", self.base_link.is_some()),
-                    ("--mount-xyz", self.mount_xyz.is_some()),
-                    ("--mount-rpy", self.mount_rpy.is_some()),
-                ] {
-                    if given {
-                        return Err(UsageError(format!(
-                            "{flag}: only with a base (--base-mass and --base-inertia, or \
-                             --base-urdf); without one, ROBOT's root link is the floating base"
-                        )));
-                    }
-                }
-                Ok(BaseInput::InUrdf)
-            }
-            (None, Some(mass_kg), Some(i)) => {
-                if self.base_link.is_some() {
-                    return Err(UsageError(
-                        "--base-link: names a link of --base-urdf; a base given by its mass is one body"
-                            .into(),
-                    ));
-                }
-                Ok(BaseInput::Body {
-                    mass_kg,
-                    inertia_kgm2: triple("--base-inertia", i)?,
-                    com_m: self
-                        .base_com
-                        .as_deref()
-                        .map_or(Ok([0.0; 3]), |c| triple("--base-com", c))?,
-                })
-            }
-            (Some(path), None, None) => {
-                if self.base_com.is_some() {
-                    return Err(UsageError(
-                        "--base-com: only with --base-mass (a URDF base has its own)".into(),
-                    ));
-                }
-                Ok(BaseInput::Urdf {
-                    path: path.clone(),
-                    link: self.base_link.clone(),
-                })
-            }
-            (Some(_), _, _) => Err(UsageError(
-                "--base-urdf: give either --base-urdf or --base-mass and --base-inertia, not both"
-                    .into(),
-            )),
-            (None, _, _) => Err(UsageError(
-                "--base-mass and --base-inertia go together (or give --base-urdf)".into(),
-            )),
+    fn base_flags(&self) -> BaseFlags<'_> {
+        BaseFlags {
+            mass_kg: self.base_mass,
+            inertia: self.base_inertia.as_deref(),
+            com: self.base_com.as_deref(),
+            urdf: self.base_urdf.as_deref(),
+            link: self.base_link.as_deref(),
+            mount_xyz: self.mount_xyz.as_deref(),
+            mount_rpy: self.mount_rpy.as_deref(),
         }
     }
 
     fn request(&self) -> Result<InitRequest, UsageError> {
-        let mount = model_mount(
-            self.mount_xyz
-                .as_deref()
-                .map_or(Ok([0.25, 0.0, 0.0]), |v| triple("--mount-xyz", v))?,
-            self.mount_rpy
-                .as_deref()
-                .map_or(Ok([0.0, std::f64::consts::FRAC_PI_2, 0.0]), |v| {
-                    triple("--mount-rpy", v)
-                })?,
-        );
+        let usage = |e: InitError| UsageError(e.to_string());
+        let flags = self.base_flags();
+        let mount = flags.mount().map_err(usage)?;
+        let base = flags.base().map_err(usage)?;
         let output = self.output.clone().unwrap_or_else(|| {
             let stem = self.robot.file_stem().unwrap_or_default();
             PathBuf::from(stem).with_extension("toml")
@@ -186,7 +126,7 @@ impl InitArgs {
             source: RobotSource {
                 urdf: self.robot.clone(),
                 ee_link: self.ee.clone(),
-                base: self.base()?,
+                base,
                 mount,
                 accept_nonphysical_inertia: self.accept_nonphysical_inertia.clone(),
                 locked_joints: self.lock_joint.clone(),
@@ -207,10 +147,6 @@ impl InitArgs {
     }
 }
 
-fn model_mount(xyz_m: [f64; 3], rpy_rad: [f64; 3]) -> robot_init::MountPose {
-    robot_init::MountPose { xyz_m, rpy_rad }
-}
-
 /// Writes the scenario, says what it chose, and runs it (unless `--no-sim`).
 pub fn init(args: &InitArgs) -> Result<ExitCode> {
     let req = args.request()?;
@@ -220,33 +156,9 @@ pub fn init(args: &InitArgs) -> Result<ExitCode> {
         }
         other => anyhow::Error::new(other),
     })?;
-    let p = &made.plan;
-    let a = &made.analysis;
-    let margin = |m: Option<usize>| match m {
-        None => "unstable without added delay".to_string(),
-        Some(d) if d == a.limit => format!(">= {} ms", d as f64 * p.t_m_s * 1e3),
-        Some(d) => format!("{} ms", d as f64 * p.t_m_s * 1e3),
-    };
-    eprintln!(
-        "launcher: init: {}: start pose q = {:?} rad, manipulability w = {:.6}",
-        made.path.display(),
-        p.start.q_rad,
-        p.start.manipulability
-    );
-    eprintln!(
-        "launcher: init: arm kp {:?}, damping ratio 1; delay margin {} (base under its PD), {} (base floating)",
-        p.arm_kp,
-        margin(a.margin_base_controlled),
-        margin(a.margin_base_floating)
-    );
-    eprintln!(
-        "launcher: init: base ({} kg, diag {:?} kg m^2) kp {:?} kd {:?}; regime {}",
-        p.base.mass_kg,
-        p.base.inertia_kgm2,
-        p.base_gains.kp,
-        p.base_gains.kd,
-        p.regime.name()
-    );
+    for line in robot_init::chosen_lines(&made) {
+        eprintln!("launcher: init: {line}");
+    }
     if args.no_sim {
         return Ok(ExitCode::SUCCESS);
     }
@@ -259,6 +171,7 @@ pub fn init(args: &InitArgs) -> Result<ExitCode> {
         view: crate::view_args::View {
             live: None,
             pace: None,
+            live_wait: None,
         },
     })
 }

@@ -2,19 +2,16 @@
 //! second parameter, with the passivity controller off and on, on all cores (each cell is
 //! `campaign::cell`, on the campaign's pool).
 
-mod grid;
 mod pool;
 
 use anyhow::{Context, Result};
 use campaign::{SweepMaps, gather, sweep_tasks};
 use runtime::signals;
+use runtime::usage::UsageError;
 use scenario::{Overrides, Setup};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-
-/// The most cells a map may have (each is one simulation, twice: PC off and on).
-pub const MAX_CELLS: usize = 4096;
 
 /// The second axis of the map (`campaign::YAxis`, as the flag names it).
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -123,7 +120,21 @@ pub fn sweep(a: &SweepArgs) -> Result<ExitCode> {
     };
     let setup = Setup::load_with_overrides(&a.scenario, &overrides)?;
     let file = setup.file();
-    let grid = grid::grid(a, &setup)?;
+    let (y_min, y_max) = a.y_range();
+    let spec = campaign::GridSpec {
+        y: a.y.into(),
+        tb_min: a.tb_min,
+        tb_max: a.tb_max,
+        x_steps: a.x_steps,
+        y_min,
+        y_max,
+        y_steps: a.y_steps,
+    };
+    let grid = campaign::sweep_grid(&spec, &setup).map_err(|e| match e {
+        campaign::CampaignError::Usage(m) => anyhow::Error::new(UsageError(m)),
+        campaign::CampaignError::Cell(e) => anyhow::Error::new(*e),
+        e => e.into(),
+    })?;
     let n = grid.len();
     let dir = runtime::out_dir::prepare(
         a.out.as_deref(),

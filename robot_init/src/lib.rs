@@ -12,8 +12,10 @@
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 mod arm_gains;
+mod base_flags;
 mod base_gains;
 mod base_input;
+mod chosen_lines;
 mod error;
 mod generate;
 mod manipulability;
@@ -26,8 +28,10 @@ pub mod start_pose;
 pub use arm_gains::{
     ArmFrequencies, DEFAULT_WN_ANGULAR, DEFAULT_WN_LINEAR, arm_stiffness, floating_base_lambda,
 };
+pub use base_flags::{BaseFlags, triple};
 pub use base_gains::{BaseGains, base_gains, invariants as base_loop_invariants};
 pub use base_input::BaseInput;
+pub use chosen_lines::chosen_lines;
 pub use error::InitError;
 pub use generate::{Generated, InitRequest, MARGIN_LIMIT, generate};
 pub use manipulability::manipulability;

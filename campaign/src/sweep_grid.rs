@@ -1,71 +1,95 @@
-//! The grid of a map: log-spaced `T_b` values (multiples of `t_m_s`) by linear y values, each
-//! checked to make a valid scenario before anything runs (a usage error naming the flag).
+//! The grid of a stability map (`launcher sweep`): log-spaced `T_b` values (multiples of
+//! `t_m_s`) by linear y values, each checked to make a valid scenario before anything runs.
+//! Its errors name the command-line flag at fault, the way the sweep is asked for.
 
-use super::{MAX_CELLS, SweepArgs, YAxis};
-use anyhow::{Result, bail};
-use campaign::{PcVariant, cell_file};
-use runtime::usage::UsageError;
+use crate::{CampaignError, PcVariant, YAxis, cell_file};
 use scenario::Setup;
 
+/// The most cells a map may have.
+pub const MAX_CELLS: usize = 4096;
+
+/// What the grid is asked to be (`launcher sweep`'s flags).
+#[derive(Clone, Copy, Debug)]
+pub struct GridSpec {
+    pub y: YAxis,
+    pub tb_min: f64,
+    pub tb_max: f64,
+    pub x_steps: usize,
+    pub y_min: f64,
+    pub y_max: f64,
+    pub y_steps: usize,
+}
+
 /// The x (`T_b`) and y values of a map, and what y is.
-pub(super) struct Grid {
-    pub(super) xs: Vec<f64>,
-    pub(super) ys: Vec<f64>,
-    pub(super) y_label: String,
+pub struct Grid {
+    pub xs: Vec<f64>,
+    pub ys: Vec<f64>,
+    pub y_label: String,
 }
 
 impl Grid {
     /// The number of cells.
-    pub(super) fn len(&self) -> usize {
+    pub fn len(&self) -> usize {
         self.xs.len() * self.ys.len()
     }
 
+    /// Whether the grid has no cell (never, once [`sweep_grid`] made it).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
     /// `(x, y)` of cell `i` (row-major: y outer, x inner).
-    pub(super) fn at(&self, i: usize) -> (f64, f64) {
+    pub fn at(&self, i: usize) -> (f64, f64) {
         (self.xs[i % self.xs.len()], self.ys[i / self.xs.len()])
     }
 }
 
-/// The grid the flags ask for, refused with the flag named when it is too large, empty, or
-/// makes an invalid scenario.
-pub(super) fn grid(a: &SweepArgs, setup: &Setup) -> Result<Grid> {
+fn usage(message: String) -> CampaignError {
+    CampaignError::Usage(message)
+}
+
+/// The grid `spec` asks for on `setup`'s scenario, refused with the flag named when it is too
+/// large, empty, or makes an invalid scenario (then the scenario's own error, blaming the flag).
+pub fn sweep_grid(spec: &GridSpec, setup: &Setup) -> Result<Grid, CampaignError> {
     let file = setup.file();
-    if a.x_steps.saturating_mul(a.y_steps) > MAX_CELLS {
-        bail!(UsageError(format!(
+    if spec.x_steps.saturating_mul(spec.y_steps) > MAX_CELLS {
+        return Err(usage(format!(
             "--x-steps {} x --y-steps {}: {} cells per map; at most {MAX_CELLS}",
-            a.x_steps,
-            a.y_steps,
-            a.x_steps as u128 * a.y_steps as u128
+            spec.x_steps,
+            spec.y_steps,
+            spec.x_steps as u128 * spec.y_steps as u128
         )));
     }
-    let xs = grid_x(a, file.t_m_s)?;
-    let ys = grid_y(a, file.t_m_s)?;
-    let y_label = match a.y {
+    let xs = grid_x(spec, file.t_m_s)?;
+    let ys = grid_y(spec, file.t_m_s)?;
+    let y_label = match spec.y {
         YAxis::KdScale => "base kd scale [-]".to_string(),
         YAxis::BaseDelay => "base command delay [ms]".to_string(),
     };
-    // Every x and every y of the grid makes a valid scenario (the error names the flag).
+    let cell_error = |e: scenario::ScenarioError, flag: String| {
+        CampaignError::Cell(Box::new(e.blame_flag(flag)))
+    };
     for &x in &xs {
         Setup::new(
-            cell_file(file, a.y.into(), x, ys[0], PcVariant::On),
+            cell_file(file, spec.y, x, ys[0], PcVariant::On),
             setup.path(),
         )
-        .map_err(|e| e.blame_flag(format!("--tb-min/--tb-max: T_b = {x} s")))?;
+        .map_err(|e| cell_error(e, format!("--tb-min/--tb-max: T_b = {x} s")))?;
     }
     for &y in &ys {
         Setup::new(
-            cell_file(file, a.y.into(), xs[0], y, PcVariant::On),
+            cell_file(file, spec.y, xs[0], y, PcVariant::On),
             setup.path(),
         )
-        .map_err(|e| e.blame_flag(format!("--y-min/--y-max: {y_label} = {y}")))?;
+        .map_err(|e| cell_error(e, format!("--y-min/--y-max: {y_label} = {y}")))?;
     }
     Ok(Grid { xs, ys, y_label })
 }
 
-fn grid_x(a: &SweepArgs, t_m: f64) -> Result<Vec<f64>> {
+fn grid_x(a: &GridSpec, t_m: f64) -> Result<Vec<f64>, CampaignError> {
     if !(a.tb_min > 0.0 && a.tb_max >= a.tb_min && a.tb_max.is_finite()) || a.x_steps == 0 {
-        bail!(UsageError(
-            "--tb-min/--tb-max/--x-steps: need 0 < tb-min <= tb-max and at least one step".into()
+        return Err(usage(
+            "--tb-min/--tb-max/--x-steps: need 0 < tb-min <= tb-max and at least one step".into(),
         ));
     }
     let mut xs: Vec<f64> = (0..a.x_steps)
@@ -85,24 +109,22 @@ fn grid_x(a: &SweepArgs, t_m: f64) -> Result<Vec<f64>> {
 
 /// The y values; with `--y base-delay` each a whole number of fast periods `t_m_s` (the
 /// simulation delays by whole periods), the ones that had to be rounded said so.
-fn grid_y(a: &SweepArgs, t_m: f64) -> Result<Vec<f64>> {
-    let (y_min, y_max) = a.y_range();
+fn grid_y(a: &GridSpec, t_m: f64) -> Result<Vec<f64>, CampaignError> {
+    let (y_min, y_max) = (a.y_min, a.y_max);
     if !(y_min.is_finite() && y_max >= y_min && y_max.is_finite()) || a.y_steps == 0 {
-        bail!(UsageError(format!(
+        return Err(usage(format!(
             "--y-min {y_min} --y-max {y_max} --y-steps {}: need y-min <= y-max and at least one \
              step",
             a.y_steps
         )));
     }
     if matches!(a.y, YAxis::KdScale) && y_min < 0.0 {
-        bail!(UsageError(format!(
+        return Err(usage(format!(
             "--y-min {y_min}: a damping scale must be >= 0"
         )));
     }
     if matches!(a.y, YAxis::BaseDelay) && y_min < 0.0 {
-        bail!(UsageError(format!(
-            "--y-min {y_min}: a delay must be >= 0 ms"
-        )));
+        return Err(usage(format!("--y-min {y_min}: a delay must be >= 0 ms")));
     }
     let n = a.y_steps;
     let mut ys: Vec<f64> = (0..n)
@@ -120,7 +142,7 @@ fn grid_y(a: &SweepArgs, t_m: f64) -> Result<Vec<f64>> {
         let t_m_ms = t_m * 1e3;
         let periods = |y: f64| (y / t_m_ms).round();
         if y_max > 0.0 && periods(y_max) < 1.0 {
-            bail!(UsageError(format!(
+            return Err(usage(format!(
                 "--y-max {y_max}: every delay is shorter than half a fast period (t_m_s = {t_m} \
                  s) and would be 0; the simulation delays by whole periods"
             )));
