@@ -221,15 +221,19 @@ fn spawn_live_logged(
         .spawn()
         .unwrap();
     let mut stderr = BufReader::new(child.stderr.take().unwrap());
+    // The lines before the address are kept too: the recording node's own lines (its wait)
+    // may come before or after the launcher's `live at`, as the processes' timing has it.
+    let mut before = String::new();
     let addr: SocketAddr = loop {
         let mut line = String::new();
         assert!(stderr.read_line(&mut line).unwrap() > 0, "no address line");
+        before.push_str(&line);
         if let Some(rest) = line.split("live at ws://").nth(1) {
             break rest.split_whitespace().next().unwrap().parse().unwrap();
         }
     };
     let rest = std::thread::spawn(move || {
-        let mut s = String::new();
+        let mut s = before;
         let _ = std::io::Read::read_to_string(&mut stderr, &mut s);
         s
     });
